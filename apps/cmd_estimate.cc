@@ -1,6 +1,6 @@
 // `aerosens estimate LOG [--estimator EST.yaml] [--aircraft AIRCRAFT.yaml] [--ulog-map MAP.yaml]
-// [-o EST.csv]`: runs the EKF, EKF+AMAE and (with vanes) the direct calculation on a flight log, simulated
-// or real (flight-log CSV or PX4 ULog), and writes their time series as the estimates CSV
+// [-o EST.csv]`: runs the EKF, EKF+AMAE and (with vanes) the direct calculation on a flight log,
+// simulated or real (flight-log CSV or PX4 ULog), and writes their time series as the estimates CSV
 // (docs/file-formats.md, "Estimates CSV"). Truth columns, when present, are not read.
 #include <cstdio>
 #include <filesystem>
@@ -37,8 +37,8 @@ void PrintSeriesSummary(const char* name, const EstimateSeries& s) {
       wd += s.wd[i];
     }
     const double n = static_cast<double>(s.size());
-    std::printf(" %zu samples, %.2f..%.2f s, mean wind NED (%.3f, %.3f, %.3f) m/s", s.size(), s.t.front(),
-                s.t.back(), wn / n, we / n, wd / n);
+    std::printf(" %zu samples, %.2f..%.2f s, mean wind NED (%.3f, %.3f, %.3f) m/s", s.size(),
+                s.t.front(), s.t.back(), wn / n, we / n, wd / n);
   }
   if (!s.reason.empty()) std::printf(" (%s)", s.reason.c_str());
   std::printf("\n");
@@ -47,27 +47,31 @@ void PrintSeriesSummary(const char* name, const EstimateSeries& s) {
 int RunEstimate(const EstimateArgs& args) {
   const EstimatorOptions options =
       args.estimator.empty() ? DefaultEstimatorOptions() : LoadEstimatorOptions(args.estimator);
-  const Aircraft aircraft = args.aircraft.empty() ? DefaultEstimatorAircraft() : LoadAircraft(args.aircraft);
+  const Aircraft aircraft =
+      args.aircraft.empty() ? DefaultEstimatorAircraft() : LoadAircraft(args.aircraft);
   std::vector<std::string> notes;
   const FlightLog log = LoadFlightLog(args.log, args.ulog_map, &notes);
   for (const std::string& n : notes) std::fprintf(stderr, "note: %s\n", n.c_str());
   if (args.aircraft.empty()) {
-    std::fprintf(stderr,
-                 "note: estimator model is the built-in %s (configs/aircraft/study_flying_wing.yaml); pass "
-                 "--aircraft for another airframe\n",
-                 aircraft.name.c_str());
+    std::fprintf(
+        stderr,
+        "note: estimator model is the built-in %s (configs/aircraft/study_flying_wing.yaml); pass "
+        "--aircraft for another airframe\n",
+        aircraft.name.c_str());
   }
 
   const Estimates e = RunEstimators(log, aircraft, options);
   const std::filesystem::path out =
       args.output.empty()
-          ? std::filesystem::path(std::filesystem::path(args.log).replace_extension("").string() + "_estimates.csv")
+          ? std::filesystem::path(std::filesystem::path(args.log).replace_extension("").string() +
+                                  "_estimates.csv")
           : std::filesystem::path(args.output);
   WriteEstimatesCsv(e, out);
 
   const EkfDiagnostics& d = e.ekf_diagnostics;
-  std::printf("log        %s (INS %zu, GNSS %zu, airspeed %zu, vanes %zu samples)\n", args.log.c_str(),
-              log.ins.size(), log.gnss.size(), log.airspeed.size(), log.vanes.size());
+  std::printf("log        %s (INS %zu, GNSS %zu, airspeed %zu, vanes %zu samples)\n",
+              args.log.c_str(), log.ins.size(), log.gnss.size(), log.airspeed.size(),
+              log.vanes.size());
   std::printf("model      %s, air density %.4f kg/m^3 (%s)\n", aircraft.name.c_str(), d.rho_kg_m3,
               d.rho_source.c_str());
   PrintSeriesSummary("ekf", e.ekf);
@@ -75,14 +79,17 @@ int RunEstimate(const EstimateArgs& args) {
   PrintSeriesSummary("direct", e.direct);
   std::printf("ekf NIS    ");
   for (int s = 0; s < kNumEkfSensors; ++s) {
-    std::printf("%s %.2f  ", EkfSensorName(static_cast<EkfSensor>(s)), d.mean_nis[static_cast<std::size_t>(s)]);
+    std::printf("%s %.2f  ", EkfSensorName(static_cast<EkfSensor>(s)),
+                d.mean_nis[static_cast<std::size_t>(s)]);
   }
   std::printf("(expected: gnss 3, airspeed 1, rates 3, attitude 3, accel 3)\n");
   std::int64_t skipped = d.skipped_ins_samples;
   for (const auto n : d.skipped_rows) skipped += n;
   if (skipped > 0 || d.held_controls > 0) {
-    std::printf("skipped    %lld non-finite measurement rows or INS samples, %lld non-finite controls held\n",
-                static_cast<long long>(skipped), static_cast<long long>(d.held_controls));
+    std::printf(
+        "skipped    %lld non-finite measurement rows or INS samples, %lld non-finite controls "
+        "held\n",
+        static_cast<long long>(skipped), static_cast<long long>(d.held_controls));
   }
   std::printf("estimates  %s\n", out.string().c_str());
   return e.ekf.status == "ok" ? kExitOk : kExitJobFailed;
@@ -92,20 +99,26 @@ int RunEstimate(const EstimateArgs& args) {
 
 void AddEstimateCommand(CLI::App& root, Commands& commands) {
   auto args = std::make_shared<EstimateArgs>();
-  CLI::App* app = root.add_subcommand(
-      "estimate",
-      "Run the wind estimators (EKF, EKF+AMAE, direct calculation with vanes) on a flight log and write\n"
-      "their time series as CSV. Exit code 1 when the EKF diverged.");
-  app->add_option("log", args->log, "Flight log: aerosens CSV or PX4 ULog (.ulg)")->required()->check(CLI::ExistingFile);
+  CLI::App* app =
+      root.add_subcommand("estimate",
+                          "Run the wind estimators (EKF, EKF+AMAE, direct calculation with vanes) "
+                          "on a flight log and write\n"
+                          "their time series as CSV. Exit code 1 when the EKF diverged.");
+  app->add_option("log", args->log, "Flight log: aerosens CSV or PX4 ULog (.ulg)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app->add_option("--estimator", args->estimator,
                   "Estimator config YAML (default: the built-in configs/estimators/default.yaml)")
       ->check(CLI::ExistingFile);
-  app->add_option("--aircraft", args->aircraft,
-                  "Aircraft YAML of the estimator's model (default: the built-in study_flying_wing)")
+  app->add_option(
+         "--aircraft", args->aircraft,
+         "Aircraft YAML of the estimator's model (default: the built-in study_flying_wing)")
       ->check(CLI::ExistingFile);
-  app->add_option("--ulog-map", args->ulog_map, "ULog mapping YAML (ULog input only; default: built-in)")
+  app->add_option("--ulog-map", args->ulog_map,
+                  "ULog mapping YAML (ULog input only; default: built-in)")
       ->check(CLI::ExistingFile);
-  app->add_option("-o,--output", args->output, "Estimates CSV to write (default: <log>_estimates.csv)");
+  app->add_option("-o,--output", args->output,
+                  "Estimates CSV to write (default: <log>_estimates.csv)");
   commands.push_back({app, [args] { return RunEstimate(*args); }});
 }
 

@@ -1,8 +1,8 @@
-// `aerosens fit [FIT.yaml] [-o FITTED.yaml] [--log LOG.csv] [--prior PRIOR.yaml] [--free CL0,CLalpha,...]`:
-// refits the aerodynamic coefficients (and the wind, and optional sensor biases) from a flight log with
-// Ceres (identification/fit.h), prints the prior / estimate / standard error / truth table, the
-// identifiability findings and the per-channel fit quality, writes the fitted aircraft in the aircraft
-// schema and fit_report.md with plots (docs/identification.md).
+// `aerosens fit [FIT.yaml] [-o FITTED.yaml] [--log LOG] [--prior PRIOR.yaml] [--free
+// CL0,CLalpha,...]`: refits the aerodynamic coefficients (and the wind, and optional sensor biases)
+// from a flight log with Ceres (identification/fit.h), prints the prior / estimate / standard error
+// / truth table, the identifiability findings and the per-channel fit quality, writes the fitted
+// aircraft in the aircraft schema and fit_report.md with plots (docs/identification.md).
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "apps/command.h"
 #include "core/aircraft/aircraft.h"
@@ -41,21 +42,27 @@ int RunFit(const FitArgs& args) {
   if (!args.log.empty()) {
     job.log_file = args.log;
     job.scenario.clear();
+    job.ulog_map.clear();
   }
   if (!args.prior.empty()) job.prior = args.prior;
   if (!args.free.empty()) job.options.free_params = ParseFreeList(args.free, "--free");
   if (args.seed >= 0) {
-    if (job.scenario.empty()) throw InputError("--seed applies only to a simulated log (log.simulate in the fit config)");
+    if (job.scenario.empty())
+      throw InputError("--seed applies only to a simulated log (log.simulate in the fit config)");
     job.seed = static_cast<std::uint64_t>(args.seed);
   }
   if (!args.output.empty()) job.fitted = args.output;
   if (!args.report_dir.empty()) job.report_dir = args.report_dir;
   if (args.no_plots) job.plots = false;
   if (args.quiet) job.options.solver.progress = false;
-  if (job.prior.empty()) throw InputError("no prior aircraft: give 'prior' in the fit config or --prior");
-  if (job.log_file.empty() && job.scenario.empty()) throw InputError("no flight log: give 'log' in the fit config or --log");
+  if (job.prior.empty())
+    throw InputError("no prior aircraft: give 'prior' in the fit config or --prior");
+  if (job.log_file.empty() && job.scenario.empty())
+    throw InputError("no flight log: give 'log' in the fit config or --log");
   if (job.options.free_params.empty()) {
-    throw InputError("no coefficient to fit: list them under 'free' in the fit config or with --free (e.g. --free CL0,CLalpha,CD0)");
+    throw InputError(
+        "no coefficient to fit: list them under 'free' in the fit config or with --free (e.g. "
+        "--free CL0,CLalpha,CD0)");
   }
   ValidateFitOptions(job.options, job.source.empty() ? "fit options" : job.source.string());
 
@@ -69,8 +76,12 @@ int RunFit(const FitArgs& args) {
   }
   std::string log_source;
   std::optional<Aircraft> scenario_truth;
-  if (!job.scenario.empty()) std::printf("simulating %s (seed %llu)\n", job.scenario.string().c_str(), static_cast<unsigned long long>(job.seed));
-  const FlightLog log = AcquireFitLog(job, &log_source, &scenario_truth);
+  if (!job.scenario.empty())
+    std::printf("simulating %s (seed %llu)\n", job.scenario.string().c_str(),
+                static_cast<unsigned long long>(job.seed));
+  std::vector<std::string> log_notes;
+  const FlightLog log = AcquireFitLog(job, &log_source, &scenario_truth, &log_notes);
+  for (const auto& n : log_notes) std::printf("log note: %s\n", n.c_str());
   if (!truth && scenario_truth) {
     truth = scenario_truth;
     truth_source = "truth aircraft of " + job.scenario.string();
@@ -81,7 +92,10 @@ int RunFit(const FitArgs& args) {
   FitResult result = FitFlightLog(log, prior, job.options, truth ? &*truth : nullptr, &std::cout);
   if (!job.fitted_name.empty()) result.fitted.name = job.fitted_name;
 
-  std::cout << "\n" << FormatEstimateTable(result) << "\n" << FormatIssues(result) << "\n" << FormatChannelTable(result);
+  std::cout << "\n"
+            << FormatEstimateTable(result) << "\n"
+            << FormatIssues(result) << "\n"
+            << FormatChannelTable(result);
   for (const auto& w : result.warnings) std::cout << "warning: " << w << "\n";
 
   FitReportContext ctx;
@@ -93,17 +107,21 @@ int RunFit(const FitArgs& args) {
   if (!job.fitted.empty()) {
     // The text must read back as a valid aircraft before it replaces anything.
     const std::string header = FittedAircraftHeader(result, ctx);
-    ParseAircraft(ConfigNode::LoadString(AircraftToYaml(result.fitted, header), job.fitted.string()));
+    ParseAircraft(
+        ConfigNode::LoadString(AircraftToYaml(result.fitted, header), job.fitted.string()));
     if (job.fitted.has_parent_path()) {
       std::error_code ec;
       std::filesystem::create_directories(job.fitted.parent_path(), ec);
-      if (ec) throw InputError("cannot create the directory of '" + job.fitted.string() + "': " + ec.message());
+      if (ec)
+        throw InputError("cannot create the directory of '" + job.fitted.string() +
+                         "': " + ec.message());
     }
     SaveAircraft(result.fitted, job.fitted, header);
     std::cout << "fitted aircraft: " << job.fitted.string() << "\n";
   }
   std::filesystem::path report_dir = job.report_dir;
-  if (report_dir.empty()) report_dir = job.fitted.empty() ? std::filesystem::path(".") : job.fitted.parent_path();
+  if (report_dir.empty())
+    report_dir = job.fitted.empty() ? std::filesystem::path(".") : job.fitted.parent_path();
   if (report_dir.empty()) report_dir = ".";
   std::vector<std::string> notes;
   WriteFitReport(result, ctx, report_dir, job.plots, &notes);
@@ -119,16 +137,25 @@ void AddFitCommand(CLI::App& root, Commands& commands) {
   CLI::App* app = root.add_subcommand(
       "fit",
       "Refit the aerodynamic model (and the wind) from a flight log with Ceres.\n"
-      "Prints prior, estimate, standard error and truth, the identifiability findings and the fit quality;\n"
-      "writes the fitted aircraft (aircraft schema) and fit_report.md with plots. A failed solve exits 1.");
-  app->add_option("config", args->config, "Fit config YAML (configs/identification/*.yaml); optional with --log/--prior/--free")
+      "Prints prior, estimate, standard error and truth, the identifiability findings and the fit "
+      "quality;\n"
+      "writes the fitted aircraft (aircraft schema) and fit_report.md with plots. A failed solve "
+      "exits 1.");
+  app->add_option(
+         "config", args->config,
+         "Fit config YAML (configs/identification/*.yaml); optional with --log/--prior/--free")
       ->check(CLI::ExistingFile);
-  app->add_option("-o,--output", args->output, "Fitted aircraft YAML to write (overrides output.fitted)");
-  app->add_option("--log", args->log, "Flight log CSV to fit (overrides the config's log)")->check(CLI::ExistingFile);
+  app->add_option("-o,--output", args->output,
+                  "Fitted aircraft YAML to write (overrides output.fitted)");
+  app->add_option("--log", args->log,
+                  "Flight log to fit, CSV or PX4 ULog (overrides the config's log)")
+      ->check(CLI::ExistingFile);
   app->add_option("--prior", args->prior, "Prior aircraft YAML (overrides the config's prior)");
-  app->add_option("--free", args->free, "Comma-separated coefficients to fit, e.g. CL0,CLalpha,CD0 (overrides 'free')");
+  app->add_option("--free", args->free,
+                  "Comma-separated coefficients to fit, e.g. CL0,CLalpha,CD0 (overrides 'free')");
   app->add_option("--seed", args->seed, "Seed of a simulated log (overrides log.simulate.seed)");
-  app->add_option("--report-dir", args->report_dir, "Directory of fit_report.md (default: the fitted file's directory)");
+  app->add_option("--report-dir", args->report_dir,
+                  "Directory of fit_report.md (default: the fitted file's directory)");
   app->add_flag("--no-plots", args->no_plots, "Do not run gnuplot");
   app->add_flag("-q,--quiet", args->quiet, "No solver progress lines");
   commands.push_back({app, [args] {
@@ -138,7 +165,8 @@ void AddFitCommand(CLI::App& root, Commands& commands) {
                         if (!args->log.empty()) args->command_line += " --log " + args->log;
                         if (!args->prior.empty()) args->command_line += " --prior " + args->prior;
                         if (!args->free.empty()) args->command_line += " --free " + args->free;
-                        if (args->seed >= 0) args->command_line += " --seed " + std::to_string(args->seed);
+                        if (args->seed >= 0)
+                          args->command_line += " --seed " + std::to_string(args->seed);
                         return RunFit(*args);
                       }});
 }

@@ -1,12 +1,15 @@
-// `aerosens run SCENARIO.yaml [--estimator EST.yaml] [--estimator-aircraft AIRCRAFT.yaml] [--seed N]
+// `aerosens run SCENARIO.yaml [--estimator EST.yaml] [--estimator-aircraft AIRCRAFT.yaml] [--seed
+// N]
 // [--error NAME=+0.05 ...] [--settling-time S] [--json] [-o DIR]`: simulates one scenario, runs the
 // estimators on its log and prints a Markdown table of their metrics (core/evaluation/evaluate.h).
-// --json prints the metrics JSON instead (docs/file-formats.md, "Run metrics JSON"); -o DIR also writes
-// DIR/log.csv, DIR/estimates.csv and DIR/metrics.json. --error perturbs the estimator's copy of the
-// aircraft only (absolute NAME=VALUE or relative NAME=VALUE%); the truth model stays nominal.
+// --json prints the metrics JSON instead (docs/file-formats.md, "Run metrics JSON"); -o DIR also
+// writes DIR/log.csv, DIR/estimates.csv and DIR/metrics.json. --error perturbs the estimator's copy
+// of the aircraft only (absolute NAME=VALUE or relative NAME=VALUE%); the truth model stays
+// nominal.
 //
 // Estimator settings: --estimator, else the scenario's `estimator:`, else the built-in default.
-// Estimator aircraft: --estimator-aircraft, else the scenario's `estimator_aircraft:`, else the truth.
+// Estimator aircraft: --estimator-aircraft, else the scenario's `estimator_aircraft:`, else the
+// truth.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -47,24 +50,28 @@ std::string Num(double v, int digits) {
 }
 
 void PrintMarkdown(const RunResult& r, const std::string& model_note, double settling_s) {
-  std::printf("Scenario `%s`, seed %llu; estimator model: %s. RMSE after %.4g s of settling, against the\n"
-              "total true wind (profile + turbulence) and against the profile alone.\n\n",
-              r.scenario.c_str(), static_cast<unsigned long long>(r.seed), model_note.c_str(), settling_s);
-  std::printf("| estimator | status | hspeed RMSE (m/s) | direction RMSE (deg) | vertical RMSE (m/s) | "
-              "profile hspeed (m/s) | profile direction (deg) | profile vertical (m/s) | mean alpha (deg) "
-              "est / true | mean CL est / true | mean CD est / true | bias n, e, d (m/s) |\n");
+  std::printf(
+      "Scenario `%s`, seed %llu; estimator model: %s. RMSE after %.4g s of settling, against the\n"
+      "total true wind (profile + turbulence) and against the profile alone.\n\n",
+      r.scenario.c_str(), static_cast<unsigned long long>(r.seed), model_note.c_str(), settling_s);
+  std::printf(
+      "| estimator | status | hspeed RMSE (m/s) | direction RMSE (deg) | vertical RMSE (m/s) | "
+      "profile hspeed (m/s) | profile direction (deg) | profile vertical (m/s) | mean alpha (deg) "
+      "est / true | mean CL est / true | mean CD est / true | bias n, e, d (m/s) |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const char* name : kEstimatorNames) {
     const auto it = r.estimators.find(name);
     if (it == r.estimators.end()) continue;
     const WindMetrics& m = it->second;
-    std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s / %s | %s / %s | %s / %s | %s, %s, %s |\n", name,
-                m.status.c_str(), Num(m.rmse_hspeed, 3).c_str(), Num(m.rmse_hdir_deg, 2).c_str(),
-                Num(m.rmse_vertical, 3).c_str(), Num(m.rmse_profile_hspeed, 3).c_str(),
-                Num(m.rmse_profile_hdir_deg, 2).c_str(), Num(m.rmse_profile_vertical, 3).c_str(),
-                Num(m.mean_alpha_deg, 3).c_str(), Num(m.true_mean_alpha_deg, 3).c_str(), Num(m.mean_CL, 4).c_str(),
-                Num(m.true_mean_CL, 4).c_str(), Num(m.mean_CD, 4).c_str(), Num(m.true_mean_CD, 4).c_str(),
-                Num(m.bias_wn, 3).c_str(), Num(m.bias_we, 3).c_str(), Num(m.bias_wd, 3).c_str());
+    std::printf(
+        "| %s | %s | %s | %s | %s | %s | %s | %s | %s / %s | %s / %s | %s / %s | %s, %s, %s |\n",
+        name, m.status.c_str(), Num(m.rmse_hspeed, 3).c_str(), Num(m.rmse_hdir_deg, 2).c_str(),
+        Num(m.rmse_vertical, 3).c_str(), Num(m.rmse_profile_hspeed, 3).c_str(),
+        Num(m.rmse_profile_hdir_deg, 2).c_str(), Num(m.rmse_profile_vertical, 3).c_str(),
+        Num(m.mean_alpha_deg, 3).c_str(), Num(m.true_mean_alpha_deg, 3).c_str(),
+        Num(m.mean_CL, 4).c_str(), Num(m.true_mean_CL, 4).c_str(), Num(m.mean_CD, 4).c_str(),
+        Num(m.true_mean_CD, 4).c_str(), Num(m.bias_wn, 3).c_str(), Num(m.bias_we, 3).c_str(),
+        Num(m.bias_wd, 3).c_str());
   }
   bool any_reason = false;
   for (const auto& [name, m] : r.estimators) {
@@ -74,7 +81,8 @@ void PrintMarkdown(const RunResult& r, const std::string& model_note, double set
     std::printf("- %s: %s\n", name.c_str(), m.reason.c_str());
   }
   std::printf("\nEKF mean NIS (expected gnss 3, airspeed 1, rates 3, attitude 3, accel 3):");
-  for (const auto& [sensor, nis] : r.ekf_mean_nis) std::printf(" %s %s", sensor.c_str(), Num(nis, 2).c_str());
+  for (const auto& [sensor, nis] : r.ekf_mean_nis)
+    std::printf(" %s %s", sensor.c_str(), Num(nis, 2).c_str());
   std::printf("\n");
 }
 
@@ -109,14 +117,16 @@ int RunRun(const RunArgs& args) {
   metrics.settling_time_s = args.settling_time_s;
   FlightLog log;
   Estimates estimates;
-  const RunResult result = RunScenario(scenario, aircraft, options, args.seed, metrics, &log, &estimates);
+  const RunResult result =
+      RunScenario(scenario, aircraft, options, args.seed, metrics, &log, &estimates);
   const std::string json = RunResultToJson(result);
 
   if (!args.output_dir.empty()) {
     const std::filesystem::path dir(args.output_dir);
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
-    if (ec) throw InputError("cannot create output directory '" + dir.string() + "': " + ec.message());
+    if (ec)
+      throw InputError("cannot create output directory '" + dir.string() + "': " + ec.message());
     WriteFlightLogCsv(log, dir / "log.csv");
     WriteEstimatesCsv(estimates, dir / "estimates.csv");
     WriteFileAtomically(dir / "metrics.json", json);
@@ -136,29 +146,36 @@ int RunRun(const RunArgs& args) {
 
 void AddRunCommand(CLI::App& root, Commands& commands) {
   auto args = std::make_shared<RunArgs>();
-  CLI::App* app = root.add_subcommand(
-      "run",
-      "Simulate one scenario, run the wind estimators on its log and print their metrics (Markdown\n"
-      "table, or JSON with --json). Exit code 1 when the EKF diverged.");
+  CLI::App* app =
+      root.add_subcommand("run",
+                          "Simulate one scenario, run the wind estimators on its log and print "
+                          "their metrics (Markdown\n"
+                          "table, or JSON with --json). Exit code 1 when the EKF diverged.");
   app->add_option("scenario", args->scenario, "Scenario YAML file (configs/scenarios/*.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
-  app->add_option("--estimator", args->estimator,
-                  "Estimator config YAML (default: the scenario's `estimator:`, else the built-in default)")
+  app->add_option(
+         "--estimator", args->estimator,
+         "Estimator config YAML (default: the scenario's `estimator:`, else the built-in default)")
       ->check(CLI::ExistingFile);
-  app->add_option("--estimator-aircraft", args->estimator_aircraft,
-                  "Aircraft YAML of the estimator's model (default: the scenario's `estimator_aircraft:`, "
-                  "else the truth model)")
+  app->add_option(
+         "--estimator-aircraft", args->estimator_aircraft,
+         "Aircraft YAML of the estimator's model (default: the scenario's `estimator_aircraft:`, "
+         "else the truth model)")
       ->check(CLI::ExistingFile);
-  app->add_option("--seed", args->seed, "Random seed of turbulence and sensor noise")->capture_default_str();
-  app->add_option("--error", args->errors,
-                  "Model error of the estimator's copy only: NAME=VALUE (absolute, e.g. CL0=+0.05) or "
-                  "NAME=VALUE% (relative, e.g. CD0=-10%); repeatable");
-  app->add_option("--settling-time", args->settling_time_s, "Seconds excluded from the RMSE at the start (s)")
+  app->add_option("--seed", args->seed, "Random seed of turbulence and sensor noise")
+      ->capture_default_str();
+  app->add_option(
+      "--error", args->errors,
+      "Model error of the estimator's copy only: NAME=VALUE (absolute, e.g. CL0=+0.05) or "
+      "NAME=VALUE% (relative, e.g. CD0=-10%); repeatable");
+  app->add_option("--settling-time", args->settling_time_s,
+                  "Seconds excluded from the RMSE at the start (s)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app->add_flag("--json", args->json, "Print the metrics JSON instead of the table");
-  app->add_option("-o,--output", args->output_dir, "Directory for log.csv, estimates.csv and metrics.json");
+  app->add_option("-o,--output", args->output_dir,
+                  "Directory for log.csv, estimates.csv and metrics.json");
   commands.push_back({app, [args] { return RunRun(*args); }});
 }
 

@@ -57,7 +57,7 @@ int RunSweepCommand(const SweepArgs& args) {
       static_cast<unsigned long long>(s.runs_failed),
       static_cast<unsigned long long>(s.rows_failed));
   std::printf(
-      "time          %.2f s wall on %d threads (%llu truth flights simulated, %.2f s; estimators "
+      "time          %.2f s wall on %d thread(s) (%llu truth flights simulated, %.2f s; estimators "
       "%.2f s, "
       "thread-seconds)\n",
       s.wall_s, s.threads, static_cast<unsigned long long>(s.simulations), s.simulate_thread_s,

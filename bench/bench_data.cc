@@ -2,6 +2,8 @@
 
 #include <sys/resource.h>
 
+#include <cstdint>
+#include <memory>
 #include <string>
 
 #include "core/common/error.h"
@@ -19,7 +21,8 @@ std::unique_ptr<PreparedFlight> Build() {
   p->scenario = LoadScenario(SteadyScenarioPath());
   p->log = Simulate(p->scenario, kSeed);
   p->estimator_aircraft = p->scenario.truth_aircraft;
-  if (!p->scenario.estimator_config.empty()) p->options = LoadEstimatorOptions(p->scenario.estimator_config);
+  if (!p->scenario.estimator_config.empty())
+    p->options = LoadEstimatorOptions(p->scenario.estimator_config);
   p->rho_kg_m3 = EstimatorAirDensity(p->log, p->options.ekf);
 
   const FlightLog& log = p->log;
@@ -37,7 +40,8 @@ std::unique_ptr<PreparedFlight> Build() {
     s.dt_s = i == 0 ? 0.0 : t - ins.t[i - 1];
     while (ic < log.controls.size() && log.controls.t[ic] <= t + kTimeTolerance_s) ++ic;
     if (ic == 0) throw JobError("bench: no control sample at the first INS time");
-    s.u = Controls<double>{log.controls.delta_a[ic - 1], log.controls.delta_e[ic - 1], log.controls.delta_p[ic - 1]};
+    s.u = Controls<double>{log.controls.delta_a[ic - 1], log.controls.delta_e[ic - 1],
+                           log.controls.delta_p[ic - 1]};
     s.u_prev = i == 0 ? s.u : u_prev;
     u_prev = s.u;
     s.rates_rad_s = Vec3d(ins.p[i], ins.q[i], ins.r[i]);
@@ -56,9 +60,10 @@ std::unique_ptr<PreparedFlight> Build() {
   }
 
   const TruthStream& tr = log.truth;
-  p->x0 << tr.u[0], tr.v[0], tr.w[0], tr.p[0], tr.q[0], tr.r[0], tr.psi[0], tr.theta[0], tr.phi[0], tr.wn[0],
-      tr.we[0], tr.wd[0];
-  p->warm_ekf = std::make_unique<Ekf>(EkfModelConstants(p->estimator_aircraft, p->rho_kg_m3), p->options.ekf);
+  p->x0 << tr.u[0], tr.v[0], tr.w[0], tr.p[0], tr.q[0], tr.r[0], tr.psi[0], tr.theta[0], tr.phi[0],
+      tr.wn[0], tr.we[0], tr.wd[0];
+  p->warm_ekf =
+      std::make_unique<Ekf>(EkfModelConstants(p->estimator_aircraft, p->rho_kg_m3), p->options.ekf);
   p->warm_ekf->Initialize(p->x0);
   if (p->steps.size() < 2 * kWarmupSteps) throw JobError("bench: the prepared log is too short");
   for (std::size_t k = 1; k <= kWarmupSteps; ++k) {
@@ -77,7 +82,9 @@ std::int64_t MinorPageFaults() {
   return usage.ru_minflt;
 }
 
-std::string SteadyScenarioPath() { return std::string(AEROSENS_SOURCE_DIR) + "/configs/scenarios/steady.yaml"; }
+std::string SteadyScenarioPath() {
+  return std::string(AEROSENS_SOURCE_DIR) + "/configs/scenarios/steady.yaml";
+}
 
 const PreparedFlight& Prepared() {
   static const std::unique_ptr<PreparedFlight> prepared = Build();

@@ -1,18 +1,19 @@
 // Inputs shared by the benchmarks of aerosens_bench: the steady scenario of METHOD.md §5
-// (configs/scenarios/steady.yaml, 90 s at 1 kHz, INS and airspeed at 100 Hz, GNSS at 10 Hz) simulated
-// once with seed 1, and the per-step filter inputs taken from its log, so that the filter benchmarks
-// time the filter and not the log look-ups.
+// (configs/scenarios/steady.yaml, 90 s at 1 kHz, INS and airspeed at 100 Hz, GNSS at 10 Hz)
+// simulated once with seed 1, and the per-step filter inputs taken from its log, so that the filter
+// benchmarks time the filter and not the log look-ups.
 //
 // Each filter step k (INS time t_k) holds what RunEkf (core/estimation/run_estimators.h) feeds the
 // filter at that step: the prediction interval and controls, the INS rates, attitude and specific
-// force, the airspeed sample and, every tenth step, the GNSS velocity. The filter is started from the
-// truth at the first INS sample and warmed up for kWarmupSteps steps before any timing, so that the
-// covariance is the filter's steady one.
+// force, the airspeed sample and, every tenth step, the GNSS velocity. The filter is started from
+// the truth at the first INS sample and warmed up for kWarmupSteps steps before any timing, so that
+// the covariance is the filter's steady one.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/aircraft/aircraft.h"
@@ -28,9 +29,9 @@ namespace aerosens::bench {
 inline constexpr std::size_t kWarmupSteps = 1000;
 
 struct EkfStepInput {
-  double dt_s = 0.01;        // s, t_k - t_{k-1}
-  Controls<double> u_prev;   // controls held over the prediction
-  Controls<double> u;        // controls at t_k
+  double dt_s = 0.01;       // s, t_k - t_{k-1}
+  Controls<double> u_prev;  // controls held over the prediction
+  Controls<double> u;       // controls at t_k
   Vec3d rates_rad_s = Vec3d::Zero();
   Vec3d euler_rad = Vec3d::Zero();  // [psi, theta, phi]
   Vec3d specific_force_m_s2 = Vec3d::Zero();
@@ -49,15 +50,16 @@ struct PreparedFlight {
   // steps[0] is the INS sample the filter starts from (its inputs other than the state are unused).
   std::vector<EkfStepInput> steps;
   StateVector x0 = StateVector::Zero();
-  // The filter after kWarmupSteps steps; the benchmarks copy it and go on from step kWarmupSteps + 1.
+  // The filter after kWarmupSteps steps; the benchmarks copy it and go on from step kWarmupSteps
+  // + 1.
   std::unique_ptr<Ekf> warm_ekf;
 };
 
 // The prepared flight, built on first use (about a second) and then shared read-only.
 const PreparedFlight& Prepared();
 
-// A filter step: Predict, BeginUpdate, the rows of every sensor with a sample, EndStep. Returns false
-// when the filter diverged.
+// A filter step: Predict, BeginUpdate, the rows of every sensor with a sample, EndStep. Returns
+// false when the filter diverged.
 bool EkfFullStep(const EkfStepInput& in, Ekf* ekf);
 // The update half of a step: BeginUpdate, the fusions, EndStep. GNSS rows only when `gnss`.
 bool EkfUpdate(const EkfStepInput& in, bool gnss, Ekf* ekf);

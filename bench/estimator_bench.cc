@@ -1,9 +1,10 @@
-// Benchmarks of the wind estimators (core/estimation/): the EKF step and its parts, the AMAE step, the
-// direct calculation, and a whole 90 s run. "items" are filter steps, so Google Benchmark's
+// Benchmarks of the wind estimators (core/estimation/): the EKF step and its parts, the AMAE step,
+// the direct calculation, and a whole 90 s run. "items" are filter steps, so Google Benchmark's
 // items_per_second is filter steps per second. Inputs: bench/bench_data.h.
 #include <benchmark/benchmark.h>
 
 #include <cstddef>
+#include <cstdint>
 
 #include "bench/bench_data.h"
 #include "core/estimation/amae.h"
@@ -14,8 +15,9 @@
 namespace aerosens::bench {
 namespace {
 
-// The part benchmarks (prediction alone, update alone) leave the filter's normal cycle, so the filter
-// is restored from the warm copy this often (the copy, about 2 kB, costs under 1 % of the steps).
+// The part benchmarks (prediction alone, update alone) leave the filter's normal cycle, so the
+// filter is restored from the warm copy this often (the copy, about 2 kB, costs under 1 % of the
+// steps).
 constexpr std::size_t kRestoreInterval = 100;
 
 // Walks the prepared steps from the warm state; Restart() goes back to it.
@@ -124,9 +126,9 @@ void BM_DirectStep(benchmark::State& state) {
 }
 BENCHMARK(BM_DirectStep)->Unit(benchmark::kMicrosecond);
 
-// RunEkf + RunAmae on the prepared 90 s log: 9,000 filter steps with the log look-ups and the output
-// series. minor_faults_per_run counts the pages the run touches for the first time (fresh output
-// buffers).
+// RunEkf + RunAmae on the prepared 90 s log: 9,000 filter steps with the log look-ups and the
+// output series. minor_faults_per_run counts the pages the run touches for the first time (fresh
+// output buffers).
 void BM_EkfAmaeRun90s(benchmark::State& state) {
   const PreparedFlight& p = Prepared();
   EstimateSeries ekf;
@@ -145,8 +147,8 @@ void BM_EkfAmaeRun90s(benchmark::State& state) {
   }
   state.SetItemsProcessed(steps);
   state.counters["steps_per_run"] = static_cast<double>(diag.steps);
-  state.counters["minor_faults_per_run"] =
-      static_cast<double>(MinorPageFaults() - faults_before) / static_cast<double>(state.iterations());
+  state.counters["minor_faults_per_run"] = static_cast<double>(MinorPageFaults() - faults_before) /
+                                           static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_EkfAmaeRun90s)->Unit(benchmark::kMillisecond);
 
@@ -163,8 +165,8 @@ void BM_EkfRun90s(benchmark::State& state) {
     steps += diag.steps;
   }
   state.SetItemsProcessed(steps);
-  state.counters["minor_faults_per_run"] =
-      static_cast<double>(MinorPageFaults() - faults_before) / static_cast<double>(state.iterations());
+  state.counters["minor_faults_per_run"] = static_cast<double>(MinorPageFaults() - faults_before) /
+                                           static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_EkfRun90s)->Unit(benchmark::kMillisecond);
 

@@ -1,14 +1,15 @@
 // Benchmarks of the identification (identification/fit.h) on the refit study of
-// configs/identification/refit_study.yaml: the identification scenario (maneuvers) simulated once with
-// its seed, the prior with CL0, CLalpha and CD0 wrong, a piecewise-linear wind.
+// configs/identification/refit_study.yaml: the identification scenario (maneuvers) simulated once
+// with its seed, the prior with CL0, CLalpha and CD0 wrong, a piecewise-linear wind.
 //
-// - BM_IdentCostJacobian: one evaluation of the cost, the residuals and the sparse Jacobian of the fit
-//   problem through ceres::Problem::Evaluate: the SampleResidual functor of
-//   identification/residuals.h with Ceres autodiff, one residual block per sample of the fit window,
-//   parameter blocks as in the fit (the free coefficients, the two wind knots around each sample).
-//   "items" are samples (residual blocks).
-// - BM_IdentFit: FitFlightLog on the simulated log: data preparation and flight-path reconstruction,
-//   the Ceres solve, covariance, identifiability and validation, without writing anything.
+// BM_IdentCostJacobian: one evaluation of the cost, the residuals and the sparse Jacobian of the
+// fit problem through ceres::Problem::Evaluate: the SampleResidual functor of
+// identification/residuals.h with Ceres autodiff, one residual block per sample of the fit window,
+// parameter blocks as in the fit (the free coefficients, the two wind knots around each sample).
+// "items" are samples (residual blocks).
+//
+// BM_IdentFit: FitFlightLog on the simulated log: data preparation and flight-path reconstruction,
+// the Ceres solve, covariance, identifiability and validation, without writing anything.
 #include <benchmark/benchmark.h>
 #include <ceres/ceres.h>
 
@@ -41,7 +42,8 @@ struct IdentInputs {
 const IdentInputs& Inputs() {
   static const std::unique_ptr<IdentInputs> inputs = [] {
     auto in = std::make_unique<IdentInputs>();
-    in->job = LoadFitJob(std::string(AEROSENS_SOURCE_DIR) + "/configs/identification/refit_study.yaml");
+    in->job =
+        LoadFitJob(std::string(AEROSENS_SOURCE_DIR) + "/configs/identification/refit_study.yaml");
     std::string description;
     in->log = AcquireFitLog(in->job, &description, &in->truth);
     in->prior = LoadAircraft(in->job.prior);
@@ -59,7 +61,9 @@ class CostProblem {
     const FitOptions& o = in.job.options;
     channels_ = SelectChannels(o, in.fit);
     layout_.free_params = o.free_params;
-    layout_.wind_knots = o.wind.model == WindModel::kFixed ? 0 : o.wind.model == WindModel::kConstant ? 1 : 2;
+    layout_.wind_knots = o.wind.model == WindModel::kFixed      ? 0
+                         : o.wind.model == WindModel::kConstant ? 1
+                                                                : 2;
     layout_.accel_axes = o.biases.accel_axes;
     layout_.airspeed_scale = o.biases.airspeed_scale;
     layout_.fixed_wind_ned = o.wind.fixed_ned;
@@ -75,8 +79,8 @@ class CostProblem {
       std::size_t j = 0;
       double lambda = 0.0;
       knots_.Locate(s.t_s, &j, &lambda);
-      auto* cost = new ceres::DynamicAutoDiffCostFunction<SampleResidual, 8>(
-          new SampleResidual(&in.prior, &mp_, &s, in.fit.density_kg_m3, &layout_, &channels_, lambda));
+      auto* cost = new ceres::DynamicAutoDiffCostFunction<SampleResidual, 8>(new SampleResidual(
+          &in.prior, &mp_, &s, in.fit.density_kg_m3, &layout_, &channels_, lambda));
       std::vector<double*> args;
       if (!coeffs_.empty()) {
         cost->AddParameterBlock(static_cast<int>(coeffs_.size()));

@@ -1,15 +1,19 @@
-// The machine's scalar double-precision FLOP rate, the yardstick of docs/performance.md: the floor of
-// an EKF step is its FLOP count divided by this rate.
+// Yardsticks of the machine for docs/performance.md: its scalar double-precision FLOP rate (the
+// floor of an EKF step is its FLOP count divided by this rate), its clock, and the cost of a page
+// fault.
 //
-// kChains independent chains x_i <- x_i * a + b (one multiply and one add each, 2 FLOPs). The generic
-// x86-64 target has no FMA, so the multiply and the add are separate scalar SSE2 instructions
-// (mulsd, addsd); the empty asm statement keeps each chain in its own register, which stops the
-// compiler from packing two chains into one SSE2 vector. With enough chains to cover the latency the
-// loop is bound by the number of floating-point multiply and add pipes: the peak scalar rate.
-// The items are FLOPs, so items_per_second is FLOP/s. BM_CoreClock gives the clock the rates are
-// divided by (FLOPs per cycle).
+// BM_ScalarDoubleFlopRate: kChains independent chains x_i <- x_i * a + b (one multiply and one add
+// each, 2 FLOPs). The generic x86-64 target has no FMA, so the multiply and the add are separate
+// scalar SSE2 instructions (mulsd, addsd); the empty asm statement keeps each chain in its own
+// register, which stops the compiler from packing two chains into one SSE2 vector. With enough
+// chains to cover the latency the loop is bound by the number of floating-point multiply and add
+// pipes: the peak scalar rate. The items are FLOPs, so items_per_second is FLOP/s. BM_CoreClock
+// gives the clock the rates are divided by (FLOPs per cycle), BM_PageFault the cost of touching
+// fresh memory.
 #include <benchmark/benchmark.h>
+#include <sys/mman.h>
 
+#include <cstddef>
 #include <cstdint>
 
 namespace aerosens::bench {
@@ -97,6 +101,35 @@ void BM_CoreClock(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * std::int64_t{kInnerIterations} * 4);
 }
 BENCHMARK(BM_CoreClock);
+
+// The cost of a first-touch page fault: a fresh anonymous mapping of kMappingBytes, one byte
+// written per 4 kB page, unmapped again. With state.range(0) == 1 the mapping is 2 MB aligned and
+// advised as transparent huge pages (MADV_HUGEPAGE), so one fault provides 512 pages. Items are 4
+// kB pages.
+constexpr std::size_t kMappingBytes = std::size_t{32} << 20;
+constexpr std::size_t kPageBytes = 4096;
+constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
+
+void BM_PageFault(benchmark::State& state) {
+  const bool huge = state.range(0) != 0;
+  for (auto _ : state) {
+    const std::size_t bytes = kMappingBytes + kHugePageBytes;
+    void* raw = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (raw == MAP_FAILED) {
+      state.SkipWithError("mmap failed");
+      break;
+    }
+    const auto base = reinterpret_cast<std::uintptr_t>(raw);
+    auto* p = reinterpret_cast<char*>((base + kHugePageBytes - 1) & ~(kHugePageBytes - 1));
+    if (huge) madvise(p, kMappingBytes, MADV_HUGEPAGE);
+    for (std::size_t i = 0; i < kMappingBytes; i += kPageBytes) p[i] = 1;
+    benchmark::ClobberMemory();
+    munmap(raw, bytes);
+  }
+  state.SetItemsProcessed(state.iterations() *
+                          static_cast<std::int64_t>(kMappingBytes / kPageBytes));
+}
+BENCHMARK(BM_PageFault)->ArgName("huge_pages")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace aerosens::bench

@@ -1,7 +1,10 @@
 // Benchmark of the truth simulation (core/sim/simulator.h): the steady scenario of METHOD.md §5,
-// 90 s at 1 kHz with RK4, Dryden turbulence, autopilot and the sensor suite writing the log. "items"
-// are integration steps; minor_faults_per_run counts the pages the run touches for the first time.
+// 90 s at 1 kHz with RK4, Dryden turbulence, autopilot and the sensor suite writing the log.
+// "items" are integration steps; minor_faults_per_run counts the pages the run touches for the
+// first time.
 #include <benchmark/benchmark.h>
+
+#include <cstdint>
 
 #include "bench/bench_data.h"
 #include "core/sim/simulator.h"
@@ -20,8 +23,8 @@ void BM_Simulate90s(benchmark::State& state) {
     steps += summary.num_steps;
   }
   state.SetItemsProcessed(steps);
-  state.counters["minor_faults_per_run"] =
-      static_cast<double>(MinorPageFaults() - faults_before) / static_cast<double>(state.iterations());
+  state.counters["minor_faults_per_run"] = static_cast<double>(MinorPageFaults() - faults_before) /
+                                           static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_Simulate90s)->Unit(benchmark::kMillisecond);
 

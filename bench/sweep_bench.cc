@@ -1,10 +1,11 @@
-// Sweep throughput (sweeps/engine.h): a one-at-a-time study of the CL0 error of the estimator's model
-// in the steady scenario (5 design points x 4 seeds = 20 runs of 90 s) run through the real run
-// functions (sweeps/study_model.h) into a scratch directory, at 1, 2, ... threads (up to the hardware
-// threads), with and without common random numbers (CRN: one simulated flight per seed shared by the
-// design points; without: one flight per run). "items" are runs, so items_per_second is runs per
-// second of wall-clock time (UseRealTime), since the work is spread over threads; the CPU column is
-// the CPU time of the whole process (every thread), so CPU time / runs is the cost of one run.
+// Sweep throughput (sweeps/engine.h): a one-at-a-time study of the CL0 error of the estimator's
+// model in the steady scenario (5 design points x 4 seeds = 20 runs of 90 s) run through the real
+// run functions (sweeps/study_model.h) into a scratch directory, at 1, 2, ... threads (up to the
+// hardware threads), with and without common random numbers (CRN: one simulated flight per seed
+// shared by the design points; without: one flight per run). "items" are runs, so items_per_second
+// is runs per second of wall-clock time (UseRealTime), since the work is spread over threads; the
+// CPU column is the CPU time of the whole process (every thread), so CPU time / runs is the cost of
+// one run.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -30,7 +31,9 @@ std::string StudyYaml() {
   return "format_version: 1\n"
          "name: bench_cl0_oat\n"
          "seed: 1\n"
-         "scenario: " + SteadyScenarioPath() + "\n"
+         "scenario: " +
+         SteadyScenarioPath() +
+         "\n"
          "replications: 4\n"
          "design:\n"
          "  type: oat\n"
@@ -46,7 +49,8 @@ class ScratchDir {
     std::string tmpl = (std::filesystem::temp_directory_path() / "aerosens_bench_XXXXXX").string();
     std::vector<char> buf(tmpl.begin(), tmpl.end());
     buf.push_back('\0');
-    if (::mkdtemp(buf.data()) == nullptr) throw JobError("bench: cannot create a scratch directory in " + tmpl);
+    if (::mkdtemp(buf.data()) == nullptr)
+      throw JobError("bench: cannot create a scratch directory in " + tmpl);
     path_ = buf.data();
   }
   ~ScratchDir() {
@@ -64,7 +68,8 @@ class ScratchDir {
 void BM_SweepThroughput(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const bool crn = state.range(1) != 0;
-  sweeps::StudyModel model(sweeps::ParseStudySpec(ConfigNode::LoadString(StudyYaml(), "bench_cl0_oat.yaml")));
+  sweeps::StudyModel model(
+      sweeps::ParseStudySpec(ConfigNode::LoadString(StudyYaml(), "bench_cl0_oat.yaml")));
   const sweeps::StudyPlan plan = model.BuildPlan();
   const sweeps::RunFunctions functions = model.Functions();
   const sweeps::StudyProvenance provenance = model.Provenance();

@@ -45,9 +45,11 @@ WindKnots MakeWindKnots(const WindFitOptions& o, double t_begin, double t_end) {
     k.wind_ned = {Vec3d::Zero()};
     return k;
   }
-  const int segments = std::max(1, static_cast<int>(std::ceil((t_end - t_begin) / o.segment_s - 1e-9)));
+  const int segments =
+      std::max(1, static_cast<int>(std::ceil((t_end - t_begin) / o.segment_s - 1e-9)));
   for (int j = 0; j <= segments; ++j) {
-    k.t_s.push_back(t_begin + (t_end - t_begin) * static_cast<double>(j) / static_cast<double>(segments));
+    k.t_s.push_back(t_begin +
+                    (t_end - t_begin) * static_cast<double>(j) / static_cast<double>(segments));
     k.wind_ned.push_back(Vec3d::Zero());
   }
   return k;
@@ -60,8 +62,8 @@ const EstimatedQuantity* FitResult::Find(const std::string& name) const {
   return nullptr;
 }
 
-ResidualSeries EvaluateSeries(const FitData& data, const Aircraft& aircraft, const WindKnots& wind, const Vec3d& accel_bias,
-                              double airspeed_scale) {
+ResidualSeries EvaluateSeries(const FitData& data, const Aircraft& aircraft, const WindKnots& wind,
+                              const Vec3d& accel_bias, double airspeed_scale) {
   ResidualSeries s;
   const MassProperties mp(aircraft.mass_kg, aircraft.Inertia());
   s.t_s.reserve(data.samples.size());
@@ -69,7 +71,8 @@ ResidualSeries EvaluateSeries(const FitData& data, const Aircraft& aircraft, con
   for (auto& v : s.predicted) v.reserve(data.samples.size());
   for (const FitSample& sample : data.samples) {
     std::array<double, kNumFitChannels> pred;
-    PredictChannels(aircraft, aircraft.params, sample, data.density_kg_m3, wind.At(sample.t_s), accel_bias, airspeed_scale, &pred);
+    PredictChannels(aircraft, aircraft.params, sample, data.density_kg_m3, wind.At(sample.t_s),
+                    accel_bias, airspeed_scale, &pred);
     s.t_s.push_back(sample.t_s);
     for (int c = 0; c < kNumFitChannels; ++c) {
       const auto i = static_cast<std::size_t>(c);
@@ -80,7 +83,8 @@ ResidualSeries EvaluateSeries(const FitData& data, const Aircraft& aircraft, con
   return s;
 }
 
-std::vector<ChannelStats> ComputeChannelStats(const ResidualSeries& series, const ChannelSet& channels) {
+std::vector<ChannelStats> ComputeChannelStats(const ResidualSeries& series,
+                                              const ChannelSet& channels) {
   std::vector<ChannelStats> out;
   for (int c : channels.Active()) {
     const auto& y = series.measured[static_cast<std::size_t>(c)];
@@ -118,9 +122,12 @@ std::string ParamName(int p) { return std::string(kParamNames[static_cast<std::s
 
 std::string ParamUnit(int p) {
   if (p == kTp) return "N";
-  if (p == kCLalpha || p == kCDalpha || p == kCYbeta || p == kClbeta || p == kCmalpha || p == kCnbeta || p == kCDbeta) return "1/rad";
+  if (p == kCLalpha || p == kCDalpha || p == kCYbeta || p == kClbeta || p == kCmalpha ||
+      p == kCnbeta || p == kCDbeta)
+    return "1/rad";
   if (p == kCDalpha2 || p == kCDbeta2 || p == kCDde2) return "1/rad^2";
-  if (p == kCLde || p == kCDde || p == kCYda || p == kClda || p == kCmde || p == kCnda) return "1/rad";
+  if (p == kCLde || p == kCDde || p == kCYda || p == kClda || p == kCmde || p == kCnda)
+    return "1/rad";
   return "-";
 }
 
@@ -129,8 +136,11 @@ class ProgressPrinter : public ceres::IterationCallback {
   ProgressPrinter(std::ostream* out, std::string label) : out_(out), label_(std::move(label)) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     char line[200];
-    std::snprintf(line, sizeof(line), "%s iter %3d  cost %.6e  cost_change %+.3e  |gradient| %.3e  |step| %.3e  tr_radius %.2e",
-                  label_.c_str(), s.iteration, s.cost, s.cost_change, s.gradient_max_norm, s.step_norm, s.trust_region_radius);
+    std::snprintf(
+        line, sizeof(line),
+        "%s iter %3d  cost %.6e  cost_change %+.3e  |gradient| %.3e  |step| %.3e  tr_radius %.2e",
+        label_.c_str(), s.iteration, s.cost, s.cost_change, s.gradient_max_norm, s.step_norm,
+        s.trust_region_radius);
     *out_ << line << "\n";
     out_->flush();
     return ceres::SOLVER_CONTINUE;
@@ -144,15 +154,22 @@ class ProgressPrinter : public ceres::IterationCallback {
 // The Ceres problem of one fit (or of a validation wind re-fit) and its parameter storage.
 class FitProblem {
  public:
-  FitProblem(const FitData& data, const Aircraft& prior, const FitOptions& options, const ChannelSet& channels,
-             const ResidualLayout& layout, std::vector<std::string>* warnings)
-      : data_(data), prior_(prior), options_(options), channels_(channels), layout_(layout),
+  FitProblem(const FitData& data, const Aircraft& prior, const FitOptions& options,
+             const ChannelSet& channels, const ResidualLayout& layout,
+             std::vector<std::string>* warnings)
+      : data_(data),
+        prior_(prior),
+        options_(options),
+        channels_(channels),
+        layout_(layout),
         mp_(prior.mass_kg, prior.Inertia()) {
     ceres::Problem::Options po;
     po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_ = std::make_unique<ceres::Problem>(po);
-    if (options.loss.type == LossType::kHuber) loss_ = std::make_unique<ceres::HuberLoss>(options.loss.scale);
-    if (options.loss.type == LossType::kCauchy) loss_ = std::make_unique<ceres::CauchyLoss>(options.loss.scale);
+    if (options.loss.type == LossType::kHuber)
+      loss_ = std::make_unique<ceres::HuberLoss>(options.loss.scale);
+    if (options.loss.type == LossType::kCauchy)
+      loss_ = std::make_unique<ceres::CauchyLoss>(options.loss.scale);
 
     coeffs_.resize(layout_.free_params.size());
     for (std::size_t i = 0; i < coeffs_.size(); ++i) {
@@ -161,7 +178,8 @@ class FitProblem {
       double v = prior.params[p];
       if (v < b.lower || v > b.upper) {
         const double clamped = std::clamp(v, b.lower, b.upper);
-        warnings->push_back("prior " + ParamName(p) + " = " + std::to_string(v) + " is outside its bounds; the fit starts from " +
+        warnings->push_back("prior " + ParamName(p) + " = " + std::to_string(v) +
+                            " is outside its bounds; the fit starts from " +
                             std::to_string(clamped));
         v = clamped;
       }
@@ -176,7 +194,8 @@ class FitProblem {
     InitialWind();
     wind_storage_.resize(3 * wind_.wind_ned.size());
     for (std::size_t j = 0; j < wind_.wind_ned.size(); ++j) {
-      for (int i = 0; i < 3; ++i) wind_storage_[3 * j + static_cast<std::size_t>(i)] = wind_.wind_ned[j](i);
+      for (int i = 0; i < 3; ++i)
+        wind_storage_[3 * j + static_cast<std::size_t>(i)] = wind_.wind_ned[j](i);
     }
     Build();
   }
@@ -214,10 +233,12 @@ class FitProblem {
     ceres::Solve(so, problem_.get(), &summary);
     // Copy the solution out.
     for (std::size_t j = 0; j < wind_.wind_ned.size(); ++j) {
-      wind_.wind_ned[j] = Vec3d(wind_storage_[3 * j], wind_storage_[3 * j + 1], wind_storage_[3 * j + 2]);
+      wind_.wind_ned[j] =
+          Vec3d(wind_storage_[3 * j], wind_storage_[3 * j + 1], wind_storage_[3 * j + 2]);
     }
     for (int i = 0; i < 3; ++i) {
-      if (layout_.accel_axes[static_cast<std::size_t>(i)]) bias_(i) = bias_storage_[static_cast<std::size_t>(i)];
+      if (layout_.accel_axes[static_cast<std::size_t>(i)])
+        bias_(i) = bias_storage_[static_cast<std::size_t>(i)];
     }
     return summary;
   }
@@ -252,14 +273,15 @@ class FitProblem {
         }
       }
       if (drop == support.size() || wind_.t_s.size() <= 2) return;
-      warnings->push_back("wind knot at t = " + std::to_string(wind_.t_s[drop]) + " s has no samples nearby (data gap) and was removed");
+      warnings->push_back("wind knot at t = " + std::to_string(wind_.t_s[drop]) +
+                          " s has no samples nearby (data gap) and was removed");
       wind_.t_s.erase(wind_.t_s.begin() + static_cast<std::ptrdiff_t>(drop));
       wind_.wind_ned.erase(wind_.wind_ned.begin() + static_cast<std::ptrdiff_t>(drop));
     }
   }
 
-  // Wind from the wind triangle with the airspeed measurement and the prior's angle of attack at the
-  // measured normal specific force, averaged per knot with the interpolation weights.
+  // Wind from the wind triangle with the airspeed measurement and the prior's angle of attack at
+  // the measured normal specific force, averaged per knot with the interpolation weights.
   void InitialWind() {
     if (wind_.wind_ned.empty()) return;
     const Aircraft& ac = prior_;
@@ -273,7 +295,9 @@ class FitProblem {
       const double cl = -(s.specific_force_body(2) - bias_(2)) * ac.mass_kg / qbar_s;
       double alpha = 0.05;
       if (ac.params[kCLalpha] > 0.5) {
-        alpha = std::clamp((cl - ac.params[kCL0] - ac.params[kCLde] * s.controls.delta_e) / ac.params[kCLalpha], -0.3, 0.3);
+        alpha = std::clamp(
+            (cl - ac.params[kCL0] - ac.params[kCLde] * s.controls.delta_e) / ac.params[kCLalpha],
+            -0.3, 0.3);
       }
       const Vec3d v_body(v * std::cos(alpha), 0.0, v * std::sin(alpha));
       const Vec3d w = s.v_ground_ned - r_ned_body * v_body;
@@ -301,8 +325,10 @@ class FitProblem {
       block_sizes_.push_back(static_cast<int>(coeffs_.size()));
       for (std::size_t i = 0; i < coeffs_.size(); ++i) {
         const Bound b = EffectiveBound(options_, layout_.free_params[i]);
-        if (std::isfinite(b.lower)) pb.SetParameterLowerBound(coeffs_.data(), static_cast<int>(i), b.lower);
-        if (std::isfinite(b.upper)) pb.SetParameterUpperBound(coeffs_.data(), static_cast<int>(i), b.upper);
+        if (std::isfinite(b.lower))
+          pb.SetParameterLowerBound(coeffs_.data(), static_cast<int>(i), b.lower);
+        if (std::isfinite(b.upper))
+          pb.SetParameterUpperBound(coeffs_.data(), static_cast<int>(i), b.upper);
       }
     }
     for (int i = 0; i < 3; ++i) {
@@ -333,7 +359,8 @@ class FitProblem {
       std::size_t j = 0;
       double lambda = 0.0;
       wind_.Locate(s.t_s, &j, &lambda);
-      auto* functor = new SampleResidual(&prior_, &mp_, &s, data_.density_kg_m3, &layout_, &channels_, lambda);
+      auto* functor =
+          new SampleResidual(&prior_, &mp_, &s, data_.density_kg_m3, &layout_, &channels_, lambda);
       auto* cost = new ceres::DynamicAutoDiffCostFunction<SampleResidual, 8>(functor);
       std::vector<double*> args;
       if (!coeffs_.empty()) {
@@ -363,9 +390,12 @@ class FitProblem {
     all_residual_blocks_ = sample_blocks_;
     if (layout_.wind_knots == 2 && options_.wind.random_walk_m_s_per_sqrt_s > 0.0) {
       for (std::size_t j = 0; j + 1 < wind_.wind_ned.size(); ++j) {
-        const double sigma = options_.wind.random_walk_m_s_per_sqrt_s * std::sqrt(wind_.t_s[j + 1] - wind_.t_s[j]);
-        auto* cost = new ceres::AutoDiffCostFunction<WindSmoothnessResidual, 3, 3, 3>(new WindSmoothnessResidual{1.0 / sigma});
-        all_residual_blocks_.push_back(pb.AddResidualBlock(cost, nullptr, &wind_storage_[3 * j], &wind_storage_[3 * j + 3]));
+        const double sigma =
+            options_.wind.random_walk_m_s_per_sqrt_s * std::sqrt(wind_.t_s[j + 1] - wind_.t_s[j]);
+        auto* cost = new ceres::AutoDiffCostFunction<WindSmoothnessResidual, 3, 3, 3>(
+            new WindSmoothnessResidual{1.0 / sigma});
+        all_residual_blocks_.push_back(
+            pb.AddResidualBlock(cost, nullptr, &wind_storage_[3 * j], &wind_storage_[3 * j + 3]));
       }
     }
   }
@@ -393,7 +423,8 @@ class FitProblem {
 
 void CheckSolve(const ceres::Solver::Summary& summary, const std::string& what) {
   if (summary.termination_type == ceres::FAILURE || !summary.IsSolutionUsable()) {
-    throw JobError(what + " failed (Ceres " + std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " +
+    throw JobError(what + " failed (Ceres " +
+                   std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " +
                    summary.message + ")\n" + summary.FullReport());
   }
 }
@@ -401,7 +432,9 @@ void CheckSolve(const ceres::Solver::Summary& summary, const std::string& what) 
 ResidualLayout MakeLayout(const FitOptions& o) {
   ResidualLayout l;
   l.free_params = o.free_params;
-  l.wind_knots = o.wind.model == WindModel::kFixed ? 0 : o.wind.model == WindModel::kConstant ? 1 : 2;
+  l.wind_knots = o.wind.model == WindModel::kFixed      ? 0
+                 : o.wind.model == WindModel::kConstant ? 1
+                                                        : 2;
   l.accel_axes = o.biases.accel_axes;
   l.airspeed_scale = o.biases.airspeed_scale;
   l.fixed_wind_ned = o.wind.fixed_ned;
@@ -409,7 +442,7 @@ ResidualLayout MakeLayout(const FitOptions& o) {
 }
 
 struct CovarianceOutcome {
-  Eigen::MatrixXd c;   // (J^T J)^-1 over all unknowns (pseudo-inverse when rank deficient)
+  Eigen::MatrixXd c;  // (J^T J)^-1 over all unknowns (pseudo-inverse when rank deficient)
   std::string method;
   bool ceres_rank_deficient = false;
 };
@@ -447,18 +480,22 @@ CovarianceOutcome CeresCovariance(FitProblem* fp, const FitOptions& options) {
   co.num_threads = options.solver.threads;
   co.apply_loss_function = true;
   ceres::Covariance cov(co);
-  if (!cov.Compute(pairs, &fp->problem())) throw JobError("ceres::Covariance failed with both SPARSE_QR and DENSE_SVD");
+  if (!cov.Compute(pairs, &fp->problem()))
+    throw JobError("ceres::Covariance failed with both SPARSE_QR and DENSE_SVD");
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m(n, n);
-  if (!cov.GetCovarianceMatrix(cblocks, m.data())) throw JobError("ceres::Covariance could not return the covariance matrix");
+  if (!cov.GetCovarianceMatrix(cblocks, m.data()))
+    throw JobError("ceres::Covariance could not return the covariance matrix");
   out.c = m;
-  out.method = "DENSE_SVD (rank-deficient fallback, null-space tolerance " + std::to_string(options.covariance.min_reciprocal_condition) + ")";
+  out.method = "DENSE_SVD (rank-deficient fallback, null-space tolerance " +
+               std::to_string(options.covariance.min_reciprocal_condition) + ")";
   return out;
 }
 
 double MedianSpacing(const FitData& d) {
   if (d.samples.size() < 2) return 1.0;
   std::vector<double> dt(d.samples.size() - 1);
-  for (std::size_t i = 0; i + 1 < d.samples.size(); ++i) dt[i] = d.samples[i + 1].t_s - d.samples[i].t_s;
+  for (std::size_t i = 0; i + 1 < d.samples.size(); ++i)
+    dt[i] = d.samples[i + 1].t_s - d.samples[i].t_s;
   std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
   return std::max(dt[dt.size() / 2], 1e-6);
 }
@@ -466,26 +503,31 @@ double MedianSpacing(const FitData& d) {
 void CheckFreeParams(const Aircraft& prior, const FitOptions& options) {
   for (int p : options.free_params) {
     if (p < kNumAeroCoefficients && !ParamUsedInForm(p, prior.form)) {
-      throw InputError("free coefficient '" + ParamName(p) + "' is not used by the prior's model_form 'linear'; valid names: " +
-                       [&] {
+      throw InputError("free coefficient '" + ParamName(p) +
+                       "' is not used by the prior's model_form 'linear'; valid names: " + [&] {
                          std::string s;
-                         for (const auto& n : AeroCoefficientNames(prior.form)) s += (s.empty() ? "" : ", ") + n;
+                         for (const auto& n : AeroCoefficientNames(prior.form))
+                           s += (s.empty() ? "" : ", ") + n;
                          return s + ", T_p";
                        }());
     }
     if (p == kTp && prior.propulsion != PropulsionModel::kLinear) {
-      throw InputError("free parameter 'T_p' is not used by the prior's propulsion model 'aerosonde'");
+      throw InputError(
+          "free parameter 'T_p' is not used by the prior's propulsion model 'aerosonde'");
     }
   }
 }
 
 }  // namespace
 
-FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, const Aircraft& prior, const FitOptions& options,
-                              const Aircraft* truth, std::ostream* progress) {
+FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, const Aircraft& prior,
+                              const FitOptions& options, const Aircraft* truth,
+                              std::ostream* progress) {
   ValidateFitOptions(options, "fit options");
   CheckFreeParams(prior, options);
-  if (fit.samples.size() < 10) throw InputError("only " + std::to_string(fit.samples.size()) + " samples to fit; at least 10 are needed");
+  if (fit.samples.size() < 10)
+    throw InputError("only " + std::to_string(fit.samples.size()) +
+                     " samples to fit; at least 10 are needed");
   FitResult res;
   res.data_report = fit.report;
   res.fit_samples = fit.samples.size();
@@ -493,7 +535,8 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
   res.fit_t_end_s = fit.t_end();
   res.wind_model = options.wind.model;
   res.channels = SelectChannels(options, fit);
-  if (res.channels.Count() == 0) throw InputError("no residual channel is available for this log and these options");
+  if (res.channels.Count() == 0)
+    throw InputError("no residual channel is available for this log and these options");
   const ResidualLayout layout = MakeLayout(options);
   if (layout.free_params.empty() && layout.wind_knots == 0 && !layout.airspeed_scale &&
       !(layout.accel_axes[0] || layout.accel_axes[1] || layout.accel_axes[2])) {
@@ -503,8 +546,9 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
   FitProblem fp(fit, prior, options, res.channels, layout, &res.warnings);
   const int nres_per_sample = res.channels.Count();
   if (progress != nullptr && options.solver.progress) {
-    *progress << "fit: " << fit.samples.size() << " samples x " << nres_per_sample << " channels, " << fp.num_unknowns()
-              << " unknowns (" << layout.free_params.size() << " coefficients, wind " << WindModelName(options.wind.model) << " with "
+    *progress << "fit: " << fit.samples.size() << " samples x " << nres_per_sample << " channels, "
+              << fp.num_unknowns() << " unknowns (" << layout.free_params.size()
+              << " coefficients, wind " << WindModelName(options.wind.model) << " with "
               << fp.wind().wind_ned.size() << " knot(s))\n";
   }
   const ceres::Solver::Summary summary = fp.Solve(progress, "fit:");
@@ -515,7 +559,8 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
   res.initial_cost = summary.initial_cost;
   res.final_cost = summary.final_cost;
   if (summary.termination_type == ceres::NO_CONVERGENCE) {
-    res.warnings.push_back("the solver stopped after " + std::to_string(options.solver.max_iterations) +
+    res.warnings.push_back("the solver stopped after " +
+                           std::to_string(options.solver.max_iterations) +
                            " iterations without meeting its tolerances (" + summary.message + ")");
   }
   res.fitted = fp.Fitted();
@@ -536,7 +581,8 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
   fp.problem().Evaluate(eo, &cost, &residuals, nullptr, &crs);
   const Eigen::Index m = static_cast<Eigen::Index>(residuals.size());
   res.num_residuals = residuals.size();
-  const Eigen::Map<const RowSparseMatrix> jac(crs.num_rows, crs.num_cols, static_cast<Eigen::Index>(crs.values.size()),
+  const Eigen::Map<const RowSparseMatrix> jac(crs.num_rows, crs.num_cols,
+                                              static_cast<Eigen::Index>(crs.values.size()),
                                               crs.rows.data(), crs.cols.data(), crs.values.data());
   const Eigen::VectorXd r = Eigen::Map<const Eigen::VectorXd>(residuals.data(), m);
   const Eigen::Index sample_rows = static_cast<Eigen::Index>(fit.samples.size()) * nres_per_sample;
@@ -581,8 +627,10 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
     e.estimate = fp.coeffs()[i];
     if (truth != nullptr) e.truth = truth->params[p];
     const Bound b = EffectiveBound(options, p);
-    e.at_bound = (std::isfinite(b.lower) && std::abs(e.estimate - b.lower) <= 1e-9 * std::max(1.0, std::abs(b.lower))) ||
-                 (std::isfinite(b.upper) && std::abs(e.estimate - b.upper) <= 1e-9 * std::max(1.0, std::abs(b.upper)));
+    e.at_bound = (std::isfinite(b.lower) &&
+                  std::abs(e.estimate - b.lower) <= 1e-9 * std::max(1.0, std::abs(b.lower))) ||
+                 (std::isfinite(b.upper) &&
+                  std::abs(e.estimate - b.upper) <= 1e-9 * std::max(1.0, std::abs(b.upper)));
     q.push_back(e);
     Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
     a(col) = 1.0;
@@ -645,7 +693,8 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
       e.truth = truth_mean(axis);
       q.push_back(e);
       Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
-      for (std::size_t j = 0; j < num_knots; ++j) a(fp.first_wind_column() + 3 * static_cast<int>(j) + axis) = c[j];
+      for (std::size_t j = 0; j < num_knots; ++j)
+        a(fp.first_wind_column() + 3 * static_cast<int>(j) + axis) = c[j];
       rows.push_back(a);
     }
   }
@@ -656,8 +705,10 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
   Eigen::MatrixXd cov_reported = res.residual_variance * cov_crb;
   if (options.covariance.coloured_residuals && nq > 0) {
     const Eigen::MatrixXd z = jac * (cov.c * amat.transpose());
-    const int max_lag = static_cast<int>(std::lround(options.covariance.max_lag_s / MedianSpacing(fit)));
-    cov_reported = ColouredResidualCovariance(z, r, static_cast<int>(fit.samples.size()), nres_per_sample, max_lag);
+    const int max_lag =
+        static_cast<int>(std::lround(options.covariance.max_lag_s / MedianSpacing(fit)));
+    cov_reported = ColouredResidualCovariance(z, r, static_cast<int>(fit.samples.size()),
+                                              nres_per_sample, max_lag);
   }
   for (Eigen::Index i = 0; i < nq; ++i) {
     auto& e = q[static_cast<std::size_t>(i)];
@@ -669,7 +720,8 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
   for (Eigen::Index i = 0; i < nq; ++i) {
     for (Eigen::Index j = 0; j < nq; ++j) {
       const double d = std::sqrt(cov_reported(i, i) * cov_reported(j, j));
-      if (i != j) res.correlation(i, j) = d > 0.0 ? std::clamp(cov_reported(i, j) / d, -1.0, 1.0) : 0.0;
+      if (i != j)
+        res.correlation(i, j) = d > 0.0 ? std::clamp(cov_reported(i, j) / d, -1.0, 1.0) : 0.0;
     }
   }
 
@@ -678,7 +730,8 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
   for (const Eigen::VectorXd& v : null_vectors) {
     NullDirection dir;
     int c0 = 0;
-    for (std::size_t i = 0; i < layout.free_params.size(); ++i) dir.emplace_back(q[i].name, v(c0 + static_cast<int>(i)) * v(c0 + static_cast<int>(i)));
+    for (std::size_t i = 0; i < layout.free_params.size(); ++i)
+      dir.emplace_back(q[i].name, v(c0 + static_cast<int>(i)) * v(c0 + static_cast<int>(i)));
     c0 += static_cast<int>(layout.free_params.size());
     std::size_t qi = layout.free_params.size();
     for (int i = 0; i < 3; ++i) {
@@ -703,7 +756,8 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
     null_dirs.push_back(dir);
   }
   res.issues = AnalyzeIdentifiability(&q, res.correlation, null_dirs, options.identifiability);
-  for (auto& issue : ExcitationIssues(SummarizeExcitation(fit), res.channels.on[kChAlpha], &q)) res.issues.push_back(issue);
+  for (auto& issue : ExcitationIssues(SummarizeExcitation(fit), res.channels.on[kChAlpha], &q))
+    res.issues.push_back(issue);
   res.quantities = q;
 
   res.fit_series = EvaluateSeries(fit, res.fitted, res.wind, fp.accel_bias(), fp.airspeed_scale());
@@ -712,7 +766,8 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
   // Validation: coefficients and biases frozen, the wind of the held-out window re-fitted.
   if (validation != nullptr && !validation->samples.empty()) {
     if (validation->samples.size() < 10) {
-      res.warnings.push_back("validation skipped: only " + std::to_string(validation->samples.size()) + " held-out samples");
+      res.warnings.push_back("validation skipped: only " +
+                             std::to_string(validation->samples.size()) + " held-out samples");
     } else {
       ResidualLayout vl = layout;
       vl.free_params.clear();
@@ -733,15 +788,16 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
         CheckSolve(vs, "the validation wind re-fit");
         res.validation_wind = vp.wind();
       }
-      res.validation_series = EvaluateSeries(*validation, res.fitted, res.validation_wind, fp.accel_bias(), fp.airspeed_scale());
+      res.validation_series = EvaluateSeries(*validation, res.fitted, res.validation_wind,
+                                             fp.accel_bias(), fp.airspeed_scale());
       res.validation_stats = ComputeChannelStats(res.validation_series, res.channels);
     }
   }
   return res;
 }
 
-FitResult FitFlightLog(const FlightLog& log, const Aircraft& prior, const FitOptions& options, const Aircraft* truth,
-                       std::ostream* progress) {
+FitResult FitFlightLog(const FlightLog& log, const Aircraft& prior, const FitOptions& options,
+                       const Aircraft* truth, std::ostream* progress) {
   ValidateFitOptions(options, "fit options");
   CheckFreeParams(prior, options);
   const FitData all = PrepareFitData(log, options);
@@ -749,9 +805,6 @@ FitResult FitFlightLog(const FlightLog& log, const Aircraft& prior, const FitOpt
   SplitFitData(all, options.validation_fraction, &fit, &validation);
   std::vector<std::string> warnings = all.report.warnings;
   for (const std::string& w : CheckExcitation(fit, options)) warnings.push_back(w);
-  if (progress != nullptr) {
-    for (const std::string& w : warnings) *progress << "warning: " << w << "\n";
-  }
   FitResult res = FitAerodynamicModel(fit, &validation, prior, options, truth, progress);
   res.warnings.insert(res.warnings.begin(), warnings.begin(), warnings.end());
   res.data_report = all.report;

@@ -1,11 +1,14 @@
-// Fit of the aerodynamic coefficients, jointly with the wind and optional sensor biases, to a flight
-// log with Ceres (equation error on the measured outputs, residuals of identification/residuals.h),
-// with standard errors, identifiability diagnostics and validation on a held-out part of the log.
+// Fit of the aerodynamic coefficients, jointly with the wind and optional sensor biases, to a
+// flight log with Ceres (equation error on the measured outputs, residuals of
+// identification/residuals.h), with standard errors, identifiability diagnostics and validation on
+// a held-out part of the log.
 //
 //  - Unknowns: the free coefficients (ModelParameters indices; T_p included), the wind (fixed,
-//    constant, or piecewise-linear in time), accelerometer biases per axis, an airspeed scale factor.
-//    Bounds where physics demands them (fit_options.h DefaultBounds) and where the config says.
-//  - Covariance: C = (J^T J)^-1 at the solution from ceres::Covariance (SPARSE_QR; if the Jacobian is
+//    constant, or piecewise-linear in time), accelerometer biases per axis, an airspeed scale
+//    factor. Bounds where physics demands them (fit_options.h DefaultBounds) and where the config
+//    says.
+//  - Covariance: C = (J^T J)^-1 at the solution from ceres::Covariance (SPARSE_QR; if the Jacobian
+//  is
 //    rank deficient, DENSE_SVD with null_space_rank = -1, i.e. a pseudo-inverse). Standard errors:
 //    crb = sqrt(C_ii) (Cramer-Rao bound for the configured sigmas), white = s sqrt(C_ii) with
 //    s^2 = r^T r / (m - p), and the coloured-residual correction Cov = C J^T R J C with R the
@@ -17,16 +20,16 @@
 //    matrix, pairwise |correlation| above a threshold, relative standard error above a threshold;
 //    each names the partner and the excitation that would separate them.
 //  - Validation: the held-out data with the coefficients and biases frozen at the estimate and only
-//    the wind re-fitted (the wind of another time window is a nuisance); per channel R^2 and Theil's U.
+//    the wind re-fitted (the wind of another time window is a nuisance); per channel R^2 and
+//    Theil's U.
 #pragma once
 
+#include <Eigen/Dense>
 #include <array>
 #include <iosfwd>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "core/aircraft/aircraft.h"
 #include "core/flight_log/flight_log.h"
@@ -52,9 +55,10 @@ struct WindKnots {
 // Builds the knots of `model` over [t_begin, t_end] (initial values zero).
 WindKnots MakeWindKnots(const WindFitOptions& options, double t_begin, double t_end);
 
-// One estimated quantity: a free coefficient, a sensor bias, or the mean wind over the fitted window.
+// One estimated quantity: a free coefficient, a sensor bias, or the mean wind over the fitted
+// window.
 struct EstimatedQuantity {
-  std::string name;           // "CL0", "T_p", "accel_bias_x", "airspeed_scale", "wind_n", "wind_e", "wind_d"
+  std::string name;  // "CL0", "T_p", "accel_bias_x", "airspeed_scale", "wind_n", "wind_e", "wind_d"
   std::string unit;
   double prior = kNaN;
   double estimate = kNaN;
@@ -77,7 +81,7 @@ struct IdentifiabilityIssue {
 };
 
 struct ChannelStats {
-  int channel = 0;        // FitChannel
+  int channel = 0;  // FitChannel
   std::size_t n = 0;
   double rms_residual = kNaN;  // physical units
   double r_squared = kNaN;     // 1 - SS_res / SS_tot about the measured mean
@@ -91,32 +95,32 @@ struct ResidualSeries {
 };
 
 struct FitResult {
-  Aircraft fitted;                         // the prior with the free coefficients replaced
+  Aircraft fitted;  // the prior with the free coefficients replaced
   std::vector<EstimatedQuantity> quantities;
-  Eigen::MatrixXd correlation;             // among `quantities` (same order)
-  WindKnots wind;                          // fitted wind over the fit window
+  Eigen::MatrixXd correlation;  // among `quantities` (same order)
+  WindKnots wind;               // fitted wind over the fit window
   WindModel wind_model = WindModel::kConstant;
   std::vector<IdentifiabilityIssue> issues;
-  std::vector<std::string> warnings;       // data and excitation warnings, solver notes
+  std::vector<std::string> warnings;  // data and excitation warnings, solver notes
   ChannelSet channels;
   std::vector<ChannelStats> fit_stats, validation_stats;
   ResidualSeries fit_series, validation_series;
   WindKnots validation_wind;
-  std::vector<Vec3d> truth_wind_fit;       // true wind at the fit samples (empty without truth)
+  std::vector<Vec3d> truth_wind_fit;  // true wind at the fit samples (empty without truth)
   FitDataReport data_report;
   std::size_t fit_samples = 0, validation_samples = 0;
   double fit_t_begin_s = 0.0, fit_t_end_s = 0.0;
   // Solver.
   std::string solver_brief;
-  std::string termination;                 // Ceres termination type
+  std::string termination;  // Ceres termination type
   int iterations = 0;
   double initial_cost = kNaN, final_cost = kNaN;
   // Covariance.
   int num_unknowns = 0;
-  int rank = 0;                            // numerical rank of the scaled information matrix
+  int rank = 0;  // numerical rank of the scaled information matrix
   bool rank_deficient = false;
-  std::string covariance_method;           // "SPARSE_QR" or "DENSE_SVD (rank-deficient fallback)"
-  double residual_variance = kNaN;         // s^2 (1 when the sigmas match the residuals)
+  std::string covariance_method;    // "SPARSE_QR" or "DENSE_SVD (rank-deficient fallback)"
+  double residual_variance = kNaN;  // s^2 (1 when the sigmas match the residuals)
   std::size_t num_residuals = 0;
 
   const EstimatedQuantity* Find(const std::string& name) const;
@@ -128,7 +132,8 @@ struct FitResult {
 // InputError: a free coefficient unused by the prior's model form or propulsion, an empty problem.
 // JobError: the solve failed (the message holds Ceres's full report).
 FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, const Aircraft& prior,
-                              const FitOptions& options, const Aircraft* truth, std::ostream* progress);
+                              const FitOptions& options, const Aircraft* truth,
+                              std::ostream* progress);
 
 // PrepareFitData, SplitFitData, CheckExcitation, then FitAerodynamicModel.
 FitResult FitFlightLog(const FlightLog& log, const Aircraft& prior, const FitOptions& options,
@@ -137,6 +142,7 @@ FitResult FitFlightLog(const FlightLog& log, const Aircraft& prior, const FitOpt
 // Evaluates every channel for the given parameters and wind over `data` (physical units).
 ResidualSeries EvaluateSeries(const FitData& data, const Aircraft& aircraft, const WindKnots& wind,
                               const Vec3d& accel_bias, double airspeed_scale);
-std::vector<ChannelStats> ComputeChannelStats(const ResidualSeries& series, const ChannelSet& channels);
+std::vector<ChannelStats> ComputeChannelStats(const ResidualSeries& series,
+                                              const ChannelSet& channels);
 
 }  // namespace aerosens

@@ -31,20 +31,23 @@ std::string GroupColumns(FlightLogGroup group) {
   return list;
 }
 
-void CheckLengths(const std::vector<const std::vector<double>*>& cols, std::size_t n, FlightLogGroup group) {
+void CheckLengths(const std::vector<const std::vector<double>*>& cols, std::size_t n,
+                  FlightLogGroup group) {
   for (const auto* c : cols) {
     if (c->size() != n) {
-      throw InputError("flight log stream '" + std::string(FlightLogGroupName(group)) + "' is inconsistent: " +
-                       std::to_string(c->size()) + " values in one column and " + std::to_string(n) +
-                       " timestamps (columns " + GroupColumns(group) + ")");
+      throw InputError("flight log stream '" + std::string(FlightLogGroupName(group)) +
+                       "' is inconsistent: " + std::to_string(c->size()) +
+                       " values in one column and " + std::to_string(n) + " timestamps (columns " +
+                       GroupColumns(group) + ")");
     }
   }
 }
 
 void RequireNonEmpty(std::size_t n, FlightLogGroup group, const std::string& why) {
   if (n == 0) {
-    throw InputError("flight log has no '" + std::string(FlightLogGroupName(group)) + "' samples (columns " +
-                     GroupColumns(group) + " are missing or empty); " + why);
+    throw InputError("flight log has no '" + std::string(FlightLogGroupName(group)) +
+                     "' samples (columns " + GroupColumns(group) + " are missing or empty); " +
+                     why);
   }
 }
 
@@ -74,7 +77,8 @@ std::size_t KeepFinite(std::vector<std::vector<double>*> cols) {
 
 // Linear interpolation of y(t) at tq; NaN outside [t.front(), t.back()] or across a gap > max_gap.
 // `hint` is advanced monotonically for increasing tq.
-double Interp(const std::vector<double>& t, const std::vector<double>& y, double tq, double max_gap, std::size_t* hint) {
+double Interp(const std::vector<double>& t, const std::vector<double>& y, double tq, double max_gap,
+              std::size_t* hint) {
   if (t.empty() || tq < t.front() || tq > t.back()) return std::nan("");
   std::size_t i = *hint;
   if (i >= t.size() || t[i] > tq) i = 0;
@@ -105,7 +109,8 @@ double StdDev(const std::vector<double>& x) {
   return std::sqrt(s / static_cast<double>(x.size() - 1));
 }
 
-// Standard deviation of the means of consecutive bins of `bin_s` seconds (white sensor noise averages out).
+// Standard deviation of the means of consecutive bins of `bin_s` seconds (white sensor noise
+// averages out).
 double BinnedStdDev(const std::vector<double>& t, const std::vector<double>& x, double bin_s) {
   std::vector<double> means;
   double sum = 0.0;
@@ -138,7 +143,8 @@ std::string FreeAmong(const FitOptions& o, const std::vector<int>& params) {
   std::string list;
   for (int p : o.free_params) {
     for (int q : params) {
-      if (p == q) list += (list.empty() ? "" : ", ") + std::string(kParamNames[static_cast<std::size_t>(p)]);
+      if (p == q)
+        list += (list.empty() ? "" : ", ") + std::string(kParamNames[static_cast<std::size_t>(p)]);
     }
   }
   return list;
@@ -155,33 +161,41 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
   AirspeedStream air = log.airspeed;
   ControlStream ctl = log.controls;
   VaneStream vanes = log.vanes;
-  CheckLengths({&ins.p, &ins.q, &ins.r, &ins.psi, &ins.theta, &ins.phi, &ins.ax, &ins.ay, &ins.az}, ins.size(), FlightLogGroup::kIns);
+  CheckLengths({&ins.p, &ins.q, &ins.r, &ins.psi, &ins.theta, &ins.phi, &ins.ax, &ins.ay, &ins.az},
+               ins.size(), FlightLogGroup::kIns);
   CheckLengths({&gnss.vn, &gnss.ve, &gnss.vd}, gnss.size(), FlightLogGroup::kGnss);
   CheckLengths({&air.v}, air.size(), FlightLogGroup::kAirspeed);
   CheckLengths({&ctl.delta_a, &ctl.delta_e, &ctl.delta_p}, ctl.size(), FlightLogGroup::kControls);
   CheckLengths({&vanes.alpha, &vanes.beta}, vanes.size(), FlightLogGroup::kVanes);
-  RequireNonEmpty(ins.size(), FlightLogGroup::kIns, "the fit needs rates, attitude and specific force");
+  RequireNonEmpty(ins.size(), FlightLogGroup::kIns,
+                  "the fit needs rates, attitude and specific force");
   RequireNonEmpty(gnss.size(), FlightLogGroup::kGnss, "the fit needs the ground velocity");
   RequireNonEmpty(ctl.size(), FlightLogGroup::kControls, "the fit needs the control inputs");
   if (options.residuals.airspeed) {
-    RequireNonEmpty(air.size(), FlightLogGroup::kAirspeed, "the airspeed residual needs it (or set residuals.airspeed: false)");
+    RequireNonEmpty(air.size(), FlightLogGroup::kAirspeed,
+                    "the airspeed residual needs it (or set residuals.airspeed: false)");
   }
   rep.ins_rows = ins.size();
 
-  rep.skipped_ins_rows = KeepFinite({&ins.t, &ins.p, &ins.q, &ins.r, &ins.psi, &ins.theta, &ins.phi, &ins.ax, &ins.ay, &ins.az});
+  rep.skipped_ins_rows = KeepFinite(
+      {&ins.t, &ins.p, &ins.q, &ins.r, &ins.psi, &ins.theta, &ins.phi, &ins.ax, &ins.ay, &ins.az});
   rep.skipped_gnss_rows = KeepFinite({&gnss.t, &gnss.vn, &gnss.ve, &gnss.vd});
   if (air.size() > 0) rep.skipped_airspeed_rows = KeepFinite({&air.t, &air.v});
   rep.skipped_control_rows = KeepFinite({&ctl.t, &ctl.delta_a, &ctl.delta_e, &ctl.delta_p});
   if (vanes.size() > 0) rep.skipped_vane_rows = KeepFinite({&vanes.t, &vanes.alpha, &vanes.beta});
   const auto note_skipped = [&](std::size_t n, const char* what) {
-    if (n > 0) rep.warnings.push_back("skipped " + std::to_string(n) + " " + what + " rows with non-finite values");
+    if (n > 0)
+      rep.warnings.push_back("skipped " + std::to_string(n) + " " + what +
+                             " rows with non-finite values");
   };
   note_skipped(rep.skipped_ins_rows, "INS");
   note_skipped(rep.skipped_gnss_rows, "GNSS");
   note_skipped(rep.skipped_airspeed_rows, "airspeed");
   note_skipped(rep.skipped_control_rows, "control");
   note_skipped(rep.skipped_vane_rows, "vane");
-  if (gnss.size() < 2) throw InputError("flight log has fewer than 2 finite GNSS samples; the fit needs the ground velocity");
+  if (gnss.size() < 2)
+    throw InputError(
+        "flight log has fewer than 2 finite GNSS samples; the fit needs the ground velocity");
   if (ctl.size() < 1) throw InputError("flight log has no finite control samples");
 
   const bool want_vanes = options.residuals.vanes != UseChannel::kNo;
@@ -216,8 +230,9 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
     win.az.push_back(ins.az[i]);
   }
   if (win.size() < 10) {
-    throw InputError("only " + std::to_string(win.size()) + " usable INS samples in the fitted window [" + Fmt(t_lo) + ", " +
-                     Fmt(t_hi) + "] s (GNSS and airspeed must cover it); the fit needs at least 10");
+    throw InputError("only " + std::to_string(win.size()) +
+                     " usable INS samples in the fitted window [" + Fmt(t_lo) + ", " + Fmt(t_hi) +
+                     "] s (GNSS and airspeed must cover it); the fit needs at least 10");
   }
 
   std::vector<Vec3d> euler(win.size()), v_ground(win.size()), omega(win.size());
@@ -235,12 +250,14 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
       euler[i] = Vec3d(win.psi[i], win.theta[i], win.phi[i]);
       omega[i] = Vec3d(win.p[i], win.q[i], win.r[i]);
       std::size_t h1 = h, h2 = h;
-      v_ground[i] = Vec3d(Interp(gnss.t, gnss.vn, win.t[i], gnss_gap, &h), Interp(gnss.t, gnss.ve, win.t[i], gnss_gap, &h1),
+      v_ground[i] = Vec3d(Interp(gnss.t, gnss.vn, win.t[i], gnss_gap, &h),
+                          Interp(gnss.t, gnss.ve, win.t[i], gnss_gap, &h1),
                           Interp(gnss.t, gnss.vd, win.t[i], gnss_gap, &h2));
     }
   }
 
-  // Angular acceleration: least-squares slope of the rates over the window (Savitzky-Golay, degree 1).
+  // Angular acceleration: least-squares slope of the rates over the window (Savitzky-Golay, degree
+  // 1).
   std::vector<Vec3d> omega_dot(win.size(), Vec3d::Zero());
   std::vector<bool> omega_dot_ok(win.size(), true);
   data.has_omega_dot = options.residuals.moments;
@@ -282,7 +299,8 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
   const double ctl_gap = ctl.size() > 1 ? std::max(0.05, 5.0 * MedianStep(ctl.t)) : 1.0;
   const double vane_gap = vanes.size() > 1 ? std::max(0.05, 5.0 * MedianStep(vanes.t)) : 1.0;
   std::size_t ha = 0, hc0 = 0, hc1 = 0, hc2 = 0, hv0 = 0, hv1 = 0, ht0 = 0, ht1 = 0, ht2 = 0;
-  const bool truth = log.has_truth() && log.truth.wn.size() == log.truth.size() && log.truth.we.size() == log.truth.size() &&
+  const bool truth = log.has_truth() && log.truth.wn.size() == log.truth.size() &&
+                     log.truth.we.size() == log.truth.size() &&
                      log.truth.wd.size() == log.truth.size();
   for (std::size_t i = 0; i < win.size(); i += static_cast<std::size_t>(options.sample_stride)) {
     const double t = win.t[i];
@@ -306,24 +324,27 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
       s.alpha_vane_rad = Interp(vanes.t, vanes.alpha, t, vane_gap, &hv0);
       s.beta_vane_rad = Interp(vanes.t, vanes.beta, t, vane_gap, &hv1);
     }
-    const bool ok = omega_dot_ok[i] && s.v_ground_ned.allFinite() && std::isfinite(s.controls.delta_a) &&
-                    std::isfinite(s.controls.delta_e) && std::isfinite(s.controls.delta_p) &&
-                    (!options.residuals.airspeed || std::isfinite(s.airspeed_m_s)) &&
-                    (!data.has_vanes || (std::isfinite(s.alpha_vane_rad) && std::isfinite(s.beta_vane_rad)));
+    const bool ok =
+        omega_dot_ok[i] && s.v_ground_ned.allFinite() && std::isfinite(s.controls.delta_a) &&
+        std::isfinite(s.controls.delta_e) && std::isfinite(s.controls.delta_p) &&
+        (!options.residuals.airspeed || std::isfinite(s.airspeed_m_s)) &&
+        (!data.has_vanes || (std::isfinite(s.alpha_vane_rad) && std::isfinite(s.beta_vane_rad)));
     if (!ok) {
       ++rep.outside_window;
       continue;
     }
     data.samples.push_back(s);
     if (truth) {
-      data.truth_wind_ned.emplace_back(Interp(log.truth.t, log.truth.wn, t, 1.0, &ht0), Interp(log.truth.t, log.truth.we, t, 1.0, &ht1),
+      data.truth_wind_ned.emplace_back(Interp(log.truth.t, log.truth.wn, t, 1.0, &ht0),
+                                       Interp(log.truth.t, log.truth.we, t, 1.0, &ht1),
                                        Interp(log.truth.t, log.truth.wd, t, 1.0, &ht2));
     }
   }
   rep.samples = data.samples.size();
   if (data.samples.size() < 10) {
     throw InputError("only " + std::to_string(data.samples.size()) +
-                     " usable samples after interpolation (gaps in the GNSS, airspeed or control records); the fit needs at least 10");
+                     " usable samples after interpolation (gaps in the GNSS, airspeed or control "
+                     "records); the fit needs at least 10");
   }
 
   // Air density.
@@ -350,13 +371,16 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
       data.density_kg_m3 = IsaDensity(v);
       rep.density_source = "ISA at the log metadata altitude_m = " + Fmt(v, 6) + " m";
     } else {
-      throw InputError("the flight log has no usable 'density_kg_m3' or 'altitude_m' metadata; set air.density_kg_m3 in the fit config");
+      throw InputError(
+          "the flight log has no usable 'density_kg_m3' or 'altitude_m' metadata; set "
+          "air.density_kg_m3 in the fit config");
     }
   }
   return data;
 }
 
-void SplitFitData(const FitData& all, double validation_fraction, FitData* fit, FitData* validation) {
+void SplitFitData(const FitData& all, double validation_fraction, FitData* fit,
+                  FitData* validation) {
   const double t0 = all.t_begin(), t1 = all.t_end();
   const double t_split = t1 - validation_fraction * (t1 - t0);
   *fit = FitData{};
@@ -417,7 +441,8 @@ std::vector<std::string> CheckExcitation(const FitData& data, const FitOptions& 
   const ExcitationSummary e = SummarizeExcitation(data);
   using E = ExcitationSummary;
   if (e.duration_s < E::kMinDurationS) {
-    w.push_back("log too short: " + Fmt(e.duration_s) + " s of usable data in the fitted window (at least " + Fmt(E::kMinDurationS) +
+    w.push_back("log too short: " + Fmt(e.duration_s) +
+                " s of usable data in the fitted window (at least " + Fmt(E::kMinDurationS) +
                 " s recommended)");
   }
   std::size_t unknowns = o.free_params.size();
@@ -427,40 +452,52 @@ std::vector<std::string> CheckExcitation(const FitData& data, const FitOptions& 
   }
   for (bool b : o.biases.accel_axes) unknowns += b ? 1 : 0;
   unknowns += o.biases.airspeed_scale ? 1 : 0;
-  std::size_t channels = (o.residuals.specific_force ? 3 : 0) + (o.residuals.airspeed ? 1 : 0) + (o.residuals.moments ? 3 : 0);
+  std::size_t channels = (o.residuals.specific_force ? 3 : 0) + (o.residuals.airspeed ? 1 : 0) +
+                         (o.residuals.moments ? 3 : 0);
   if (data.has_vanes && o.residuals.vanes != UseChannel::kNo) channels += 2;
   if (n * channels < 20 * unknowns) {
-    w.push_back("few data: " + std::to_string(n) + " samples x " + std::to_string(channels) + " channels for " + std::to_string(unknowns) +
+    w.push_back("few data: " + std::to_string(n) + " samples x " + std::to_string(channels) +
+                " channels for " + std::to_string(unknowns) +
                 " unknowns (at least 20 residuals per unknown recommended)");
   }
 
-  const std::vector<int> longitudinal = {kCL0, kCLalpha, kCLq, kCLde, kCD0, kCDalpha, kCDalpha2, kCDde, kCm0, kCmalpha, kCmq, kCmde};
+  const std::vector<int> longitudinal = {kCL0,      kCLalpha, kCLq, kCLde,    kCD0, kCDalpha,
+                                         kCDalpha2, kCDde,    kCm0, kCmalpha, kCmq, kCmde};
   if (!e.pitch_excited() && AnyFree(o, longitudinal)) {
-    w.push_back("no pitch excitation (elevator std " + Fmt(e.elevator_std_deg, 2) + " deg, pitch-rate std " + Fmt(e.pitch_rate_std_deg_s, 2) +
-                " deg/s): level flight holds alpha nearly constant, so intercepts and slopes (" + FreeAmong(o, longitudinal) +
+    w.push_back("no pitch excitation (elevator std " + Fmt(e.elevator_std_deg, 2) +
+                " deg, pitch-rate std " + Fmt(e.pitch_rate_std_deg_s, 2) +
+                " deg/s): level flight holds alpha nearly constant, so intercepts and slopes (" +
+                FreeAmong(o, longitudinal) +
                 ") are not separable; add elevator doublets, 3-2-1-1 or multisine inputs");
   }
-  const std::vector<int> lateral = {kCY0, kCYbeta, kCYp, kCYr, kCYda, kCl0, kClbeta, kClp, kClr, kClda, kCn0, kCnbeta, kCnp, kCnr, kCnda};
+  const std::vector<int> lateral = {kCY0, kCYbeta, kCYp, kCYr,    kCYda, kCl0, kClbeta, kClp,
+                                    kClr, kClda,   kCn0, kCnbeta, kCnp,  kCnr, kCnda};
   if (!e.roll_excited() && AnyFree(o, lateral)) {
-    w.push_back("no roll excitation (aileron std " + Fmt(e.aileron_std_deg, 2) + " deg, roll-rate std " + Fmt(e.roll_rate_std_deg_s, 2) +
-                " deg/s): " + FreeAmong(o, lateral) + " poorly determined; add aileron doublets and turns");
+    w.push_back("no roll excitation (aileron std " + Fmt(e.aileron_std_deg, 2) +
+                " deg, roll-rate std " + Fmt(e.roll_rate_std_deg_s, 2) + " deg/s): " +
+                FreeAmong(o, lateral) + " poorly determined; add aileron doublets and turns");
   }
   if (!e.throttle_excited() && AnyFree(o, {kTp, kCD0, kCDalpha})) {
-    w.push_back("no throttle excitation (throttle std " + Fmt(e.throttle_std, 2) + "): thrust and drag (" + FreeAmong(o, {kTp, kCD0, kCDalpha}) +
+    w.push_back("no throttle excitation (throttle std " + Fmt(e.throttle_std, 2) +
+                "): thrust and drag (" + FreeAmong(o, {kTp, kCD0, kCDalpha}) +
                 ") trade off; add throttle steps or a multisine");
   }
   const bool wind_free = o.wind.model != WindModel::kFixed;
   if (wind_free && !e.heading_changed()) {
     w.push_back("no heading change (heading spans " + Fmt(e.heading_span_deg, 3) +
-                " deg): the horizontal wind is not separable from airspeed and drag errors; add turns or orbits");
+                " deg): the horizontal wind is not separable from airspeed and drag errors; add "
+                "turns or orbits");
   }
   if (wind_free && !e.banked() && AnyFree(o, {kCL0, kCLalpha, kCLde})) {
     w.push_back("no banked flight (|bank| <= " + Fmt(e.max_bank_deg, 3) +
-                " deg): the vertical wind is not separable from the angle of attack and CL0; add turns or orbits");
+                " deg): the vertical wind is not separable from the angle of attack and CL0; add "
+                "turns or orbits");
   }
-  if (o.residuals.airspeed && e.airspeed_std_m_s < E::kMinAirspeedStdMS && AnyFree(o, {kCL0, kCLalpha, kCD0, kTp})) {
+  if (o.residuals.airspeed && e.airspeed_std_m_s < E::kMinAirspeedStdMS &&
+      AnyFree(o, {kCL0, kCLalpha, kCD0, kTp})) {
     w.push_back("airspeed nearly constant (std " + Fmt(e.airspeed_std_m_s, 2) +
-                " m/s): dynamic-pressure effects cannot separate the lift and drag terms from the wind; add throttle steps");
+                " m/s): dynamic-pressure effects cannot separate the lift and drag terms from the "
+                "wind; add throttle steps");
   }
   return w;
 }

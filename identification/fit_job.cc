@@ -2,9 +2,9 @@
 
 #include "core/common/error.h"
 #include "core/config/config_node.h"
-#include "core/flight_log/flight_log_csv.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulator.h"
+#include "core/ulog/load_flight_log.h"
 
 namespace aerosens {
 namespace {
@@ -23,14 +23,21 @@ FitJob ParseFitJob(const ConfigNode& node) {
   int version = kFitConfigFormatVersion;
   node.Read("format_version", &version);
   if (version != kFitConfigFormatVersion) {
-    node.Fail("format_version", "unsupported fit config format_version " + std::to_string(version) + " (this aerosens reads 1)");
+    node.Fail("format_version", "unsupported fit config format_version " + std::to_string(version) +
+                                    " (this aerosens reads 1)");
   }
   if (auto log = node.OptionalChild("log")) {
     if (!log->IsMap()) log->Fail("", "expected a mapping with 'file' or 'simulate'");
     const bool file = log->Has("file");
     const bool sim = log->Has("simulate");
-    if (file == sim) log->Fail("", "give exactly one of 'file' (a flight-log CSV) or 'simulate' ({scenario, seed})");
+    if (file == sim)
+      log->Fail("",
+                "give exactly one of 'file' (a flight-log CSV) or 'simulate' ({scenario, seed})");
     if (file) job.log_file = Resolve(*log, "file");
+    if (log->Has("ulog_map")) {
+      if (!file) log->Fail("ulog_map", "applies only to log.file");
+      job.ulog_map = Resolve(*log, "ulog_map");
+    }
     if (sim) {
       const ConfigNode s = log->Child("simulate");
       job.scenario = Resolve(s, "scenario");
@@ -61,14 +68,17 @@ FitJob LoadFitJob(const std::filesystem::path& path) {
   return job;
 }
 
-FlightLog AcquireFitLog(const FitJob& job, std::string* description, std::optional<Aircraft>* scenario_truth) {
+FlightLog AcquireFitLog(const FitJob& job, std::string* description,
+                        std::optional<Aircraft>* scenario_truth, std::vector<std::string>* notes) {
   if (!job.log_file.empty()) {
     *description = job.log_file.string();
-    return ReadFlightLogCsv(job.log_file);
+    return LoadFlightLog(job.log_file, job.ulog_map, notes);
   }
-  if (job.scenario.empty()) throw InputError("no flight log: give log.file or log.simulate in the fit config, or --log");
+  if (job.scenario.empty())
+    throw InputError("no flight log: give log.file or log.simulate in the fit config, or --log");
   const Scenario scenario = LoadScenario(job.scenario);
-  *description = "simulated: " + job.scenario.string() + " (scenario '" + scenario.name + "'), seed " + std::to_string(job.seed);
+  *description = "simulated: " + job.scenario.string() + " (scenario '" + scenario.name +
+                 "'), seed " + std::to_string(job.seed);
   if (scenario_truth != nullptr) *scenario_truth = scenario.truth_aircraft;
   return Simulate(scenario, job.seed);
 }

@@ -26,7 +26,9 @@ std::string Trim(const std::string& s) {
 void ReadWind(const ConfigNode& n, WindFitOptions* o) {
   std::string model = WindModelName(o->model);
   n.ReadChoice("model", &model, {"fixed", "constant", "piecewise_linear"});
-  o->model = model == "fixed" ? WindModel::kFixed : model == "constant" ? WindModel::kConstant : WindModel::kPiecewiseLinear;
+  o->model = model == "fixed"      ? WindModel::kFixed
+             : model == "constant" ? WindModel::kConstant
+                                   : WindModel::kPiecewiseLinear;
   n.ReadPositive("segment_s", &o->segment_s);
   n.ReadInRange("random_walk_m_s_per_sqrt_s", &o->random_walk_m_s_per_sqrt_s, 0.0, 1e6);
   if (n.Has("fixed_ned_m_s")) {
@@ -43,10 +45,14 @@ void ReadBiases(const ConfigNode& n, BiasFitOptions* o) {
     o->accel_axes = {false, false, false};
     for (const ConfigNode& item : axes->Items()) {
       const std::string a = item.AsString();
-      if (a == "x") o->accel_axes[0] = true;
-      else if (a == "y") o->accel_axes[1] = true;
-      else if (a == "z") o->accel_axes[2] = true;
-      else item.Fail("", "unknown accelerometer axis '" + a + "'; expected x, y or z");
+      if (a == "x")
+        o->accel_axes[0] = true;
+      else if (a == "y")
+        o->accel_axes[1] = true;
+      else if (a == "z")
+        o->accel_axes[2] = true;
+      else
+        item.Fail("", "unknown accelerometer axis '" + a + "'; expected x, y or z");
     }
   }
   n.Read("airspeed_scale", &o->airspeed_scale);
@@ -56,7 +62,9 @@ void ReadBiases(const ConfigNode& n, BiasFitOptions* o) {
 void ReadResiduals(const ConfigNode& n, ResidualOptions* o) {
   n.Read("specific_force", &o->specific_force);
   n.Read("airspeed", &o->airspeed);
-  std::string vanes = o->vanes == UseChannel::kAuto ? "auto" : o->vanes == UseChannel::kYes ? "yes" : "no";
+  std::string vanes = o->vanes == UseChannel::kAuto  ? "auto"
+                      : o->vanes == UseChannel::kYes ? "yes"
+                                                     : "no";
   if (n.Has("vanes")) {
     const YAML::Node v = n.yaml()["vanes"];
     if (v.IsScalar() && (v.Scalar() == "true" || v.Scalar() == "false")) {
@@ -65,7 +73,9 @@ void ReadResiduals(const ConfigNode& n, ResidualOptions* o) {
       n.ReadChoice("vanes", &vanes, {"auto", "yes", "no"});
     }
   }
-  o->vanes = vanes == "auto" ? UseChannel::kAuto : vanes == "yes" ? UseChannel::kYes : UseChannel::kNo;
+  o->vanes = vanes == "auto"  ? UseChannel::kAuto
+             : vanes == "yes" ? UseChannel::kYes
+                              : UseChannel::kNo;
   n.Read("moments", &o->moments);
   n.ReadPositive("angular_accel_window_s", &o->angular_accel_window_s);
   n.CheckNoUnknownKeys();
@@ -103,9 +113,13 @@ void ReadReconstruction(const ConfigNode& n, ReconstructionOptions* o) {
 }
 
 void ReadLoss(const ConfigNode& n, LossOptions* o) {
-  std::string type = o->type == LossType::kNone ? "none" : o->type == LossType::kHuber ? "huber" : "cauchy";
+  std::string type = o->type == LossType::kNone    ? "none"
+                     : o->type == LossType::kHuber ? "huber"
+                                                   : "cauchy";
   n.ReadChoice("type", &type, {"none", "huber", "cauchy"});
-  o->type = type == "none" ? LossType::kNone : type == "huber" ? LossType::kHuber : LossType::kCauchy;
+  o->type = type == "none"    ? LossType::kNone
+            : type == "huber" ? LossType::kHuber
+                              : LossType::kCauchy;
   n.ReadPositive("scale", &o->scale);
   n.CheckNoUnknownKeys();
 }
@@ -119,7 +133,9 @@ void ReadBounds(const ConfigNode& n, std::map<int, Bound>* bounds) {
     b.Read("lower", &bound.lower);
     b.Read("upper", &bound.upper);
     b.CheckNoUnknownKeys();
-    if (!(bound.lower < bound.upper)) b.Fail("", "lower bound " + Num(bound.lower) + " must be below upper bound " + Num(bound.upper));
+    if (!(bound.lower < bound.upper))
+      b.Fail("",
+             "lower bound " + Num(bound.lower) + " must be below upper bound " + Num(bound.upper));
     (*bounds)[index] = bound;
   }
 }
@@ -128,9 +144,12 @@ void ReadBounds(const ConfigNode& n, std::map<int, Bound>* bounds) {
 
 std::string WindModelName(WindModel model) {
   switch (model) {
-    case WindModel::kFixed: return "fixed";
-    case WindModel::kConstant: return "constant";
-    case WindModel::kPiecewiseLinear: return "piecewise_linear";
+    case WindModel::kFixed:
+      return "fixed";
+    case WindModel::kConstant:
+      return "constant";
+    case WindModel::kPiecewiseLinear:
+      return "piecewise_linear";
   }
   return "constant";
 }
@@ -157,7 +176,8 @@ std::vector<int> ParseFreeList(const std::string& list, const std::string& conte
     if (item.empty()) continue;
     const int index = ParamFromNameOrThrow(item, context);
     for (int existing : out) {
-      if (existing == index) throw InputError(context + ": coefficient '" + item + "' is listed twice");
+      if (existing == index)
+        throw InputError(context + ": coefficient '" + item + "' is listed twice");
     }
     out.push_back(index);
   }
@@ -171,7 +191,8 @@ FitOptions ParseFitOptions(const ConfigNode& node) {
     const ConfigNode list = node.Child("free");
     for (const ConfigNode& item : list.Items()) {
       const std::string name = item.AsString();
-      const int index = ParamFromNameOrThrow(name, item.file() + ":" + std::to_string(item.line()) + ": key 'free'");
+      const int index = ParamFromNameOrThrow(
+          name, item.file() + ":" + std::to_string(item.line()) + ": key 'free'");
       for (int existing : o.free_params) {
         if (existing == index) item.Fail("", "coefficient '" + name + "' is listed twice");
       }
@@ -203,11 +224,13 @@ FitOptions ParseFitOptions(const ConfigNode& node) {
   if (auto n = node.OptionalChild("covariance")) {
     n->Read("coloured_residuals", &o.covariance.coloured_residuals);
     n->ReadPositive("max_lag_s", &o.covariance.max_lag_s);
-    n->ReadInRange("min_reciprocal_condition", &o.covariance.min_reciprocal_condition, 1e-300, 1e-2);
+    n->ReadInRange("min_reciprocal_condition", &o.covariance.min_reciprocal_condition, 1e-300,
+                   1e-2);
     n->CheckNoUnknownKeys();
   }
   if (auto n = node.OptionalChild("identifiability")) {
-    n->ReadInRange("correlation_threshold", &o.identifiability.correlation_threshold, 1e-6, 1.0 - 1e-9);
+    n->ReadInRange("correlation_threshold", &o.identifiability.correlation_threshold, 1e-6,
+                   1.0 - 1e-9);
     n->ReadPositive("relative_error_threshold", &o.identifiability.relative_error_threshold);
     n->ReadInRange("rank_tolerance", &o.identifiability.rank_tolerance, 1e-300, 1e-2);
     n->CheckNoUnknownKeys();
@@ -227,40 +250,55 @@ FitOptions ParseFitOptions(const ConfigNode& node) {
 void ValidateFitOptions(const FitOptions& o, const std::string& context) {
   const auto fail = [&](const std::string& what) { throw InputError(context + ": " + what); };
   for (int p : o.free_params) {
-    if (p < 0 || p >= kNumParams) fail("free parameter index " + std::to_string(p) + " out of range");
+    if (p < 0 || p >= kNumParams)
+      fail("free parameter index " + std::to_string(p) + " out of range");
   }
   if (!(o.wind.segment_s > 0.0)) fail("wind.segment_s must be > 0");
-  if (!(o.wind.random_walk_m_s_per_sqrt_s >= 0.0)) fail("wind.random_walk_m_s_per_sqrt_s must be >= 0");
+  if (!(o.wind.random_walk_m_s_per_sqrt_s >= 0.0))
+    fail("wind.random_walk_m_s_per_sqrt_s must be >= 0");
   if (!o.wind.fixed_ned.allFinite()) fail("wind.fixed_ned_m_s must be finite");
-  if (!(o.residuals.angular_accel_window_s > 0.0)) fail("residuals.angular_accel_window_s must be > 0");
-  if (!o.residuals.specific_force && !o.residuals.airspeed && o.residuals.vanes == UseChannel::kNo && !o.residuals.moments) {
+  if (!(o.residuals.angular_accel_window_s > 0.0))
+    fail("residuals.angular_accel_window_s must be > 0");
+  if (!o.residuals.specific_force && !o.residuals.airspeed &&
+      o.residuals.vanes == UseChannel::kNo && !o.residuals.moments) {
     fail("no residual channel is enabled");
   }
-  if (!(o.sigmas.accel_m_s2 > 0.0 && o.sigmas.airspeed_m_s > 0.0 && o.sigmas.vane_rad > 0.0 && o.sigmas.moment_n_m > 0.0)) {
+  if (!(o.sigmas.accel_m_s2 > 0.0 && o.sigmas.airspeed_m_s > 0.0 && o.sigmas.vane_rad > 0.0 &&
+        o.sigmas.moment_n_m > 0.0)) {
     fail("every sigma must be > 0");
   }
   const auto& r = o.reconstruction;
-  if (!(r.attitude_sigma_rad > 0.0 && r.gyro_sigma_rad_s > 0.0 && r.gyro_bias_sigma_rad_s > 0.0 && r.gyro_bias_walk_rad_s > 0.0 &&
-        r.gnss_velocity_sigma_m_s > 0.0 && r.accel_sigma_m_s2 > 0.0 && r.accel_bias_sigma_m_s2 > 0.0 && r.accel_bias_walk_m_s2 > 0.0)) {
+  if (!(r.attitude_sigma_rad > 0.0 && r.gyro_sigma_rad_s > 0.0 && r.gyro_bias_sigma_rad_s > 0.0 &&
+        r.gyro_bias_walk_rad_s > 0.0 && r.gnss_velocity_sigma_m_s > 0.0 &&
+        r.accel_sigma_m_s2 > 0.0 && r.accel_bias_sigma_m_s2 > 0.0 &&
+        r.accel_bias_walk_m_s2 > 0.0)) {
     fail("every reconstruction sigma must be > 0");
   }
   if (!(o.loss.scale > 0.0)) fail("loss.scale must be > 0");
   for (const auto& [p, b] : o.bounds) {
     if (p < 0 || p >= kNumParams) fail("bound on an unknown parameter index");
-    if (!(b.lower < b.upper)) fail("bound on " + std::string(kParamNames[static_cast<std::size_t>(p)]) + ": lower must be below upper");
+    if (!(b.lower < b.upper))
+      fail("bound on " + std::string(kParamNames[static_cast<std::size_t>(p)]) +
+           ": lower must be below upper");
   }
-  if (!(o.density_kg_m3 >= 0.0)) fail("air.density_kg_m3 must be > 0 (or 0 for the log's metadata)");
+  if (!(o.density_kg_m3 >= 0.0))
+    fail("air.density_kg_m3 must be > 0 (or 0 for the log's metadata)");
   if (!(o.t_start_s < o.t_end_s)) fail("window.end_s must be greater than window.start_s");
   if (o.sample_stride < 1) fail("window.sample_stride must be >= 1");
-  if (!(o.validation_fraction >= 0.0 && o.validation_fraction <= 0.9)) fail("validation.fraction must be in [0, 0.9]");
+  if (!(o.validation_fraction >= 0.0 && o.validation_fraction <= 0.9))
+    fail("validation.fraction must be in [0, 0.9]");
   if (!(o.covariance.max_lag_s > 0.0)) fail("covariance.max_lag_s must be > 0");
-  if (!(o.covariance.min_reciprocal_condition > 0.0)) fail("covariance.min_reciprocal_condition must be > 0");
+  if (!(o.covariance.min_reciprocal_condition > 0.0))
+    fail("covariance.min_reciprocal_condition must be > 0");
   const auto& id = o.identifiability;
-  if (!(id.correlation_threshold > 0.0 && id.correlation_threshold < 1.0)) fail("identifiability.correlation_threshold must be in (0, 1)");
-  if (!(id.relative_error_threshold > 0.0)) fail("identifiability.relative_error_threshold must be > 0");
+  if (!(id.correlation_threshold > 0.0 && id.correlation_threshold < 1.0))
+    fail("identifiability.correlation_threshold must be in (0, 1)");
+  if (!(id.relative_error_threshold > 0.0))
+    fail("identifiability.relative_error_threshold must be > 0");
   if (!(id.rank_tolerance > 0.0)) fail("identifiability.rank_tolerance must be > 0");
   if (o.solver.max_iterations < 1) fail("solver.max_iterations must be >= 1");
-  if (!(o.solver.function_tolerance > 0.0 && o.solver.gradient_tolerance > 0.0 && o.solver.parameter_tolerance > 0.0)) {
+  if (!(o.solver.function_tolerance > 0.0 && o.solver.gradient_tolerance > 0.0 &&
+        o.solver.parameter_tolerance > 0.0)) {
     fail("solver tolerances must be > 0");
   }
   if (o.solver.threads < 1) fail("solver.threads must be >= 1");

@@ -14,7 +14,8 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 
 // Attitude propagation over dt with bias-corrected mean rate (midpoint rule).
 template <typename T>
-Eigen::Matrix<T, 6, 1> PropagateAttitude(const Eigen::Matrix<T, 6, 1>& x, const Vec3d& omega_mean, double dt) {
+Eigen::Matrix<T, 6, 1> PropagateAttitude(const Eigen::Matrix<T, 6, 1>& x, const Vec3d& omega_mean,
+                                         double dt) {
   const Vec3<T> eta = x.template head<3>();
   const Vec3<T> bias = x.template tail<3>();
   const Vec3<T> w = omega_mean.cast<T>() - bias;
@@ -41,7 +42,7 @@ Mat3d EulerRateMatrix(double theta, double phi) {
 struct KalmanStore {
   std::vector<Vec6> x_f, x_p;  // filtered at k; predicted at k (from k - 1)
   std::vector<Mat6> p_f, p_p;
-  std::vector<Mat6> f;         // transition k -> k + 1
+  std::vector<Mat6> f;  // transition k -> k + 1
 };
 
 // Rauch-Tung-Striebel backward pass; `wrap_yaw` wraps the state-0 difference (yaw).
@@ -60,7 +61,8 @@ std::vector<Vec6> Smooth(const KalmanStore& s, bool wrap_yaw) {
 
 }  // namespace
 
-ReconstructedPath ReconstructFlightPath(const InsStream& ins, const GnssStream& gnss, const ReconstructionOptions& o) {
+ReconstructedPath ReconstructFlightPath(const InsStream& ins, const GnssStream& gnss,
+                                        const ReconstructionOptions& o) {
   const std::size_t n = ins.size();
   ReconstructedPath out;
   if (n == 0) return out;
@@ -77,12 +79,14 @@ ReconstructedPath ReconstructFlightPath(const InsStream& ins, const GnssStream& 
   x.head<3>() = Vec3d(ins.psi[0], ins.theta[0], ins.phi[0]);
   Mat6 p = Mat6::Zero();
   p.topLeftCorner<3, 3>() = Mat3d::Identity() * r_att;
-  p.bottomRightCorner<3, 3>() = Mat3d::Identity() * o.gyro_bias_sigma_rad_s * o.gyro_bias_sigma_rad_s;
+  p.bottomRightCorner<3, 3>() =
+      Mat3d::Identity() * o.gyro_bias_sigma_rad_s * o.gyro_bias_sigma_rad_s;
   using Jet6 = ceres::Jet<double, 6>;
   for (std::size_t k = 0; k < n; ++k) {
     if (k > 0) {
       const double dt = ins.t[k] - ins.t[k - 1];
-      const Vec3d omega_mean(0.5 * (ins.p[k] + ins.p[k - 1]), 0.5 * (ins.q[k] + ins.q[k - 1]), 0.5 * (ins.r[k] + ins.r[k - 1]));
+      const Vec3d omega_mean(0.5 * (ins.p[k] + ins.p[k - 1]), 0.5 * (ins.q[k] + ins.q[k - 1]),
+                             0.5 * (ins.r[k] + ins.r[k - 1]));
       Eigen::Matrix<Jet6, 6, 1> xj;
       for (int i = 0; i < 6; ++i) xj(i) = Jet6(x(i), i);
       const Eigen::Matrix<Jet6, 6, 1> yj = PropagateAttitude(xj, omega_mean, dt);
@@ -93,8 +97,10 @@ ReconstructedPath ReconstructFlightPath(const InsStream& ins, const GnssStream& 
       }
       const Mat3d te = EulerRateMatrix(x(1), x(2));
       Mat6 q = Mat6::Zero();
-      q.topLeftCorner<3, 3>() = te * te.transpose() * (dt * dt * o.gyro_sigma_rad_s * o.gyro_sigma_rad_s);
-      q.bottomRightCorner<3, 3>() = Mat3d::Identity() * (dt * o.gyro_bias_walk_rad_s * o.gyro_bias_walk_rad_s);
+      q.topLeftCorner<3, 3>() =
+          te * te.transpose() * (dt * dt * o.gyro_sigma_rad_s * o.gyro_sigma_rad_s);
+      q.bottomRightCorner<3, 3>() =
+          Mat3d::Identity() * (dt * o.gyro_bias_walk_rad_s * o.gyro_bias_walk_rad_s);
       p = f * p * f.transpose() + q;
       a.f[k - 1] = f;
     }
@@ -140,7 +146,8 @@ ReconstructedPath ReconstructFlightPath(const InsStream& ins, const GnssStream& 
   }
   p = Mat6::Zero();
   p.topLeftCorner<3, 3>() = Mat3d::Identity() * (r_gnss + 1.0);
-  p.bottomRightCorner<3, 3>() = Mat3d::Identity() * o.accel_bias_sigma_m_s2 * o.accel_bias_sigma_m_s2;
+  p.bottomRightCorner<3, 3>() =
+      Mat3d::Identity() * o.accel_bias_sigma_m_s2 * o.accel_bias_sigma_m_s2;
   const auto rotation = [&](std::size_t k) {
     return RotationNedFromBody(out.euler[k](0), out.euler[k](1), out.euler[k](2));
   };
@@ -156,8 +163,10 @@ ReconstructedPath ReconstructFlightPath(const InsStream& ins, const GnssStream& 
       const Vec3d bias = x.tail<3>();
       x.head<3>() += dt * (r_mid * (a_mean - bias) + g_ned);
       Mat6 q = Mat6::Zero();
-      q.topLeftCorner<3, 3>() = Mat3d::Identity() * (dt * dt * o.accel_sigma_m_s2 * o.accel_sigma_m_s2);
-      q.bottomRightCorner<3, 3>() = Mat3d::Identity() * (dt * o.accel_bias_walk_m_s2 * o.accel_bias_walk_m_s2);
+      q.topLeftCorner<3, 3>() =
+          Mat3d::Identity() * (dt * dt * o.accel_sigma_m_s2 * o.accel_sigma_m_s2);
+      q.bottomRightCorner<3, 3>() =
+          Mat3d::Identity() * (dt * o.accel_bias_walk_m_s2 * o.accel_bias_walk_m_s2);
       p = f * p * f.transpose() + q;
       v.f[k - 1] = f;
     }

@@ -9,20 +9,20 @@ namespace aerosens {
 namespace {
 
 enum class Cat {
-  kIntercept,       // CL0, CD0, Cm0
-  kAlphaSlope,      // CLalpha, CDalpha, CDalpha2, Cmalpha
-  kElevator,        // CLde, CDde, CDde2, Cmde
-  kPitchRate,       // CLq, Cmq
+  kIntercept,         // CL0, CD0, Cm0
+  kAlphaSlope,        // CLalpha, CDalpha, CDalpha2, Cmalpha
+  kElevator,          // CLde, CDde, CDde2, Cmde
+  kPitchRate,         // CLq, Cmq
   kLateralIntercept,  // CY0, Cl0, Cn0
-  kBeta,            // CYbeta, Clbeta, Cnbeta, CDbeta, CDbeta2
-  kAileron,         // CYda, Clda, Cnda
-  kRollRate,        // CYp, Clp, Cnp
-  kYawRate,         // CYr, Clr, Cnr
-  kThrust,          // T_p
-  kWindHorizontal,  // wind_n, wind_e
-  kWindVertical,    // wind_d
-  kAccelBias,       // accel_bias_*
-  kAirspeedScale,   // airspeed_scale
+  kBeta,              // CYbeta, Clbeta, Cnbeta, CDbeta, CDbeta2
+  kAileron,           // CYda, Clda, Cnda
+  kRollRate,          // CYp, Clp, Cnp
+  kYawRate,           // CYr, Clr, Cnr
+  kThrust,            // T_p
+  kWindHorizontal,    // wind_n, wind_e
+  kWindVertical,      // wind_d
+  kAccelBias,         // accel_bias_*
+  kAirspeedScale,     // airspeed_scale
   kOther,
 };
 
@@ -50,27 +50,43 @@ Cat CategoryOf(const std::string& n) {
 }
 
 bool IsLateral(Cat c) {
-  return c == Cat::kLateralIntercept || c == Cat::kBeta || c == Cat::kAileron || c == Cat::kRollRate || c == Cat::kYawRate;
+  return c == Cat::kLateralIntercept || c == Cat::kBeta || c == Cat::kAileron ||
+         c == Cat::kRollRate || c == Cat::kYawRate;
 }
 
 // What moves the regressor of one category.
 std::string Moves(Cat c) {
   switch (c) {
-    case Cat::kIntercept: return "flight at several trim points";
-    case Cat::kAlphaSlope: return "angle-of-attack variation (elevator doublets, 3-2-1-1 or multisine)";
-    case Cat::kElevator: return "elevator inputs uncorrelated with alpha (3-2-1-1 or orthogonal multisine)";
-    case Cat::kPitchRate: return "pitch-rate excitation (elevator doublets near the short-period frequency)";
-    case Cat::kLateralIntercept: return "flight at several sideslip angles";
-    case Cat::kBeta: return "sideslip variation (aileron doublets, turns)";
-    case Cat::kAileron: return "aileron inputs (doublets or multisine)";
-    case Cat::kRollRate: return "roll-rate excitation (aileron doublets)";
-    case Cat::kYawRate: return "yaw-rate excitation (turns, aileron doublets)";
-    case Cat::kThrust: return "throttle steps or a throttle multisine";
-    case Cat::kWindHorizontal: return "heading changes (turns or orbits)";
-    case Cat::kWindVertical: return "banked turns or orbits and airspeed changes";
-    case Cat::kAccelBias: return "airspeed (dynamic-pressure) changes";
-    case Cat::kAirspeedScale: return "heading changes (turns or orbits) and airspeed changes";
-    case Cat::kOther: return "more excitation";
+    case Cat::kIntercept:
+      return "flight at several trim points";
+    case Cat::kAlphaSlope:
+      return "angle-of-attack variation (elevator doublets, 3-2-1-1 or multisine)";
+    case Cat::kElevator:
+      return "elevator inputs uncorrelated with alpha (3-2-1-1 or orthogonal multisine)";
+    case Cat::kPitchRate:
+      return "pitch-rate excitation (elevator doublets near the short-period frequency)";
+    case Cat::kLateralIntercept:
+      return "flight at several sideslip angles";
+    case Cat::kBeta:
+      return "sideslip variation (aileron doublets, turns)";
+    case Cat::kAileron:
+      return "aileron inputs (doublets or multisine)";
+    case Cat::kRollRate:
+      return "roll-rate excitation (aileron doublets)";
+    case Cat::kYawRate:
+      return "yaw-rate excitation (turns, aileron doublets)";
+    case Cat::kThrust:
+      return "throttle steps or a throttle multisine";
+    case Cat::kWindHorizontal:
+      return "heading changes (turns or orbits)";
+    case Cat::kWindVertical:
+      return "banked turns or orbits and airspeed changes";
+    case Cat::kAccelBias:
+      return "airspeed (dynamic-pressure) changes";
+    case Cat::kAirspeedScale:
+      return "heading changes (turns or orbits) and airspeed changes";
+    case Cat::kOther:
+      return "more excitation";
   }
   return "more excitation";
 }
@@ -93,10 +109,14 @@ std::string Fmt(const char* fmt, double v) {
 
 std::string IssueKindName(IssueKind kind) {
   switch (kind) {
-    case IssueKind::kRankDeficient: return "rank deficiency";
-    case IssueKind::kHighCorrelation: return "high correlation";
-    case IssueKind::kLargeRelativeError: return "large relative error";
-    case IssueKind::kNoExcitation: return "insufficient excitation";
+    case IssueKind::kRankDeficient:
+      return "rank deficiency";
+    case IssueKind::kHighCorrelation:
+      return "high correlation";
+    case IssueKind::kLargeRelativeError:
+      return "large relative error";
+    case IssueKind::kNoExcitation:
+      return "insufficient excitation";
   }
   return "issue";
 }
@@ -104,48 +124,67 @@ std::string IssueKindName(IssueKind kind) {
 std::string ExcitationAdvice(const std::string& name_a, const std::string& name_b) {
   const Cat a = CategoryOf(name_a), b = CategoryOf(name_b);
   if (name_b.empty() || name_a == name_b) return "needs " + Moves(a) + ", or a longer log";
-  if (Pair(a, b, Cat::kIntercept, Cat::kAlphaSlope) || Pair(a, b, Cat::kIntercept, Cat::kIntercept)) {
-    return "vary the angle of attack with elevator doublets, 3-2-1-1 or multisine inputs and with airspeed changes: level flight at "
-           "one airspeed holds alpha nearly constant, so an intercept and its alpha slope are not separable";
+  if (Pair(a, b, Cat::kIntercept, Cat::kAlphaSlope) ||
+      Pair(a, b, Cat::kIntercept, Cat::kIntercept)) {
+    return "vary the angle of attack with elevator doublets, 3-2-1-1 or multisine inputs and with "
+           "airspeed changes: level flight at "
+           "one airspeed holds alpha nearly constant, so an intercept and its alpha slope are not "
+           "separable";
   }
-  if (PairAny(a, b, Cat::kWindVertical, {Cat::kIntercept, Cat::kAlphaSlope, Cat::kElevator, Cat::kAccelBias, Cat::kPitchRate})) {
-    return "level flight alone cannot separate the vertical wind from the angle of attack: fly banked turns or orbits (the vertical "
-           "wind then also moves the sideslip) and vary the airspeed with the throttle (a wind-induced alpha scales with 1/V, a lift "
+  if (PairAny(
+          a, b, Cat::kWindVertical,
+          {Cat::kIntercept, Cat::kAlphaSlope, Cat::kElevator, Cat::kAccelBias, Cat::kPitchRate})) {
+    return "level flight alone cannot separate the vertical wind from the angle of attack: fly "
+           "banked turns or orbits (the vertical "
+           "wind then also moves the sideslip) and vary the airspeed with the throttle (a "
+           "wind-induced alpha scales with 1/V, a lift "
            "coefficient acts with V^2)";
   }
-  if (PairAny(a, b, Cat::kWindHorizontal, {Cat::kAirspeedScale, Cat::kThrust, Cat::kIntercept, Cat::kAlphaSlope, Cat::kAccelBias})) {
-    return "fly turns or orbits: heading changes separate the horizontal wind (fixed in NED) from airspeed and drag errors (fixed "
+  if (PairAny(a, b, Cat::kWindHorizontal,
+              {Cat::kAirspeedScale, Cat::kThrust, Cat::kIntercept, Cat::kAlphaSlope,
+               Cat::kAccelBias})) {
+    return "fly turns or orbits: heading changes separate the horizontal wind (fixed in NED) from "
+           "airspeed and drag errors (fixed "
            "in body axes)";
   }
   if (PairAny(a, b, Cat::kWindHorizontal, {Cat::kWindHorizontal, Cat::kWindVertical})) {
-    return "fly turns or orbits with pitch changes: wind components are told apart by changes of heading and attitude";
+    return "fly turns or orbits with pitch changes: wind components are told apart by changes of "
+           "heading and attitude";
   }
-  if (PairAny(a, b, Cat::kThrust, {Cat::kIntercept, Cat::kAlphaSlope, Cat::kElevator, Cat::kAirspeedScale})) {
-    return "vary the throttle (steps or a multisine) at several airspeeds: at constant throttle thrust and drag trade off";
+  if (PairAny(a, b, Cat::kThrust,
+              {Cat::kIntercept, Cat::kAlphaSlope, Cat::kElevator, Cat::kAirspeedScale})) {
+    return "vary the throttle (steps or a multisine) at several airspeeds: at constant throttle "
+           "thrust and drag trade off";
   }
-  if (PairAny(a, b, Cat::kElevator, {Cat::kIntercept, Cat::kAlphaSlope, Cat::kPitchRate, Cat::kElevator})) {
-    return "excite the elevator independently of alpha: 3-2-1-1 or orthogonal multisine inputs (the autopilot's elevator action "
+  if (PairAny(a, b, Cat::kElevator,
+              {Cat::kIntercept, Cat::kAlphaSlope, Cat::kPitchRate, Cat::kElevator})) {
+    return "excite the elevator independently of alpha: 3-2-1-1 or orthogonal multisine inputs "
+           "(the autopilot's elevator action "
            "follows alpha)";
   }
   if (PairAny(a, b, Cat::kPitchRate, {Cat::kIntercept, Cat::kAlphaSlope})) {
-    return "excite pitch rate independently of alpha: elevator doublets near the short-period frequency";
+    return "excite pitch rate independently of alpha: elevator doublets near the short-period "
+           "frequency";
   }
   if (IsLateral(a) && IsLateral(b)) {
-    return "excite the lateral axis: aileron doublets or a multisine and turns, so that sideslip, roll rate and yaw rate vary "
+    return "excite the lateral axis: aileron doublets or a multisine and turns, so that sideslip, "
+           "roll rate and yaw rate vary "
            "independently";
   }
   if (a == Cat::kAccelBias || b == Cat::kAccelBias) {
-    return "vary the airspeed (dynamic pressure): a constant accelerometer bias does not scale with qbar, aerodynamic terms do";
+    return "vary the airspeed (dynamic pressure): a constant accelerometer bias does not scale "
+           "with qbar, aerodynamic terms do";
   }
   if (a == Cat::kAirspeedScale || b == Cat::kAirspeedScale) {
-    return "fly turns or orbits and vary the airspeed: a scale error grows with airspeed, a wind error changes with heading";
+    return "fly turns or orbits and vary the airspeed: a scale error grows with airspeed, a wind "
+           "error changes with heading";
   }
   return "excite " + Moves(a) + " independently of " + Moves(b);
 }
 
-std::vector<IdentifiabilityIssue> AnalyzeIdentifiability(std::vector<EstimatedQuantity>* quantities, const Eigen::MatrixXd& correlation,
-                                                         const std::vector<NullDirection>& null_directions,
-                                                         const IdentifiabilityOptions& options) {
+std::vector<IdentifiabilityIssue> AnalyzeIdentifiability(
+    std::vector<EstimatedQuantity>* quantities, const Eigen::MatrixXd& correlation,
+    const std::vector<NullDirection>& null_directions, const IdentifiabilityOptions& options) {
   auto& q = *quantities;
   std::vector<IdentifiabilityIssue> issues;
   const auto index_of = [&](const std::string& name) {
@@ -160,7 +199,8 @@ std::vector<IdentifiabilityIssue> AnalyzeIdentifiability(std::vector<EstimatedQu
     double total = 0.0;
     for (const auto& [n, s] : sorted) total += s;
     if (total <= 0.0) continue;
-    std::sort(sorted.begin(), sorted.end(), [](const auto& x, const auto& y) { return x.second > y.second; });
+    std::sort(sorted.begin(), sorted.end(),
+              [](const auto& x, const auto& y) { return x.second > y.second; });
     IdentifiabilityIssue issue;
     issue.kind = IssueKind::kRankDeficient;
     std::string shares;
@@ -171,9 +211,12 @@ std::vector<IdentifiabilityIssue> AnalyzeIdentifiability(std::vector<EstimatedQu
     }
     std::string list;
     for (const auto& n : issue.parameters) list += (list.empty() ? "" : ", ") + n;
-    issue.message = issue.parameters.size() > 1 ? "the data do not determine " + list + " separately (null direction shares: " + shares + ")"
-                                                : "the data do not determine " + list + " at all";
-    issue.advice = ExcitationAdvice(issue.parameters[0], issue.parameters.size() > 1 ? issue.parameters[1] : "");
+    issue.message = issue.parameters.size() > 1
+                        ? "the data do not determine " + list +
+                              " separately (null direction shares: " + shares + ")"
+                        : "the data do not determine " + list + " at all";
+    issue.advice = ExcitationAdvice(issue.parameters[0],
+                                    issue.parameters.size() > 1 ? issue.parameters[1] : "");
     for (const auto& n : issue.parameters) {
       const int i = index_of(n);
       if (i >= 0) q[static_cast<std::size_t>(i)].identified = false;
@@ -193,21 +236,25 @@ std::vector<IdentifiabilityIssue> AnalyzeIdentifiability(std::vector<EstimatedQu
       const auto& b = q[static_cast<std::size_t>(j)];
       issue.parameters = {a.name, b.name};
       issue.value = rho;
-      issue.message = a.name + " and " + b.name + " are correlated (rho = " + Fmt("%+.4f", rho) + " > " +
-                      Fmt("%.2f", options.correlation_threshold) + " in magnitude): only a combination of them is determined";
+      issue.message = a.name + " and " + b.name + " are correlated (rho = " + Fmt("%+.4f", rho) +
+                      " > " + Fmt("%.2f", options.correlation_threshold) +
+                      " in magnitude): only a combination of them is determined";
       issue.advice = ExcitationAdvice(a.name, b.name);
       q[static_cast<std::size_t>(i)].identified = false;
       q[static_cast<std::size_t>(j)].identified = false;
       corr.push_back(issue);
     }
   }
-  std::sort(corr.begin(), corr.end(), [](const auto& x, const auto& y) { return std::abs(x.value) > std::abs(y.value); });
+  std::sort(corr.begin(), corr.end(),
+            [](const auto& x, const auto& y) { return std::abs(x.value) > std::abs(y.value); });
   issues.insert(issues.end(), corr.begin(), corr.end());
 
   for (Eigen::Index i = 0; i < nq; ++i) {
     auto& e = q[static_cast<std::size_t>(i)];
-    const bool wind = CategoryOf(e.name) == Cat::kWindHorizontal || CategoryOf(e.name) == Cat::kWindVertical;
-    const double rse = std::abs(e.estimate) > 0.0 ? e.std_error / std::abs(e.estimate) : std::numeric_limits<double>::infinity();
+    const bool wind =
+        CategoryOf(e.name) == Cat::kWindHorizontal || CategoryOf(e.name) == Cat::kWindVertical;
+    const double rse = std::abs(e.estimate) > 0.0 ? e.std_error / std::abs(e.estimate)
+                                                  : std::numeric_limits<double>::infinity();
     const bool bad = wind ? e.std_error > 0.5 : !(rse <= options.relative_error_threshold);
     if (!bad) continue;
     Eigen::Index partner = -1;
@@ -224,25 +271,30 @@ std::vector<IdentifiabilityIssue> AnalyzeIdentifiability(std::vector<EstimatedQu
     std::string partner_text;
     if (partner >= 0) {
       issue.parameters.push_back(q[static_cast<std::size_t>(partner)].name);
-      partner_text = "; most correlated with " + q[static_cast<std::size_t>(partner)].name + " (rho = " +
-                     Fmt("%+.3f", correlation(i, partner)) + ")";
+      partner_text = "; most correlated with " + q[static_cast<std::size_t>(partner)].name +
+                     " (rho = " + Fmt("%+.3f", correlation(i, partner)) + ")";
     }
     if (wind) {
       issue.value = e.std_error;
-      issue.message = e.name + ": standard error " + Fmt("%.3g", e.std_error) + " m/s > 0.5 m/s" + partner_text;
+      issue.message =
+          e.name + ": standard error " + Fmt("%.3g", e.std_error) + " m/s > 0.5 m/s" + partner_text;
     } else {
       issue.value = rse;
-      issue.message = e.name + ": relative standard error " + (std::isfinite(rse) ? Fmt("%.0f", 100.0 * rse) + "%" : std::string("infinite")) +
-                      " > " + Fmt("%.0f", 100.0 * options.relative_error_threshold) + "%" + partner_text;
+      issue.message =
+          e.name + ": relative standard error " +
+          (std::isfinite(rse) ? Fmt("%.0f", 100.0 * rse) + "%" : std::string("infinite")) + " > " +
+          Fmt("%.0f", 100.0 * options.relative_error_threshold) + "%" + partner_text;
     }
-    issue.advice = ExcitationAdvice(e.name, partner >= 0 && best > 0.5 ? q[static_cast<std::size_t>(partner)].name : "");
+    issue.advice = ExcitationAdvice(
+        e.name, partner >= 0 && best > 0.5 ? q[static_cast<std::size_t>(partner)].name : "");
     e.identified = false;
     issues.push_back(issue);
   }
   return issues;
 }
 
-std::vector<IdentifiabilityIssue> ExcitationIssues(const ExcitationSummary& e, bool vanes_used, std::vector<EstimatedQuantity>* quantities) {
+std::vector<IdentifiabilityIssue> ExcitationIssues(const ExcitationSummary& e, bool vanes_used,
+                                                   std::vector<EstimatedQuantity>* quantities) {
   auto& q = *quantities;
   const auto present = [&](const std::string& n) {
     for (const auto& x : q) {
@@ -262,7 +314,9 @@ std::vector<IdentifiabilityIssue> ExcitationIssues(const ExcitationSummary& e, b
     issue.parameters = found;
     std::string list;
     for (const auto& n : found) list += (list.empty() ? "" : ", ") + n;
-    issue.message = why + ": " + list + (found.size() > 1 ? " are not separated by the data" : " is not determined by the data");
+    issue.message =
+        why + ": " + list +
+        (found.size() > 1 ? " are not separated by the data" : " is not determined by the data");
     issue.advice = ExcitationAdvice(found[0], found.size() > 1 ? found[1] : "");
     for (auto& x : q) {
       for (const auto& n : found) {
@@ -271,10 +325,13 @@ std::vector<IdentifiabilityIssue> ExcitationIssues(const ExcitationSummary& e, b
     }
     issues.push_back(issue);
   };
-  const auto both = [&](const std::string& a, const std::string& b) { return present(a) && present(b); };
+  const auto both = [&](const std::string& a, const std::string& b) {
+    return present(a) && present(b);
+  };
   if (!e.pitch_excited()) {
-    const std::string why = "no pitch excitation (elevator std " + Fmt("%.2f", e.elevator_std_deg) + " deg, pitch-rate std " +
-                            Fmt("%.2f", e.pitch_rate_std_deg_s) + " deg/s)";
+    const std::string why = "no pitch excitation (elevator std " + Fmt("%.2f", e.elevator_std_deg) +
+                            " deg, pitch-rate std " + Fmt("%.2f", e.pitch_rate_std_deg_s) +
+                            " deg/s)";
     std::vector<std::string> names;
     for (const auto& [a, b] : std::vector<std::pair<std::string, std::string>>{
              {"CL0", "CLalpha"}, {"CD0", "CDalpha"}, {"Cm0", "Cmalpha"}, {"CDalpha", "CDalpha2"}}) {
@@ -291,19 +348,23 @@ std::vector<IdentifiabilityIssue> ExcitationIssues(const ExcitationSummary& e, b
     add(unique, why);
   }
   if (!e.roll_excited()) {
-    add({"CYbeta", "Clbeta", "Cnbeta", "CYp", "Clp", "Cnp", "CYr", "Clr", "Cnr", "CYda", "Clda", "Cnda", "CDbeta", "CDbeta2"},
-        "no roll excitation (aileron std " + Fmt("%.2f", e.aileron_std_deg) + " deg, roll-rate std " + Fmt("%.2f", e.roll_rate_std_deg_s) +
-            " deg/s)");
+    add({"CYbeta", "Clbeta", "Cnbeta", "CYp", "Clp", "Cnp", "CYr", "Clr", "Cnr", "CYda", "Clda",
+         "Cnda", "CDbeta", "CDbeta2"},
+        "no roll excitation (aileron std " + Fmt("%.2f", e.aileron_std_deg) +
+            " deg, roll-rate std " + Fmt("%.2f", e.roll_rate_std_deg_s) + " deg/s)");
   }
   if (!e.throttle_excited() && present("T_p") && (present("CD0") || present("CDalpha"))) {
-    add({"T_p", "CD0", "CDalpha"}, "no throttle excitation (throttle std " + Fmt("%.3f", e.throttle_std) + ")");
+    add({"T_p", "CD0", "CDalpha"},
+        "no throttle excitation (throttle std " + Fmt("%.3f", e.throttle_std) + ")");
   }
   if (!e.heading_changed() && present("airspeed_scale")) {
-    add({"airspeed_scale", "wind_n", "wind_e"}, "no heading change (heading spans " + Fmt("%.1f", e.heading_span_deg) + " deg)");
+    add({"airspeed_scale", "wind_n", "wind_e"},
+        "no heading change (heading spans " + Fmt("%.1f", e.heading_span_deg) + " deg)");
   }
-  if (!e.banked() && !vanes_used && e.airspeed_std_m_s < ExcitationSummary::kMinAirspeedStdMS && present("wind_d") &&
-      (present("CL0") || present("CLalpha"))) {
-    add({"wind_d", "CL0", "CLalpha"}, "no banked flight (|bank| <= " + Fmt("%.1f", e.max_bank_deg) + " deg), no vanes and nearly constant airspeed");
+  if (!e.banked() && !vanes_used && e.airspeed_std_m_s < ExcitationSummary::kMinAirspeedStdMS &&
+      present("wind_d") && (present("CL0") || present("CLalpha"))) {
+    add({"wind_d", "CL0", "CLalpha"}, "no banked flight (|bank| <= " + Fmt("%.1f", e.max_bank_deg) +
+                                          " deg), no vanes and nearly constant airspeed");
   }
   return issues;
 }

@@ -13,18 +13,25 @@ ChannelSet SelectChannels(const FitOptions& o, const FitData& data) {
   const bool vanes = o.residuals.vanes != UseChannel::kNo && data.has_vanes;
   set(kChAlpha, vanes, o.sigmas.vane_rad);
   set(kChBeta, vanes, o.sigmas.vane_rad);
-  for (int i = 0; i < 3; ++i) set(kChMomentL + i, o.residuals.moments && data.has_omega_dot, o.sigmas.moment_n_m);
+  for (int i = 0; i < 3; ++i)
+    set(kChMomentL + i, o.residuals.moments && data.has_omega_dot, o.sigmas.moment_n_m);
   return c;
 }
 
 double MeasuredChannel(const FitSample& s, const MassProperties& mp, int channel) {
   switch (channel) {
-    case kChAx: return s.specific_force_body(0);
-    case kChAy: return s.specific_force_body(1);
-    case kChAz: return s.specific_force_body(2);
-    case kChAirspeed: return s.airspeed_m_s;
-    case kChAlpha: return s.alpha_vane_rad;
-    case kChBeta: return s.beta_vane_rad;
+    case kChAx:
+      return s.specific_force_body(0);
+    case kChAy:
+      return s.specific_force_body(1);
+    case kChAz:
+      return s.specific_force_body(2);
+    case kChAirspeed:
+      return s.airspeed_m_s;
+    case kChAlpha:
+      return s.alpha_vane_rad;
+    case kChBeta:
+      return s.beta_vane_rad;
     default: {
       const Vec3d m = mp.inertia * s.omega_dot_body + s.omega_body.cross(mp.inertia * s.omega_body);
       return m(channel - kChMomentL);

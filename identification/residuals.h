@@ -1,12 +1,12 @@
-// Residuals of the aerodynamic fit (equation error on the measured outputs), templated on the scalar
-// for Ceres autodiff and built on the shared model of core/aircraft/aero_model.h (no second copy of
-// the physics). For one sample, with wind W(t) (constant or linear between two knots):
+// Residuals of the aerodynamic fit (equation error on the measured outputs), templated on the
+// scalar for Ceres autodiff and built on the shared model of core/aircraft/aero_model.h (no second
+// copy of the physics). For one sample, with wind W(t) (constant or linear between two knots):
 //
-//   V_b = R_body_ned (V_g - W(t))                                      air-relative velocity, body axes
-//   a_x, a_y, a_z: F_body(V_b, omega, u; theta) / m + b_a - a_meas     (ComputeForcesMoments; m/s^2)
-//   airspeed:      k_V |V_b| - V_meas                                   (m/s)
-//   vanes:         atan2(w, u) - alpha_vane,  asin(v / V) - beta_vane   (rad)
-//   moments:       M_body(V_b, omega, u; theta) - (J omega_dot + omega x J omega)   (N m)
+//   V_b = R_body_ned (V_g - W(t))                                      air-relative velocity, body
+//   axes a_x, a_y, a_z: F_body(V_b, omega, u; theta) / m + b_a - a_meas     (ComputeForcesMoments;
+//   m/s^2) airspeed:      k_V |V_b| - V_meas                                   (m/s) vanes:
+//   atan2(w, u) - alpha_vane,  asin(v / V) - beta_vane   (rad) moments:       M_body(V_b, omega, u;
+//   theta) - (J omega_dot + omega x J omega)   (N m)
 //
 // each divided by its sigma. theta holds the prior coefficients with the free ones replaced by the
 // unknowns; b_a (accelerometer bias) and k_V (airspeed scale factor) are optional unknowns.
@@ -24,7 +24,18 @@
 
 namespace aerosens {
 
-enum FitChannel : int { kChAx, kChAy, kChAz, kChAirspeed, kChAlpha, kChBeta, kChMomentL, kChMomentM, kChMomentN, kNumFitChannels };
+enum FitChannel : int {
+  kChAx,
+  kChAy,
+  kChAz,
+  kChAirspeed,
+  kChAlpha,
+  kChBeta,
+  kChMomentL,
+  kChMomentM,
+  kChMomentN,
+  kNumFitChannels
+};
 
 inline constexpr std::array<const char*, kNumFitChannels> kFitChannelNames = {
     "a_x", "a_y", "a_z", "airspeed", "alpha_vane", "beta_vane", "moment_l", "moment_m", "moment_n"};
@@ -55,12 +66,12 @@ ChannelSet SelectChannels(const FitOptions& options, const FitData& data);
 // The measured value of a channel (physical units).
 double MeasuredChannel(const FitSample& s, const MassProperties& mp, int channel);
 
-// Model prediction of every channel (physical units) for parameters `c`, wind `wind_ned`, accelerometer
-// bias and airspeed scale factor.
+// Model prediction of every channel (physical units) for parameters `c`, wind `wind_ned`,
+// accelerometer bias and airspeed scale factor.
 template <typename T>
-void PredictChannels(const Aircraft& ac, const ModelParameters<T>& c, const FitSample& s, double rho,
-                     const Vec3<T>& wind_ned, const Vec3<T>& accel_bias, const T& airspeed_scale,
-                     std::array<T, kNumFitChannels>* out) {
+void PredictChannels(const Aircraft& ac, const ModelParameters<T>& c, const FitSample& s,
+                     double rho, const Vec3<T>& wind_ned, const Vec3<T>& accel_bias,
+                     const T& airspeed_scale, std::array<T, kNumFitChannels>* out) {
   const Vec3<T> v_ground = s.v_ground_ned.cast<T>();
   const Vec3<T> v_air_body = s.r_body_ned.cast<T>() * (v_ground - wind_ned);
   const Vec3<T> omega = s.omega_body.cast<T>();
@@ -68,7 +79,8 @@ void PredictChannels(const Aircraft& ac, const ModelParameters<T>& c, const FitS
   const ForcesMoments<T> fm = ComputeForcesMoments(ac, c, v_air_body, omega, u, T(rho));
   const T inv_mass = T(1.0 / ac.mass_kg);
   auto& o = *out;
-  for (int i = 0; i < 3; ++i) o[static_cast<std::size_t>(kChAx + i)] = fm.force_body(i) * inv_mass + accel_bias(i);
+  for (int i = 0; i < 3; ++i)
+    o[static_cast<std::size_t>(kChAx + i)] = fm.force_body(i) * inv_mass + accel_bias(i);
   o[kChAirspeed] = airspeed_scale * fm.air.airspeed;
   o[kChAlpha] = fm.air.alpha;
   o[kChBeta] = fm.air.beta;
@@ -80,22 +92,29 @@ void PredictChannels(const Aircraft& ac, const ModelParameters<T>& c, const FitS
 // [accel bias x (1)] [y] [z] (estimated axes), [airspeed scale (1)].
 struct ResidualLayout {
   std::vector<int> free_params;
-  int wind_knots = 0;                 // 0 (fixed wind), 1 (constant) or 2 (piecewise-linear)
+  int wind_knots = 0;  // 0 (fixed wind), 1 (constant) or 2 (piecewise-linear)
   std::array<bool, 3> accel_axes = {false, false, false};
   bool airspeed_scale = false;
-  Vec3d fixed_wind_ned = Vec3d::Zero();      // m/s, the wind when wind_knots == 0
-  Vec3d fixed_accel_bias = Vec3d::Zero();    // m/s^2, on the axes not estimated
-  double fixed_airspeed_scale = 1.0;         // when airspeed_scale is not estimated
+  Vec3d fixed_wind_ned = Vec3d::Zero();    // m/s, the wind when wind_knots == 0
+  Vec3d fixed_accel_bias = Vec3d::Zero();  // m/s^2, on the axes not estimated
+  double fixed_airspeed_scale = 1.0;       // when airspeed_scale is not estimated
 };
 
 // One sample's residual vector (the active channels in FitChannel order).
 class SampleResidual {
  public:
-  // `prior`, `sample`, `layout` and `channels` must outlive the functor. `knot_weight` is the weight
-  // of knot b in W(t) = (1 - w) W_a + w W_b.
-  SampleResidual(const Aircraft* prior, const MassProperties* mp, const FitSample* sample, double rho,
-                 const ResidualLayout* layout, const ChannelSet* channels, double knot_weight)
-      : prior_(prior), mp_(mp), s_(sample), rho_(rho), layout_(layout), channels_(channels), knot_weight_(knot_weight) {
+  // `prior`, `sample`, `layout` and `channels` must outlive the functor. `knot_weight` is the
+  // weight of knot b in W(t) = (1 - w) W_a + w W_b.
+  SampleResidual(const Aircraft* prior, const MassProperties* mp, const FitSample* sample,
+                 double rho, const ResidualLayout* layout, const ChannelSet* channels,
+                 double knot_weight)
+      : prior_(prior),
+        mp_(mp),
+        s_(sample),
+        rho_(rho),
+        layout_(layout),
+        channels_(channels),
+        knot_weight_(knot_weight) {
     const Vec3d omega = s_->omega_body;
     moment_measured_ = mp_->inertia * s_->omega_dot_body + omega.cross(mp_->inertia * omega);
   }
@@ -106,7 +125,8 @@ class SampleResidual {
     ModelParameters<T> c = prior_->params.Cast<T>();
     if (!layout_->free_params.empty()) {
       const T* coef = p[block++];
-      for (std::size_t i = 0; i < layout_->free_params.size(); ++i) c[layout_->free_params[i]] = coef[i];
+      for (std::size_t i = 0; i < layout_->free_params.size(); ++i)
+        c[layout_->free_params[i]] = coef[i];
     }
     Vec3<T> wind = layout_->fixed_wind_ned.cast<T>();
     if (layout_->wind_knots >= 1) {
@@ -139,13 +159,20 @@ class SampleResidual {
  private:
   double Measured(int ch) const {
     switch (ch) {
-      case kChAx: return s_->specific_force_body(0);
-      case kChAy: return s_->specific_force_body(1);
-      case kChAz: return s_->specific_force_body(2);
-      case kChAirspeed: return s_->airspeed_m_s;
-      case kChAlpha: return s_->alpha_vane_rad;
-      case kChBeta: return s_->beta_vane_rad;
-      default: return moment_measured_(ch - kChMomentL);
+      case kChAx:
+        return s_->specific_force_body(0);
+      case kChAy:
+        return s_->specific_force_body(1);
+      case kChAz:
+        return s_->specific_force_body(2);
+      case kChAirspeed:
+        return s_->airspeed_m_s;
+      case kChAlpha:
+        return s_->alpha_vane_rad;
+      case kChBeta:
+        return s_->beta_vane_rad;
+      default:
+        return moment_measured_(ch - kChMomentL);
     }
   }
 
@@ -159,7 +186,8 @@ class SampleResidual {
   Vec3d moment_measured_;
 };
 
-// Random-walk prior between adjacent wind knots: (W_b - W_a) / sigma (3 residuals), sigma = q sqrt(dt).
+// Random-walk prior between adjacent wind knots: (W_b - W_a) / sigma (3 residuals), sigma = q
+// sqrt(dt).
 struct WindSmoothnessResidual {
   double inv_sigma;
   template <typename T>

@@ -7,6 +7,7 @@
 #include <oneapi/tbb/task_arena.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -206,7 +207,16 @@ std::string CheckSameStudy(const StudyPlan& plan, const std::filesystem::path& s
     throw InputError(study_json.string() + ": no study identity; refusing to resume into " +
                      dir.string());
   }
-  for (const auto& [key, value] : plan.identity) {
+  // The study's name first, then the rest of its own identity, then the config files.
+  std::vector<std::pair<std::string, std::string>> ordered;
+  if (auto it = plan.identity.find("study"); it != plan.identity.end()) ordered.emplace_back(*it);
+  for (const auto& [k, v] : plan.identity) {
+    if (k != "study" && k.rfind("config ", 0) != 0) ordered.emplace_back(k, v);
+  }
+  for (const auto& [k, v] : plan.identity) {
+    if (k.rfind("config ", 0) == 0) ordered.emplace_back(k, v);
+  }
+  for (const auto& [key, value] : ordered) {
     const YAML::Node have = identity[key];
     const std::string recorded = have && have.IsScalar() ? have.Scalar() : "(absent)";
     if (recorded != value) {

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/aircraft/parameters.h"
+#include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
 #include "sweeps/run_output.h"
@@ -49,8 +50,7 @@ std::vector<double> ReadLevels(const ConfigNode& factor) {
     levels.Fail("", "expected a list of numbers or {from, to, step} / {from, to, count}");
   const double from = levels.RequireDouble("from");
   const double to = levels.RequireDouble("to");
-  if (from > to)
-    levels.Fail("from", "from " + std::to_string(from) + " > to " + std::to_string(to));
+  if (from > to) levels.Fail("from", "from " + FormatDouble(from) + " > to " + FormatDouble(to));
   const bool has_step = levels.Has("step");
   const bool has_count = levels.Has("count");
   if (has_step == has_count) levels.Fail("", "give exactly one of 'step' and 'count'");
@@ -88,7 +88,7 @@ Distribution ReadDistribution(const ConfigNode& factor) {
     d.min = r[0];
     d.max = r[1];
     if (d.min > d.max) {
-      factor.Fail("range", "min " + std::to_string(d.min) + " > max " + std::to_string(d.max));
+      factor.Fail("range", "min " + FormatDouble(d.min) + " > max " + FormatDouble(d.max));
     }
     return d;
   }
@@ -108,7 +108,7 @@ Distribution ReadDistribution(const ConfigNode& factor) {
     }
   }
   if (d.kind != Distribution::Kind::kNormal && d.min > d.max) {
-    dist.Fail("min", "min " + std::to_string(d.min) + " > max " + std::to_string(d.max));
+    dist.Fail("min", "min " + FormatDouble(d.min) + " > max " + FormatDouble(d.max));
   }
   dist.CheckNoUnknownKeys();
   return d;

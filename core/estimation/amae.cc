@@ -12,7 +12,8 @@ int AmaeWindowSamples(double window_s, double sample_period_s) {
   return static_cast<int>(n);
 }
 
-TrailingMean::TrailingMean(int capacity) : buffer_(static_cast<std::size_t>(std::max(capacity, 1)), 0.0) {}
+TrailingMean::TrailingMean(int capacity)
+    : buffer_(static_cast<std::size_t>(std::max(capacity, 1)), 0.0) {}
 
 void TrailingMean::Add(double v) {
   // Neumaier's variant of Kahan summation.
@@ -30,21 +31,25 @@ double TrailingMean::Push(double x) {
   if (count_ < cap) {
     buffer_[static_cast<std::size_t>(count_)] = x;
     ++count_;
+    inv_count_ = 1.0 / count_;
+    Add(x);
   } else {
+    // Replace the oldest value: one compensated addition of the difference (exact for nearby
+    // values, Sterbenz's lemma).
     double& oldest = buffer_[static_cast<std::size_t>(head_)];
-    Add(-oldest);
+    const double change = x - oldest;
     oldest = x;
     head_ = head_ + 1 == cap ? 0 : head_ + 1;
+    Add(change);
   }
-  Add(x);
   return mean();
 }
 
-double TrailingMean::mean() const { return count_ == 0 ? 0.0 : (sum_ + compensation_) / count_; }
+double TrailingMean::mean() const { return (sum_ + compensation_) * inv_count_; }
 
 AmaeWeights ComputeAmaeWeights(const AmaeOptions& o, double y_long, double y_short) {
-  const double c = std::clamp(o.gain_per_m_s * (o.threshold_m_s - std::abs(y_long - y_short)), -o.weight_long,
-                              o.weight_short);
+  const double c = std::clamp(o.gain_per_m_s * (o.threshold_m_s - std::abs(y_long - y_short)),
+                              -o.weight_long, o.weight_short);
   return AmaeWeights{o.weight_long + c, o.weight_short - c, o.weight_raw};
 }
 

@@ -1,8 +1,8 @@
 // AMAE: adaptive moving-average smoothing of the wind estimates (METHOD.md §7).
 //
 // For each wind component, two trailing windows of T1 > T2 seconds give the means y1 (long) and
-// y2 (short) of the raw estimates x_hat; with fixed weights a1, a2, a3 > 0 (a1 + a2 + a3 = 1), a gain k
-// and a threshold d:
+// y2 (short) of the raw estimates x_hat; with fixed weights a1, a2, a3 > 0 (a1 + a2 + a3 = 1), a
+// gain k and a threshold d:
 //   c  = clamp(k (d - |y1 - y2|), -a1, a2)
 //   w1 = a1 + c,  w2 = a2 - c,  w3 = a3
 //   x* = w1 y1 + w2 y2 + w3 x_hat
@@ -12,7 +12,8 @@
 // Causal, O(1) per sample whatever the window lengths: each window is a ring buffer sized once (at
 // construction) with a running sum kept with Neumaier's compensated summation, so the mean does not
 // drift over long runs. Until a window has filled, its mean is over the samples seen so far. Window
-// lengths are converted to sample counts with the nominal sample period (round(T / dt), at least 1).
+// lengths are converted to sample counts with the nominal sample period (round(T / dt), at least
+// 1).
 #pragma once
 
 #include <vector>
@@ -38,6 +39,7 @@ class TrailingMean {
   std::vector<double> buffer_;
   int head_ = 0;  // index of the oldest value once full
   int count_ = 0;
+  double inv_count_ = 0.0;  // 1 / count_ (0 while empty)
   double sum_ = 0.0;
   double compensation_ = 0.0;
 };

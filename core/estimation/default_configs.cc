@@ -7,13 +7,13 @@
 namespace aerosens {
 
 EstimatorOptions DefaultEstimatorOptions() {
-  return ParseEstimatorOptions(
-      ConfigNode::LoadString(std::string(DefaultEstimatorYaml()), "<built-in configs/estimators/default.yaml>"));
+  return ParseEstimatorOptions(ConfigNode::LoadString(
+      std::string(DefaultEstimatorYaml()), "<built-in configs/estimators/default.yaml>"));
 }
 
 Aircraft DefaultEstimatorAircraft() {
-  return ParseAircraft(
-      ConfigNode::LoadString(std::string(DefaultAircraftYaml()), "<built-in configs/aircraft/study_flying_wing.yaml>"));
+  return ParseAircraft(ConfigNode::LoadString(
+      std::string(DefaultAircraftYaml()), "<built-in configs/aircraft/study_flying_wing.yaml>"));
 }
 
 }  // namespace aerosens

@@ -54,11 +54,12 @@ EstimateSeries RunDirect(const FlightLog& log, const Aircraft& ac, const DirectO
       v_ground += s * (v1 - v_ground);
     }
     const Vec3d euler(ins.psi[i], ins.theta[i], ins.phi[i]);
-    if (!std::isfinite(v) || !std::isfinite(alpha) || !std::isfinite(beta) || !v_ground.allFinite() ||
-        !euler.allFinite()) {
+    if (!std::isfinite(v) || !std::isfinite(alpha) || !std::isfinite(beta) ||
+        !v_ground.allFinite() || !euler.allFinite()) {
       continue;
     }
-    const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
+    const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta),
+                 sb = std::sin(beta);
     const Vec3d v_air_body = v * Vec3d(ca * cb, sb, sa * cb);
     const Vec3d wind = v_ground - RotationNedFromBody(euler(0), euler(1), euler(2)) * v_air_body;
     out.t.push_back(t);
@@ -69,7 +70,8 @@ EstimateSeries RunDirect(const FlightLog& log, const Aircraft& ac, const DirectO
     out.alpha.push_back(alpha);
     out.beta.push_back(beta);
     Controls<double> u;
-    if (have_ctl) u = Controls<double>{ctl.delta_a[ic - 1], ctl.delta_e[ic - 1], ctl.delta_p[ic - 1]};
+    if (have_ctl)
+      u = Controls<double>{ctl.delta_a[ic - 1], ctl.delta_e[ic - 1], ctl.delta_p[ic - 1]};
     const AirData<double> air_data{v, alpha, beta};
     const AeroCoefficientsAt<double> c =
         EvaluateCoefficients(ac, ac.params, air_data, Vec3d(ins.p[i], ins.q[i], ins.r[i]), u);

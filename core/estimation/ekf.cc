@@ -9,22 +9,24 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Columns that can be non-zero in each row of F9 = I + dt df/dx (the dynamic block), from the
-// structure of the equations of motion: the aerodynamics couple [u, v, w, p, q, r]; gravity adds theta
-// and phi to the translational rows; psi_dot depends on q, r, theta, phi; theta_dot on q, r, phi;
-// phi_dot on p, q, r, theta, phi; nothing depends on psi. The diagonal is always included.
+// structure of the equations of motion: the aerodynamics couple [u, v, w, p, q, r]; gravity adds
+// theta and phi to the translational rows; psi_dot depends on q, r, theta, phi; theta_dot on q, r,
+// phi; phi_dot on p, q, r, theta, phi; nothing depends on psi. The diagonal is always included.
 struct DynamicRowPattern {
   int n;
   int cols[State::kDynamic];
 };
 constexpr DynamicRowPattern kTranslationalRow = {8, {0, 1, 2, 3, 4, 5, 7, 8}};
 constexpr DynamicRowPattern kRotationalRow = {6, {0, 1, 2, 3, 4, 5}};
+// clang-format off
 constexpr DynamicRowPattern kDynamicPattern[State::kDynamic] = {
     kTranslationalRow, kTranslationalRow, kTranslationalRow,
-    kRotationalRow,    kRotationalRow,    kRotationalRow,
+    kRotationalRow, kRotationalRow, kRotationalRow,
     {5, {4, 5, 6, 7, 8}},  // psi
     {4, {4, 5, 7, 8}},     // theta
     {5, {3, 4, 5, 7, 8}},  // phi
 };
+// clang-format on
 
 StateVector ProcessDensitySquared(const EkfOptions& o) {
   StateVector q;
@@ -36,12 +38,18 @@ StateVector ProcessDensitySquared(const EkfOptions& o) {
 
 const char* EkfSensorName(EkfSensor sensor) {
   switch (sensor) {
-    case EkfSensor::kGnss: return "gnss";
-    case EkfSensor::kAirspeed: return "airspeed";
-    case EkfSensor::kRates: return "rates";
-    case EkfSensor::kAttitude: return "attitude";
-    case EkfSensor::kAccel: return "accel";
-    case EkfSensor::kCount: break;
+    case EkfSensor::kGnss:
+      return "gnss";
+    case EkfSensor::kAirspeed:
+      return "airspeed";
+    case EkfSensor::kRates:
+      return "rates";
+    case EkfSensor::kAttitude:
+      return "attitude";
+    case EkfSensor::kAccel:
+      return "accel";
+    case EkfSensor::kCount:
+      break;
   }
   return "unknown";
 }
@@ -61,7 +69,8 @@ Ekf::Ekf(const EkfModelConstants& constants, const EkfOptions& options)
 void Ekf::Initialize(const StateVector& x0) {
   x_ = x0;
   StateVector sigma0;
-  sigma0 << options_.p0_air_velocity_m_s, options_.p0_rate_rad_s, options_.p0_attitude_rad, options_.p0_wind_m_s;
+  sigma0 << options_.p0_air_velocity_m_s, options_.p0_rate_rad_s, options_.p0_attitude_rad,
+      options_.p0_wind_m_s;
   p_ = sigma0.cwiseProduct(sigma0).asDiagonal();
   x_lin_ = x0;
   step_nis_.fill(kNaN);
@@ -90,12 +99,12 @@ void Ekf::Predict(double dt_s, const Controls<double>& u) {
                     : static_cast<int>(std::ceil(dt_s / options_.max_prediction_step_s));
   const double h = dt_s / n;
   constexpr int kD = State::kDynamic;
-  for (int i = 0; i < n; ++i) {
+  for (int step = 0; step < n; ++step) {
     const EulerTrig trig = EulerTrig::Of(x_(State::kPsi), x_(State::kTheta), x_(State::kPhi));
     Eigen::Matrix<double, kD, 1> f;
     DynamicMatrix a;
     AeroLinearization sub_step_aero;
-    model_.Process(x_, u, trig, &f, &a, i == 0 ? &prediction_aero_ : &sub_step_aero);
+    model_.Process(x_, u, trig, &f, &a, step == 0 ? &prediction_aero_ : &sub_step_aero);
     x_.head<kD>() += h * f;
 
     // P = F P F^T with F = [[F9, 0], [0, I]], using the sparsity of F9 (kDynamicPattern):
@@ -109,11 +118,12 @@ void Ekf::Predict(double dt_s, const Controls<double>& u) {
       t.col(i) = f9(i, row.cols[0]) * p_.col(row.cols[0]);
       for (int m = 1; m < row.n; ++m) t.col(i) += f9(i, row.cols[m]) * p_.col(row.cols[m]);
     }
-    const DynamicMatrix u = t.topRows<kD>().transpose();
+    const DynamicMatrix t_dynamic_transposed = t.topRows<kD>().transpose();
     for (int i = 0; i < kD; ++i) {
       const DynamicRowPattern& row = kDynamicPattern[i];
-      Eigen::Matrix<double, kD, 1> col = f9(i, row.cols[0]) * u.col(row.cols[0]);
-      for (int m = 1; m < row.n; ++m) col += f9(i, row.cols[m]) * u.col(row.cols[m]);
+      Eigen::Matrix<double, kD, 1> col = f9(i, row.cols[0]) * t_dynamic_transposed.col(row.cols[0]);
+      for (int m = 1; m < row.n; ++m)
+        col += f9(i, row.cols[m]) * t_dynamic_transposed.col(row.cols[m]);
       p_.block<kD, 1>(0, i) = col;
     }
     p_.bottomLeftCorner<3, kD>() = t.bottomRows<3>();
@@ -147,7 +157,8 @@ void Ekf::AddNis(EkfSensor s, double nis) {
 }
 
 template <int N>
-double Ekf::ScalarUpdate(const std::array<int, N>& idx, const Eigen::Matrix<double, N, 1>& h, double y, double r) {
+double Ekf::ScalarUpdate(const std::array<int, N>& idx, const Eigen::Matrix<double, N, 1>& h,
+                         double y, double r) {
   StateVector a = p_.col(idx[0]) * h(0);
   for (int k = 1; k < N; ++k) a += p_.col(idx[k]) * h(k);
   double hph = 0.0;
@@ -176,7 +187,8 @@ void Ekf::FuseRates(const Vec3d& z) {
       continue;
     }
     const int i = State::kP + j;
-    const double nis = ScalarUpdate<1>({i}, Eigen::Matrix<double, 1, 1>(1.0), z(j) - x_(i), r_rates_(j));
+    const double nis =
+        ScalarUpdate<1>({i}, Eigen::Matrix<double, 1, 1>(1.0), z(j) - x_(i), r_rates_(j));
     if (diverged_) return;
     AddNis(EkfSensor::kRates, nis);
   }
@@ -212,7 +224,8 @@ void Ekf::FuseAccelerometer(const Vec3d& z) {
     Diverge("non-finite specific-force prediction");
     return;
   }
-  static constexpr std::array<int, 6> kIdx = {State::kU, State::kV, State::kW, State::kP, State::kQ, State::kR};
+  static constexpr std::array<int, 6> kIdx = {State::kU, State::kV, State::kW,
+                                              State::kP, State::kQ, State::kR};
   for (int j = 0; j < 3; ++j) {
     if (!std::isfinite(z(j))) continue;
     const Eigen::Matrix<double, 6, 1> dx = (x_ - x_lin_).head<6>();
@@ -240,7 +253,8 @@ void Ekf::FuseAirspeed(double z) {
 
 void Ekf::FuseGnss(const Vec3d& z) {
   if (diverged_) return;
-  const EulerTrig trig = EulerTrig::Of(x_lin_(State::kPsi), x_lin_(State::kTheta), x_lin_(State::kPhi));
+  const EulerTrig trig =
+      EulerTrig::Of(x_lin_(State::kPsi), x_lin_(State::kTheta), x_lin_(State::kPhi));
   Vec3d v0;
   Mat3d h_v, h_e;
   EkfModel::GnssVelocity(x_lin_, trig, &v0, &h_v, &h_e);
@@ -254,8 +268,8 @@ void Ekf::FuseGnss(const Vec3d& z) {
                      h_e.row(j).dot(dx.segment<3>(State::kPsi)) - dx(State::kWindN + j);
     Eigen::Matrix<double, 7, 1> h;
     h << h_v.row(j).transpose(), h_e.row(j).transpose(), 1.0;
-    const std::array<int, 7> idx = {State::kU, State::kV, State::kW, State::kPsi, State::kTheta, State::kPhi,
-                                    State::kWindN + j};
+    const std::array<int, 7> idx = {State::kU,     State::kV,   State::kW,        State::kPsi,
+                                    State::kTheta, State::kPhi, State::kWindN + j};
     const double nis = ScalarUpdate<7>(idx, h, y, r_gnss_(j));
     if (diverged_) return;
     AddNis(EkfSensor::kGnss, nis);

@@ -2,26 +2,29 @@
 // core/estimation/ekf_model.h).
 //
 // One filter step at INS time t_k:
-//   Predict(dt, u_{k-1}):  x^- = x + dt f(x, u),  P^- = F P F^T + Q,  F = I + dt df/dx  (forward Euler,
+//   Predict(dt, u_{k-1}):  x^- = x + dt f(x, u),  P^- = F P F^T + Q,  F = I + dt df/dx  (forward
+//   Euler,
 //                          sub-stepped when dt exceeds max_prediction_step_s)
 //   BeginUpdate(u_k):      fixes the linearisation point x^- of this step's observations
 //                          (METHOD.md §6: h and H = dh/dx are evaluated at x^-)
-//   Fuse*(...):            the rows of each sensor that has a new sample. Rows are processed one at a
-//                          time (R is diagonal), each with the innovation z_j - h_j(x^-) - H_j (x - x^-),
-//                          which is algebraically the batch update K = P H^T (H P H^T + R)^-1; the yaw
-//                          innovation is wrapped to (-pi, pi]; non-finite measurement values are skipped
-//                          and counted. The covariance update is the Joseph form
-//                          P = (I - K h) P (I - K h)^T + r K K^T, evaluated in O(n^2) per row using the
-//                          sparsity of h.
-//   EndStep():             symmetrises P, wraps psi and checks health: a non-finite state or covariance,
+//   Fuse*(...):            the rows of each sensor that has a new sample. Rows are processed one at
+//   a
+//                          time (R is diagonal), each with the innovation z_j - h_j(x^-) - H_j (x -
+//                          x^-), which is algebraically the batch update K = P H^T (H P H^T +
+//                          R)^-1; the yaw innovation is wrapped to (-pi, pi]; non-finite
+//                          measurement values are skipped and counted. The covariance update is the
+//                          Joseph form P = (I - K h) P (I - K h)^T + r K K^T, evaluated in O(n^2)
+//                          per row using the sparsity of h.
+//   EndStep():             symmetrises P, wraps psi and checks health: a non-finite state or
+//   covariance,
 //                          a non-positive variance or innovation variance, or a failed Cholesky
-//                          factorisation (every pd_check_interval_steps) sets the status to diverged
-//                          with a reason. After divergence every call is a no-op.
+//                          factorisation (every pd_check_interval_steps) sets the status to
+//                          diverged with a reason. After divergence every call is a no-op.
 // No call allocates memory (fixed-size Eigen only); the reason string is built once, on divergence.
-// The normalised innovation squared (NIS) of a sensor group is the sum of y_j^2 / s_j over its rows: the
-// group's y^T S^-1 y given the groups fused before it in the same step (for the first group its
-// marginal NIS; the sum over all groups of a step is the full y^T S^-1 y). For a consistent filter its
-// mean is the number of rows of the group.
+// The normalised innovation squared (NIS) of a sensor group is the sum of y_j^2 / s_j over its
+// rows: the group's y^T S^-1 y given the groups fused before it in the same step (for the first
+// group its marginal NIS; the sum over all groups of a step is the full y^T S^-1 y). For a
+// consistent filter its mean is the number of rows of the group.
 #pragma once
 
 #include <array>
@@ -74,10 +77,11 @@ class Ekf {
   std::int64_t skipped_rows(EkfSensor s) const { return skipped_rows_[static_cast<int>(s)]; }
 
  private:
-  // One scalar update with a row h that is non-zero only at columns idx. Returns y^2 / s, or NaN after
-  // declaring divergence when s is not positive.
+  // One scalar update with a row h that is non-zero only at columns idx. Returns y^2 / s, or NaN
+  // after declaring divergence when s is not positive.
   template <int N>
-  double ScalarUpdate(const std::array<int, N>& idx, const Eigen::Matrix<double, N, 1>& h, double y, double r);
+  double ScalarUpdate(const std::array<int, N>& idx, const Eigen::Matrix<double, N, 1>& h, double y,
+                      double r);
   void AddNis(EkfSensor s, double nis);
   void Diverge(const char* what);
 

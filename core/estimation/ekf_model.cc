@@ -14,10 +14,11 @@ Mat3d Skew(const Vec3d& a) {
   return s;
 }
 
-// Partial derivatives of the six coefficients of EvaluateCoefficients (aero_model.h) with respect to
-// y = [alpha, beta, V, p, q, r] (columns), rows [CL, CD, CC, Cl, Cm, Cn]. The controls enter the
+// Partial derivatives of the six coefficients of EvaluateCoefficients (aero_model.h) with respect
+// to y = [alpha, beta, V, p, q, r] (columns), rows [CL, CD, CC, Cl, Cm, Cn]. The controls enter the
 // coefficients additively, so they do not appear.
-Eigen::Matrix<double, 6, 6> CoefficientPartials(const Aircraft& ac, const ModelParameters<double>& c,
+Eigen::Matrix<double, 6, 6> CoefficientPartials(const Aircraft& ac,
+                                                const ModelParameters<double>& c,
                                                 const AirData<double>& air, const Vec3d& omega) {
   enum { kA = 0, kB, kVel, kP, kQ, kR };
   const double v = air.airspeed;
@@ -31,12 +32,14 @@ Eigen::Matrix<double, 6, 6> CoefficientPartials(const Aircraft& ac, const ModelP
   d(0, kA) = c[kCLalpha];
   d(0, kQ) = c[kCLq] * cv;
   d(0, kVel) = -c[kCLq] * q_hat / v;
-  // CD = CD0 + CDalpha alpha + CDalpha2 alpha^2 + CDde delta_e [+ CDbeta beta + CDbeta2 beta^2 + ...]
+  // CD = CD0 + CDalpha alpha + CDalpha2 alpha^2 + CDde delta_e [+ CDbeta beta + CDbeta2 beta^2 +
+  // ...]
   d(1, kA) = c[kCDalpha] + 2.0 * c[kCDalpha2] * air.alpha;
   if (ac.form == ModelForm::kQuadratic) d(1, kB) = c[kCDbeta] + 2.0 * c[kCDbeta2] * air.beta;
   // Lateral coefficients: X0 + Xbeta beta + Xp p_hat + Xr r_hat + Xda delta_a
   const int lateral_rows[3] = {2, 3, 5};
-  const int lateral_params[3][3] = {{kCYbeta, kCYp, kCYr}, {kClbeta, kClp, kClr}, {kCnbeta, kCnp, kCnr}};
+  const int lateral_params[3][3] = {
+      {kCYbeta, kCYp, kCYr}, {kClbeta, kClp, kClr}, {kCnbeta, kCnp, kCnr}};
   for (int i = 0; i < 3; ++i) {
     const int row = lateral_rows[i];
     const double xp = c[lateral_params[i][1]];
@@ -68,9 +71,10 @@ EulerTrig EulerTrig::Of(double psi, double theta, double phi) {
 
 Mat3d EulerTrig::RotationNedFromBody() const {
   Mat3d r;
-  r << c_theta * c_psi, s_phi * s_theta * c_psi - c_phi * s_psi, c_phi * s_theta * c_psi + s_phi * s_psi,
-      c_theta * s_psi, s_phi * s_theta * s_psi + c_phi * c_psi, c_phi * s_theta * s_psi - s_phi * c_psi,
-      -s_theta, s_phi * c_theta, c_phi * c_theta;
+  r << c_theta * c_psi, s_phi * s_theta * c_psi - c_phi * s_psi,
+      c_phi * s_theta * c_psi + s_phi * s_psi, c_theta * s_psi,
+      s_phi * s_theta * s_psi + c_phi * c_psi, c_phi * s_theta * s_psi - s_phi * c_psi, -s_theta,
+      s_phi * c_theta, c_phi * c_theta;
   return r;
 }
 
@@ -85,7 +89,8 @@ void EkfModel::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega, const 
   const ForcesMoments<double>& fm = out->fm;
 
   // Air data and its derivatives with respect to V_b, without trigonometric calls:
-  // cos(alpha) = u / |(u, w)|, sin(alpha) = w / |(u, w)|, cos(beta) = |(u, w)| / V, sin(beta) = v / V.
+  // cos(alpha) = u / |(u, w)|, sin(alpha) = w / |(u, w)|, cos(beta) = |(u, w)| / V, sin(beta) = v /
+  // V.
   const double uu = v_air_body(0), vv = v_air_body(1), ww = v_air_body(2);
   const double v = fm.air.airspeed;
   const double uw2 = uu * uu + ww * ww;
@@ -98,7 +103,8 @@ void EkfModel::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega, const 
   // Chain: coefficient partials in (alpha, beta, V, p, q, r), then to (u, v, w, p, q, r).
   const Eigen::Matrix<double, 6, 6> dc_dy = CoefficientPartials(ac, ac.params, fm.air, omega);
   Eigen::Matrix<double, 6, 6> dc_dz;  // rows CL, CD, CC, Cl, Cm, Cn
-  dc_dz.leftCols<3>().noalias() = dc_dy.col(0) * d_alpha + dc_dy.col(1) * d_beta + dc_dy.col(2) * d_airspeed;
+  dc_dz.leftCols<3>().noalias() =
+      dc_dy.col(0) * d_alpha + dc_dy.col(1) * d_beta + dc_dy.col(2) * d_airspeed;
   dc_dz.rightCols<3>() = dc_dy.rightCols<3>();
 
   const double qbar_s = 0.5 * rho * v * v * ac.wing_area_m2;
@@ -146,12 +152,13 @@ void EkfModel::Process(const StateVector& x, const Controls<double>& u, const Eu
   const Vec3d gravity_body(-g * sth, g * cth * sph, g * cth * cph);  // = GravityBody(theta, phi, g)
 
   const double m = k_.mass.mass_kg;
-  f->segment<3>(State::kU) = TranslationalAcceleration(k_.mass, v_air, omega, aero->fm.force_body, gravity_body);
+  f->segment<3>(State::kU) =
+      TranslationalAcceleration(k_.mass, v_air, omega, aero->fm.force_body, gravity_body);
   f->segment<3>(State::kP) = AngularAcceleration(k_.mass, omega, aero->fm.moment_body);
   const double p = omega(0), q = omega(1), r = omega(2);
   const double a_term = sph * q + cph * r;  // enters psi_dot and phi_dot
   const double b_term = cph * q - sph * r;  // = theta_dot
-  (*f)(State::kPsi) = a_term / cth;          // = EulerRates(theta, phi, omega)
+  (*f)(State::kPsi) = a_term / cth;         // = EulerRates(theta, phi, omega)
   (*f)(State::kTheta) = b_term;
   (*f)(State::kPhi) = p + a_term * tth;
 
@@ -167,7 +174,8 @@ void EkfModel::Process(const StateVector& x, const Controls<double>& u, const Eu
   // Rotational rows: J^-1 (dM - ([omega]x J - [J omega]x)).
   a->block<3, 3>(State::kP, State::kU) = inertia_inv_ * aero->d_moment.leftCols<3>();
   a->block<3, 3>(State::kP, State::kP) =
-      inertia_inv_ * (aero->d_moment.rightCols<3>() - Skew(omega) * inertia_ + Skew(inertia_ * omega));
+      inertia_inv_ *
+      (aero->d_moment.rightCols<3>() - Skew(omega) * inertia_ + Skew(inertia_ * omega));
   // Euler-rate rows.
   const double inv_c = 1.0 / cth;
   (*a)(State::kPsi, State::kQ) = sph * inv_c;
@@ -203,12 +211,14 @@ void EkfModel::GnssVelocity(const StateVector& x, const EulerTrig& t, Vec3d* v_n
   // d(R v)/dtheta
   const double lat = t.s_phi * v_air(1) + t.c_phi * v_air(2);
   const double horiz = -t.s_theta * v_air(0) + t.c_theta * lat;
-  h_euler->col(1) = Vec3d(t.c_psi * horiz, t.s_psi * horiz, -t.c_theta * v_air(0) - t.s_theta * lat);
+  h_euler->col(1) =
+      Vec3d(t.c_psi * horiz, t.s_psi * horiz, -t.c_theta * v_air(0) - t.s_theta * lat);
   // dR/dphi = [0, R_col2, -R_col1]
   h_euler->col(2) = h_v_air->col(2) * v_air(1) - h_v_air->col(1) * v_air(2);
 }
 
-void EkfModel::ObserveAll(const StateVector& x, const Controls<double>& u, ObsVector* z, ObsJacobian* h) const {
+void EkfModel::ObserveAll(const StateVector& x, const Controls<double>& u, ObsVector* z,
+                          ObsJacobian* h) const {
   h->setZero();
   const EulerTrig trig = EulerTrig::Of(x(State::kPsi), x(State::kTheta), x(State::kPhi));
   Vec3d v_ned;
@@ -233,8 +243,8 @@ void EkfModel::ObserveAll(const StateVector& x, const Controls<double>& u, ObsVe
   h->block<1, 3>(Obs::kAirspeed, State::kU) = x.segment<3>(State::kU).transpose() / v;
 }
 
-void EkfModel::EulerStep(const StateVector& x, const Controls<double>& u, double dt, StateVector* x_next,
-                         StateMatrix* f_jac) const {
+void EkfModel::EulerStep(const StateVector& x, const Controls<double>& u, double dt,
+                         StateVector* x_next, StateMatrix* f_jac) const {
   const EulerTrig trig = EulerTrig::Of(x(State::kPsi), x(State::kTheta), x(State::kPhi));
   Eigen::Matrix<double, State::kDynamic, 1> f;
   DynamicMatrix a;

@@ -5,17 +5,18 @@
 //                [psi, theta, phi]  rad  3-2-1 Euler angles (body to NED)
 //                [wn, we, wd]  m/s    wind, NED (constant between steps: dW/dt = 0)
 // Controls u:    delta_a, delta_e (rad), delta_p (0..1), held over a step.
-// Observation z (13): [Vn, Ve, Vd] = R_ned_body V_b + W (GNSS), [p, q, r] and [psi, theta, phi] (INS),
+// Observation z (13): [Vn, Ve, Vd] = R_ned_body V_b + W (GNSS), [p, q, r] and [psi, theta, phi]
+// (INS),
 //                [ax, ay, az] = (F_thrust + R_body_wind F_aero) / m (accelerometer specific force
 //                predicted by the aerodynamic model), V = |V_b| (airspeed).
 //
-// ProcessDerivative and Observation below are the definition: they call the shared, scalar-templated
-// model of core/aircraft/aero_model.h and core/dynamics/equations_of_motion.h (the simulator's own
-// equations), so with T = ceres::Jet they give exact Jacobians for tests. EkfModel is the fast path used
-// per filter step: the same model functions for the values (double), hand-derived Jacobians, the
-// trigonometry of each evaluation point computed once, and only the non-zero blocks filled. Tests check
-// its values against the templated definition and its Jacobians against central finite differences
-// and jets (tests/core/estimation/ekf_model_test.cc).
+// ProcessDerivative and Observation below are the definition: they call the shared,
+// scalar-templated model of core/aircraft/aero_model.h and core/dynamics/equations_of_motion.h (the
+// simulator's own equations), so with T = ceres::Jet they give exact Jacobians for tests. EkfModel
+// is the fast path used per filter step: the same model functions for the values (double),
+// hand-derived Jacobians, the trigonometry of each evaluation point computed once, and only the
+// non-zero blocks filled. Tests check its values against the templated definition and its Jacobians
+// against central finite differences and jets (tests/core/estimation/ekf_model_test.cc).
 #pragma once
 
 #include <Eigen/Dense>
@@ -31,10 +32,18 @@ namespace aerosens {
 // Named indices of the EKF state.
 struct State {
   enum Index : int {
-    kU = 0, kV, kW,
-    kP, kQ, kR,
-    kPsi, kTheta, kPhi,
-    kWindN, kWindE, kWindD,
+    kU = 0,
+    kV,
+    kW,
+    kP,
+    kQ,
+    kR,
+    kPsi,
+    kTheta,
+    kPhi,
+    kWindN,
+    kWindE,
+    kWindD,
     kSize
   };
   static constexpr int kAirVelocity = kU;  // start of the 3-vector blocks
@@ -48,10 +57,18 @@ struct State {
 // Named indices of the observation vector.
 struct Obs {
   enum Index : int {
-    kVn = 0, kVe, kVd,
-    kP, kQ, kR,
-    kPsi, kTheta, kPhi,
-    kAx, kAy, kAz,
+    kVn = 0,
+    kVe,
+    kVd,
+    kP,
+    kQ,
+    kR,
+    kPsi,
+    kTheta,
+    kPhi,
+    kAx,
+    kAy,
+    kAz,
     kAirspeed,
     kSize
   };
@@ -84,15 +101,18 @@ using ObsVectorT = Eigen::Matrix<T, Obs::kSize, 1>;
 
 // dx/dt = f(x, u) of METHOD.md §6 through the shared templated model.
 template <typename T>
-StateVectorT<T> ProcessDerivative(const EkfModelConstants& k, const StateVectorT<T>& x, const Controls<double>& u) {
+StateVectorT<T> ProcessDerivative(const EkfModelConstants& k, const StateVectorT<T>& x,
+                                  const Controls<double>& u) {
   const Vec3<T> v_air = x.template segment<3>(State::kU);
   const Vec3<T> omega = x.template segment<3>(State::kP);
   const Controls<T> uc{T(u.delta_a), T(u.delta_e), T(u.delta_p)};
   const ModelParameters<T> params = k.aircraft.params.template Cast<T>();
-  const ForcesMoments<T> fm = ComputeForcesMoments(k.aircraft, params, v_air, omega, uc, T(k.rho_kg_m3));
+  const ForcesMoments<T> fm =
+      ComputeForcesMoments(k.aircraft, params, v_air, omega, uc, T(k.rho_kg_m3));
   StateVectorT<T> d;
-  d.template segment<3>(State::kU) = TranslationalAcceleration(
-      k.mass, v_air, omega, fm.force_body, GravityBody(x(State::kTheta), x(State::kPhi), k.gravity_m_s2));
+  d.template segment<3>(State::kU) =
+      TranslationalAcceleration(k.mass, v_air, omega, fm.force_body,
+                                GravityBody(x(State::kTheta), x(State::kPhi), k.gravity_m_s2));
   d.template segment<3>(State::kP) = AngularAcceleration(k.mass, omega, fm.moment_body);
   d.template segment<3>(State::kPsi) = EulerRates(x(State::kTheta), x(State::kPhi), omega);
   d.template segment<3>(State::kWindN).setZero();
@@ -101,12 +121,14 @@ StateVectorT<T> ProcessDerivative(const EkfModelConstants& k, const StateVectorT
 
 // z = h(x, u) of METHOD.md §6 through the shared templated model.
 template <typename T>
-ObsVectorT<T> Observation(const EkfModelConstants& k, const StateVectorT<T>& x, const Controls<double>& u) {
+ObsVectorT<T> Observation(const EkfModelConstants& k, const StateVectorT<T>& x,
+                          const Controls<double>& u) {
   const Vec3<T> v_air = x.template segment<3>(State::kU);
   const Vec3<T> omega = x.template segment<3>(State::kP);
   const Controls<T> uc{T(u.delta_a), T(u.delta_e), T(u.delta_p)};
   const ModelParameters<T> params = k.aircraft.params.template Cast<T>();
-  const ForcesMoments<T> fm = ComputeForcesMoments(k.aircraft, params, v_air, omega, uc, T(k.rho_kg_m3));
+  const ForcesMoments<T> fm =
+      ComputeForcesMoments(k.aircraft, params, v_air, omega, uc, T(k.rho_kg_m3));
   ObsVectorT<T> z;
   z.template segment<3>(Obs::kVn) =
       RotationNedFromBody(x(State::kPsi), x(State::kTheta), x(State::kPhi)) * v_air +
@@ -147,19 +169,22 @@ class EkfModel {
   // f(x, u) and A = df/dx restricted to the dynamic block (the wind rows and columns of df/dx are
   // zero). `trig` must be EulerTrig::Of(x's Euler angles). `aero` receives the aerodynamics at x.
   void Process(const StateVector& x, const Controls<double>& u, const EulerTrig& trig,
-               Eigen::Matrix<double, State::kDynamic, 1>* f, DynamicMatrix* a, AeroLinearization* aero) const;
+               Eigen::Matrix<double, State::kDynamic, 1>* f, DynamicMatrix* a,
+               AeroLinearization* aero) const;
 
   // Specific force (F / m) at x and its Jacobian with respect to [u, v, w, p, q, r].
   void Accelerometer(const StateVector& x, const Controls<double>& u, Vec3d* a, Mat36* h,
                      AeroLinearization* aero) const;
 
-  // GNSS velocity R V_b + W and its Jacobians with respect to V_b (= R), the Euler angles (3x3); the
-  // Jacobian with respect to the wind is the identity.
-  static void GnssVelocity(const StateVector& x, const EulerTrig& trig, Vec3d* v_ned, Mat3d* h_v_air,
-                           Mat3d* h_euler);
+  // GNSS velocity R V_b + W and its Jacobians with respect to V_b (= R), the Euler angles (3x3);
+  // the Jacobian with respect to the wind is the identity.
+  static void GnssVelocity(const StateVector& x, const EulerTrig& trig, Vec3d* v_ned,
+                           Mat3d* h_v_air, Mat3d* h_euler);
 
-  // Full 13-row observation and Jacobian (for tests and diagnostics; the filter uses the parts above).
-  void ObserveAll(const StateVector& x, const Controls<double>& u, ObsVector* z, ObsJacobian* h) const;
+  // Full 13-row observation and Jacobian (for tests and diagnostics; the filter uses the parts
+  // above).
+  void ObserveAll(const StateVector& x, const Controls<double>& u, ObsVector* z,
+                  ObsJacobian* h) const;
   // Full 12x12 F = I + dt df/dx and x + dt f (for tests).
   void EulerStep(const StateVector& x, const Controls<double>& u, double dt, StateVector* x_next,
                  StateMatrix* f_jac) const;

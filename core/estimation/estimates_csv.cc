@@ -9,14 +9,15 @@
 namespace aerosens {
 namespace {
 
-const char* const kSeriesColumns[] = {"wn_m_s",    "we_m_s",    "wd_m_s", "airspeed_m_s", "alpha_rad",
-                                      "beta_rad",  "cl",        "cd"};
-const char* const kEkfStateColumns[] = {"u_m_s",       "v_m_s",           "w_m_s",           "p_rad_s",
-                                        "q_rad_s",     "r_rad_s",         "psi_rad",         "theta_rad",
-                                        "phi_rad",     "sigma_wn_m_s",    "sigma_we_m_s",    "sigma_wd_m_s"};
+const char* const kSeriesColumns[] = {"wn_m_s",    "we_m_s",   "wd_m_s", "airspeed_m_s",
+                                      "alpha_rad", "beta_rad", "cl",     "cd"};
+const char* const kEkfStateColumns[] = {"u_m_s",   "v_m_s",        "w_m_s",        "p_rad_s",
+                                        "q_rad_s", "r_rad_s",      "psi_rad",      "theta_rad",
+                                        "phi_rad", "sigma_wn_m_s", "sigma_we_m_s", "sigma_wd_m_s"};
 
 void SeriesCells(const EstimateSeries& s, std::size_t i, CsvWriter* w) {
-  for (const std::vector<double>* v : {&s.wn, &s.we, &s.wd, &s.airspeed, &s.alpha, &s.beta, &s.cl, &s.cd}) {
+  for (const std::vector<double>* v :
+       {&s.wn, &s.we, &s.wd, &s.airspeed, &s.alpha, &s.beta, &s.cl, &s.cd}) {
     w->Cell((*v)[i]);
   }
 }
@@ -31,7 +32,8 @@ std::vector<std::string> EstimatesCsvColumns() {
   std::vector<std::string> c;
   for (const char* name : kSeriesColumns) c.push_back(std::string("ekf_") + name);
   for (const char* name : kEkfStateColumns) c.push_back(std::string("ekf_") + name);
-  for (int s = 0; s < kNumEkfSensors; ++s) c.push_back(std::string("ekf_nis_") + EkfSensorName(static_cast<EkfSensor>(s)));
+  for (int s = 0; s < kNumEkfSensors; ++s)
+    c.push_back(std::string("ekf_nis_") + EkfSensorName(static_cast<EkfSensor>(s)));
   for (const char* name : kSeriesColumns) c.push_back(std::string("ekf_amae_") + name);
   for (const char* name : kSeriesColumns) c.push_back(std::string("direct_") + name);
   return c;
@@ -45,7 +47,8 @@ void WriteEstimatesCsv(const Estimates& e, std::ostream& out) {
   w.Comment("rho_kg_m3: " + FormatDouble(d.rho_kg_m3));
   w.Comment("rho_source: " + d.rho_source);
   for (const auto& [name, s] : {std::pair<const char*, const EstimateSeries*>{"ekf", &e.ekf},
-                                {"ekf_amae", &e.ekf_amae}, {"direct", &e.direct}}) {
+                                {"ekf_amae", &e.ekf_amae},
+                                {"direct", &e.direct}}) {
     w.Comment(std::string(name) + "_status: " + s->status);
     if (!s->reason.empty()) w.Comment(std::string(name) + "_reason: " + s->reason);
   }
@@ -79,8 +82,8 @@ void WriteEstimatesCsv(const Estimates& e, std::ostream& out) {
     w.Cell(t);
     if (te == t) {
       SeriesCells(ekf, ie, &w);
-      for (const std::vector<double>* v : {&d.u, &d.v, &d.w, &d.p, &d.q, &d.r, &d.psi, &d.theta, &d.phi, &d.sigma_wn,
-                                           &d.sigma_we, &d.sigma_wd}) {
+      for (const std::vector<double>* v : {&d.u, &d.v, &d.w, &d.p, &d.q, &d.r, &d.psi, &d.theta,
+                                           &d.phi, &d.sigma_wn, &d.sigma_we, &d.sigma_wd}) {
         w.Cell((*v)[ie]);
       }
       for (const auto& nis : d.nis) w.Cell(nis[ie]);

@@ -1,10 +1,10 @@
 // The estimates CSV written by `aerosens estimate` and `aerosens run -o DIR` (docs/file-formats.md,
-// "Estimates CSV"), format_version 1: a "# key: value" preamble (format_version, air density and its
-// source, each estimator's status and reason, EKF run counts), a header row and one row per distinct
-// estimate time (ascending). Each estimator is a group of columns (ekf_*, ekf_amae_*, direct_*) that in
-// a row is either filled or, when that estimator has no estimate at that time, empty. Inside a filled
-// group, nan marks an undefined value (the NIS of a sensor not fused at that step). Units are in the
-// column names; values are written with FormatDouble (exact round trip).
+// "Estimates CSV"), format_version 1: a "# key: value" preamble (format_version, air density and
+// its source, each estimator's status and reason, EKF run counts), a header row and one row per
+// distinct estimate time (ascending). Each estimator is a group of columns (ekf_*, ekf_amae_*,
+// direct_*) that in a row is either filled or, when that estimator has no estimate at that time,
+// empty. Inside a filled group, nan marks an undefined value (the NIS of a sensor not fused at that
+// step). Units are in the column names; values are written with FormatDouble (exact round trip).
 #pragma once
 
 #include <filesystem>

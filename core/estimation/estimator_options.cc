@@ -80,11 +80,14 @@ void ParseAmae(const ConfigNode& node, AmaeOptions* o) {
   node.ReadPositive("weight_raw", &o->weight_raw);
   node.CheckNoUnknownKeys();
   if (!(o->long_window_s > o->short_window_s)) {
-    node.Fail("long_window_s", "long_window_s must be greater than short_window_s (T1 > T2, METHOD.md §7)");
+    node.Fail("long_window_s",
+              "long_window_s must be greater than short_window_s (T1 > T2, METHOD.md §7)");
   }
   if (std::abs(o->weight_long + o->weight_short + o->weight_raw - 1.0) > 1e-9) {
-    node.Fail("weight_raw", "the AMAE weights must sum to 1 (METHOD.md §7); weight_long + weight_short + "
-                            "weight_raw = " + std::to_string(o->weight_long + o->weight_short + o->weight_raw));
+    node.Fail("weight_raw",
+              "the AMAE weights must sum to 1 (METHOD.md §7); weight_long + weight_short + "
+              "weight_raw = " +
+                  std::to_string(o->weight_long + o->weight_short + o->weight_raw));
   }
 }
 
@@ -104,7 +107,8 @@ EstimatorOptions ParseEstimatorOptions(const ConfigNode& node) {
   node.Read("format_version", &version);
   if (version != kEstimatorFormatVersion) {
     node.Fail("format_version", "unsupported estimator format_version " + std::to_string(version) +
-                                    " (this aerosens reads " + std::to_string(kEstimatorFormatVersion) + ")");
+                                    " (this aerosens reads " +
+                                    std::to_string(kEstimatorFormatVersion) + ")");
   }
   std::string name;
   node.Read("name", &name);
@@ -124,15 +128,16 @@ std::string ValidateEstimatorOptions(const EstimatorOptions& o) {
   const EkfOptions& e = o.ekf;
   if (!positive3(e.sigma_gnss_velocity_m_s)) return "ekf.measurement_noise.gnss_*: must be > 0";
   if (!positive3(e.sigma_rate_rad_s)) return "ekf.measurement_noise.{p,q,r}_deg_s: must be > 0";
-  if (!positive3(e.sigma_attitude_rad)) return "ekf.measurement_noise.{psi,theta,phi}_deg: must be > 0";
+  if (!positive3(e.sigma_attitude_rad))
+    return "ekf.measurement_noise.{psi,theta,phi}_deg: must be > 0";
   if (!positive3(e.sigma_accel_m_s2)) return "ekf.measurement_noise.a*_m_s2: must be > 0";
   if (!(e.sigma_airspeed_m_s > 0.0)) return "ekf.measurement_noise.airspeed_m_s: must be > 0";
   if (!positive3(e.q_air_velocity_m_s2)) return "ekf.process_noise.{u,v,w}_m_s2: must be > 0";
   if (!positive3(e.q_rate_rad_s2)) return "ekf.process_noise.{p,q,r}_rad_s2: must be > 0";
   if (!positive3(e.q_attitude_rad_s)) return "ekf.process_noise.{psi,theta,phi}_rad_s: must be > 0";
   if (!positive3(e.q_wind_m_s2)) return "ekf.process_noise.wind_*_m_s2: must be > 0";
-  if (!positive3(e.p0_air_velocity_m_s) || !positive3(e.p0_rate_rad_s) || !positive3(e.p0_attitude_rad) ||
-      !positive3(e.p0_wind_m_s)) {
+  if (!positive3(e.p0_air_velocity_m_s) || !positive3(e.p0_rate_rad_s) ||
+      !positive3(e.p0_attitude_rad) || !positive3(e.p0_wind_m_s)) {
     return "ekf.initial_sigma: every value must be > 0";
   }
   if (e.pd_check_interval_steps < 1) return "ekf.pd_check_interval_steps: must be >= 1";
@@ -145,7 +150,8 @@ std::string ValidateEstimatorOptions(const EstimatorOptions& o) {
       std::abs(a.weight_long + a.weight_short + a.weight_raw - 1.0) > 1e-9) {
     return "amae: weights must be > 0 and sum to 1";
   }
-  if (!(a.threshold_m_s >= 0.0) || !(a.gain_per_m_s >= 0.0)) return "amae: threshold_m_s and gain_per_m_s must be >= 0";
+  if (!(a.threshold_m_s >= 0.0) || !(a.gain_per_m_s >= 0.0))
+    return "amae: threshold_m_s and gain_per_m_s must be >= 0";
   return "";
 }
 

@@ -1,17 +1,19 @@
-// Options of the wind estimators (configs/estimators/*.yaml, docs/config-reference.md, docs/method.md):
-// the aerodynamic-model EKF (METHOD.md §6), the AMAE smoother (§7) and the direct calculation (§8).
+// Options of the wind estimators (configs/estimators/*.yaml; keys in docs/method.md §11): the
+// aerodynamic-model EKF (METHOD.md §6), the AMAE smoother (§7) and the direct calculation (§8).
 //
-// The in-class defaults are the ones of configs/estimators/default.yaml (a test checks that they agree)
-// and are explained in docs/method.md. Units: SI and radians inside; in the YAML, angles are in keys
-// ending in _deg and angular rates in keys ending in _deg_s.
+// The in-class defaults are the ones of configs/estimators/default.yaml (a test checks that they
+// agree) and are explained in docs/method.md. Units: SI and radians inside; in the YAML, angles are
+// in keys ending in _deg and angular rates in keys ending in _deg_s.
 //
 // Noise conventions:
 //   R = diag(sigma^2): measurement_noise holds 1-sigma values of each observation row.
-//   Q = diag(q^2) dt:  process_noise holds continuous white-noise densities (per sqrt(Hz)) driving each
-//                      state, so a state with density q drifts by q sqrt(t) over t seconds whatever the
-//                      INS rate. When wind_couples_air_velocity is set, the wind noise W enters as
-//                      dW = n, dV_b = -R_body_ned n (a gust changes the air-relative velocity, not the
-//                      ground velocity), which adds G diag(q_wind^2) G^T dt with G = [-R^T; 0; 0; I].
+//   Q = diag(q^2) dt:  process_noise holds continuous white-noise densities (per sqrt(Hz)) driving
+//   each
+//                      state, so a state with density q drifts by q sqrt(t) over t seconds whatever
+//                      the INS rate. When wind_couples_air_velocity is set, the wind noise W enters
+//                      as dW = n, dV_b = -R_body_ned n (a gust changes the air-relative velocity,
+//                      not the ground velocity), which adds G diag(q_wind^2) G^T dt with G = [-R^T;
+//                      0; 0; I].
 //   P0 = diag(sigma^2): initial_sigma holds 1-sigma initial uncertainties.
 #pragma once
 
@@ -28,45 +30,45 @@ class ConfigNode;
 inline constexpr int kEstimatorFormatVersion = 1;
 
 struct EkfOptions {
-  // Measurement noise, 1-sigma, one per observation row [Vn, Ve, Vd, p, q, r, psi, theta, phi, ax, ay,
-  // az, V] (METHOD.md §6). Defaults: the sensor sigmas of METHOD.md §3.
-  Vec3d sigma_gnss_velocity_m_s = Vec3d::Constant(0.3);            // m/s
-  Vec3d sigma_rate_rad_s = Vec3d::Constant(0.5 * kDegToRad);        // rad/s
-  Vec3d sigma_attitude_rad = Vec3d::Constant(1.0 * kDegToRad);      // rad, [psi, theta, phi]
-  Vec3d sigma_accel_m_s2 = Vec3d::Constant(0.1);                    // m/s^2
-  double sigma_airspeed_m_s = 1.0;                                  // m/s
+  // Measurement noise, 1-sigma, one per observation row [Vn, Ve, Vd, p, q, r, psi, theta, phi, ax,
+  // ay, az, V] (METHOD.md §6). Defaults: the sensor sigmas of METHOD.md §3.
+  Vec3d sigma_gnss_velocity_m_s = Vec3d::Constant(0.3);         // m/s
+  Vec3d sigma_rate_rad_s = Vec3d::Constant(0.5 * kDegToRad);    // rad/s
+  Vec3d sigma_attitude_rad = Vec3d::Constant(1.0 * kDegToRad);  // rad, [psi, theta, phi]
+  Vec3d sigma_accel_m_s2 = Vec3d::Constant(0.1);                // m/s^2
+  double sigma_airspeed_m_s = 1.0;                              // m/s
 
   // Process-noise densities, one per state [u, v, w, p, q, r, psi, theta, phi, wn, we, wd].
-  Vec3d q_air_velocity_m_s2 = Vec3d::Constant(0.05);                // m/s^2/sqrt(Hz)
-  Vec3d q_rate_rad_s2 = Vec3d::Constant(0.02);                      // rad/s^2/sqrt(Hz)
-  Vec3d q_attitude_rad_s = Vec3d::Constant(0.002);                  // rad/s/sqrt(Hz), [psi, theta, phi]
-  Vec3d q_wind_m_s2 = Vec3d(0.2, 0.2, 0.25);                      // m/s^2/sqrt(Hz), [n, e, d]
-  bool wind_couples_air_velocity = true;                            // see the header comment
+  Vec3d q_air_velocity_m_s2 = Vec3d::Constant(0.05);  // m/s^2/sqrt(Hz)
+  Vec3d q_rate_rad_s2 = Vec3d::Constant(0.02);        // rad/s^2/sqrt(Hz)
+  Vec3d q_attitude_rad_s = Vec3d::Constant(0.002);    // rad/s/sqrt(Hz), [psi, theta, phi]
+  Vec3d q_wind_m_s2 = Vec3d(0.2, 0.2, 0.25);          // m/s^2/sqrt(Hz), [n, e, d]
+  bool wind_couples_air_velocity = true;              // see the header comment
 
   // Initial 1-sigma uncertainty.
-  Vec3d p0_air_velocity_m_s = Vec3d::Constant(1.0);                 // m/s
-  Vec3d p0_rate_rad_s = Vec3d::Constant(1.0 * kDegToRad);           // rad/s
-  Vec3d p0_attitude_rad = Vec3d::Constant(2.0 * kDegToRad);         // rad
-  Vec3d p0_wind_m_s = Vec3d::Constant(2.0);                         // m/s
+  Vec3d p0_air_velocity_m_s = Vec3d::Constant(1.0);          // m/s
+  Vec3d p0_rate_rad_s = Vec3d::Constant(1.0 * kDegToRad);    // rad/s
+  Vec3d p0_attitude_rad = Vec3d::Constant(2.0 * kDegToRad);  // rad
+  Vec3d p0_wind_m_s = Vec3d::Constant(2.0);                  // m/s
 
   // Initial angle of attack: from the first accelerometer sample inverted through the lift model
   // (true), or zero (false). Either way the state starts from measurements only.
   bool initial_alpha_from_lift = true;
   // Air density used when the log's metadata has no density_kg_m3: ISA at this altitude.
-  double altitude_m = 50.0;                                         // m above mean sea level
+  double altitude_m = 50.0;  // m above mean sea level
   // The covariance is tested for positive definiteness (Cholesky) every this many steps; finiteness
   // and positive diagonal are tested every step.
-  int pd_check_interval_steps = 10;                                 // steps, >= 1
+  int pd_check_interval_steps = 10;  // steps, >= 1
   // An INS interval longer than this is predicted in equal sub-steps no longer than it.
-  double max_prediction_step_s = 0.02;                              // s
+  double max_prediction_step_s = 0.02;  // s
 };
 
 struct AmaeOptions {
   bool enabled = true;
-  double long_window_s = 15.0;   // s, T1 (long trailing window)
-  double short_window_s = 1.0;   // s, T2 < T1 (short trailing window)
-  double threshold_m_s = 0.5;    // m/s, d
-  double gain_per_m_s = 1.0;     // 1/(m/s), k
+  double long_window_s = 15.0;  // s, T1 (long trailing window)
+  double short_window_s = 1.0;  // s, T2 < T1 (short trailing window)
+  double threshold_m_s = 0.5;   // m/s, d
+  double gain_per_m_s = 1.0;    // 1/(m/s), k
   // Fixed weights a1 (long mean), a2 (short mean), a3 (raw estimate); each > 0, sum 1.
   double weight_long = 0.4;
   double weight_short = 0.4;
@@ -89,13 +91,14 @@ struct EstimatorOptions {
   DirectOptions direct;
 };
 
-// Reads the schema of configs/estimators/*.yaml from a mapping. Every key is optional with the default
-// above; unknown keys, wrong types and out-of-range values are InputErrors naming file:line and key.
+// Reads the schema of configs/estimators/*.yaml from a mapping. Every key is optional with the
+// default above; unknown keys, wrong types and out-of-range values are InputErrors naming file:line
+// and key.
 EstimatorOptions ParseEstimatorOptions(const ConfigNode& node);
 EstimatorOptions LoadEstimatorOptions(const std::filesystem::path& path);
 
-// Empty when valid, otherwise a message naming the field (used by the parser and by callers that build
-// options in code, such as sweeps).
+// Empty when valid, otherwise a message naming the field (used by the parser and by callers that
+// build options in code, such as sweeps).
 std::string ValidateEstimatorOptions(const EstimatorOptions& options);
 
 }  // namespace aerosens

@@ -19,11 +19,12 @@ constexpr double kTimeTolerance_s = 1e-9;
 // The filter is initialised only from an airspeed above this (the model is singular at V = 0).
 constexpr double kMinInitAirspeed_m_s = 3.0;
 
-void CheckColumn(const std::vector<double>& column, std::size_t n, const char* stream, const char* name) {
+void CheckColumn(const std::vector<double>& column, std::size_t n, const char* stream,
+                 const char* name) {
   if (column.size() != n) {
     throw InputError(std::string("flight log: stream '") + stream + "' column '" + name + "' has " +
-                     std::to_string(column.size()) + " values but the stream has " + std::to_string(n) +
-                     " timestamps (missing column?)");
+                     std::to_string(column.size()) + " values but the stream has " +
+                     std::to_string(n) + " timestamps (missing column?)");
   }
 }
 
@@ -40,7 +41,8 @@ class ControlHold {
     }
     if (next_ == 0 && c_.size() > 0) {
       // Before the first control sample: use it (nothing earlier is known).
-      current_ = Controls<double>{Finite(c_.delta_a[0]), Finite(c_.delta_e[0]), Finite(c_.delta_p[0])};
+      current_ =
+          Controls<double>{Finite(c_.delta_a[0]), Finite(c_.delta_e[0]), Finite(c_.delta_p[0])};
     }
     return current_;
   }
@@ -107,7 +109,8 @@ double EstimatorAirDensity(const FlightLog& log, const EkfOptions& options, std:
   if (it != log.metadata.end()) {
     const auto v = ParseDouble(it->second);
     if (!v || !(*v > 0.0) || !std::isfinite(*v)) {
-      throw InputError("flight log metadata 'density_kg_m3': expected a positive number, got '" + it->second + "'");
+      throw InputError("flight log metadata 'density_kg_m3': expected a positive number, got '" +
+                       it->second + "'");
     }
     if (source) *source = "log metadata density_kg_m3";
     return *v;
@@ -135,13 +138,16 @@ void CheckEstimatorInputs(const FlightLog& log) {
   CheckColumn(log.controls.delta_a, log.controls.size(), "controls", "delta_a");
   CheckColumn(log.controls.delta_e, log.controls.size(), "controls", "delta_e");
   CheckColumn(log.controls.delta_p, log.controls.size(), "controls", "delta_p");
-  if (n == 0) throw InputError("flight log has no INS samples (stream 'ins'); the estimators need it");
-  if (log.gnss.size() == 0) throw InputError("flight log has no GNSS samples (stream 'gnss'); the EKF needs them");
+  if (n == 0)
+    throw InputError("flight log has no INS samples (stream 'ins'); the estimators need it");
+  if (log.gnss.size() == 0)
+    throw InputError("flight log has no GNSS samples (stream 'gnss'); the EKF needs them");
   if (log.airspeed.size() == 0) {
     throw InputError("flight log has no airspeed samples (stream 'airspeed'); the EKF needs them");
   }
   if (log.controls.size() == 0) {
-    throw InputError("flight log has no control samples (stream 'controls'); the EKF's model needs them");
+    throw InputError(
+        "flight log has no control samples (stream 'controls'); the EKF's model needs them");
   }
   if (n < kMinInsSamples) {
     throw InputError("flight log too short: " + std::to_string(n) + " INS samples, at least " +
@@ -149,8 +155,8 @@ void CheckEstimatorInputs(const FlightLog& log) {
   }
 }
 
-void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& options, EstimateSeries* out,
-            EkfDiagnostics* diag) {
+void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& options,
+            EstimateSeries* out, EkfDiagnostics* diag) {
   CheckEstimatorInputs(log);
   const std::string invalid = ValidateEstimatorOptions(EstimatorOptions{options, {}, {}});
   if (!invalid.empty()) throw InputError("estimator options: " + invalid);
@@ -168,8 +174,8 @@ void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& op
   out->reason.clear();
   out->Clear();
   out->Reserve(n);
-  for (auto* v : {&diag->u, &diag->v, &diag->w, &diag->p, &diag->q, &diag->r, &diag->psi, &diag->theta, &diag->phi,
-                  &diag->sigma_wn, &diag->sigma_we, &diag->sigma_wd}) {
+  for (auto* v : {&diag->u, &diag->v, &diag->w, &diag->p, &diag->q, &diag->r, &diag->psi,
+                  &diag->theta, &diag->phi, &diag->sigma_wn, &diag->sigma_we, &diag->sigma_wd}) {
     v->reserve(n);
   }
   for (auto& v : diag->nis) v.reserve(n);
@@ -208,19 +214,21 @@ void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& op
   }
   if (k0 == n) {
     throw InputError("flight log: no INS sample has a GNSS sample and an airspeed sample above " +
-                     FormatDouble(kMinInitAirspeed_m_s) + " m/s at or before it; cannot initialise the EKF");
+                     FormatDouble(kMinInitAirspeed_m_s) +
+                     " m/s at or before it; cannot initialise the EKF");
   }
   if (n - k0 < kMinInsSamples) {
     throw InputError("flight log too short: only " + std::to_string(n - k0) +
-                     " INS samples after the EKF can be initialised, at least " + std::to_string(kMinInsSamples) +
-                     " needed");
+                     " INS samples after the EKF can be initialised, at least " +
+                     std::to_string(kMinInsSamples) + " needed");
   }
 
   Controls<double> u_prev = controls.At(ins.t[k0], &diag->held_controls);
   {
-    const double alpha0 = options.initial_alpha_from_lift
-                              ? AlphaFromLift(aircraft, rho, airspeed_init, ins.q[k0], ins.az[k0], u_prev)
-                              : 0.0;
+    const double alpha0 =
+        options.initial_alpha_from_lift
+            ? AlphaFromLift(aircraft, rho, airspeed_init, ins.q[k0], ins.az[k0], u_prev)
+            : 0.0;
     StateVector x0;
     x0.segment<3>(State::kU) = airspeed_init * Vec3d(std::cos(alpha0), 0.0, std::sin(alpha0));
     x0.segment<3>(State::kP) = Vec3d(ins.p[k0], ins.q[k0], ins.r[k0]);
@@ -238,7 +246,8 @@ void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& op
     out->wn.push_back(x(State::kWindN));
     out->we.push_back(x(State::kWindE));
     out->wd.push_back(x(State::kWindD));
-    for (auto* v : {&out->airspeed, &out->alpha, &out->beta, &out->cl, &out->cd}) v->push_back(kNaN);
+    for (auto* v : {&out->airspeed, &out->alpha, &out->beta, &out->cl, &out->cd})
+      v->push_back(kNaN);
     diag->u.push_back(x(State::kU));
     diag->v.push_back(x(State::kV));
     diag->w.push_back(x(State::kW));
@@ -299,7 +308,8 @@ void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& op
   }
   for (int s = 0; s < kNumEkfSensors; ++s) {
     const auto i = static_cast<std::size_t>(s);
-    diag->mean_nis[i] = diag->fusions[i] > 0 ? nis_sum[i] / static_cast<double>(diag->fusions[i]) : kNaN;
+    diag->mean_nis[i] =
+        diag->fusions[i] > 0 ? nis_sum[i] / static_cast<double>(diag->fusions[i]) : kNaN;
     diag->skipped_rows[i] = ekf.skipped_rows(static_cast<EkfSensor>(s));
   }
 }
@@ -319,20 +329,21 @@ EstimateSeries RunAmae(const EstimateSeries& ekf, const AmaeOptions& options) {
   out.beta = ekf.beta;
   out.cl = ekf.cl;
   out.cd = ekf.cd;
-  out.wn.resize(ekf.size());
-  out.we.resize(ekf.size());
-  out.wd.resize(ekf.size());
+  out.wn.reserve(ekf.size());
+  out.we.reserve(ekf.size());
+  out.wd.reserve(ekf.size());
   AmaeWind amae(options, MedianInterval(ekf.t));
   for (std::size_t i = 0; i < ekf.size(); ++i) {
     const Vec3d w = amae.Step(Vec3d(ekf.wn[i], ekf.we[i], ekf.wd[i]));
-    out.wn[i] = w(0);
-    out.we[i] = w(1);
-    out.wd[i] = w(2);
+    out.wn.push_back(w(0));
+    out.we.push_back(w(1));
+    out.wd.push_back(w(2));
   }
   return out;
 }
 
-Estimates RunEstimators(const FlightLog& log, const Aircraft& estimator_aircraft, const EstimatorOptions& options) {
+Estimates RunEstimators(const FlightLog& log, const Aircraft& estimator_aircraft,
+                        const EstimatorOptions& options) {
   const std::string invalid = ValidateEstimatorOptions(options);
   if (!invalid.empty()) throw InputError("estimator options: " + invalid);
   Estimates e;

@@ -1,21 +1,22 @@
-// Runs the wind estimators of aerosens on a flight log: the aerodynamic-model EKF (METHOD.md §6), its
-// AMAE-smoothed output (§7) and the direct calculation with vanes (§8). The log may be simulated or
-// real; truth columns are never read here.
+// Runs the wind estimators of aerosens on a flight log: the aerodynamic-model EKF (METHOD.md §6),
+// its AMAE-smoothed output (§7) and the direct calculation with vanes (§8). The log may be
+// simulated or real; truth columns are never read here.
 //
-// Inputs taken from the log: the INS stream defines the filter steps (times t_k, dt = t_k - t_{k-1});
-// GNSS and airspeed samples are fused at the first INS step at or after their timestamp, at any rate,
-// with irregular timestamps and dropouts; controls are sample-and-hold at INS times (the latest
-// control sample at or before t_k). Air density: the log's metadata `density_kg_m3` when present,
-// otherwise ISA at EkfOptions::altitude_m.
+// Inputs taken from the log: the INS stream defines the filter steps (times t_k, dt = t_k -
+// t_{k-1}); GNSS and airspeed samples are fused at the first INS step at or after their timestamp,
+// at any rate, with irregular timestamps and dropouts; controls are sample-and-hold at INS times
+// (the latest control sample at or before t_k). Air density: the log's metadata `density_kg_m3`
+// when present, otherwise ISA at EkfOptions::altitude_m.
 //
-// Bad input: a log without INS, GNSS, airspeed or control samples is an InputError naming the missing
-// stream; fewer than kMinInsSamples usable INS samples is an InputError. Non-finite measurement values
-// are skipped and counted (EkfDiagnostics), never propagated; INS samples with a non-finite or
-// non-increasing timestamp are skipped and counted; a non-finite control value holds the previous one.
+// Bad input: a log without INS, GNSS, airspeed or control samples is an InputError naming the
+// missing stream; fewer than kMinInsSamples usable INS samples is an InputError. Non-finite
+// measurement values are skipped and counted (EkfDiagnostics), never propagated; INS samples with a
+// non-finite or non-increasing timestamp are skipped and counted; a non-finite control value holds
+// the previous one.
 //
-// Output series are at the INS times from the step at which the filter was initialised (the first INS
-// sample with a GNSS and an airspeed sample at or before it). A diverged EKF stops there: its series
-// end at the last healthy step and its status is "diverged" with a reason.
+// Output series are at the INS times from the step at which the filter was initialised (the first
+// INS sample with a GNSS and an airspeed sample at or before it). A diverged EKF stops there: its
+// series end at the last healthy step and its status is "diverged" with a reason.
 #pragma once
 
 #include <array>
@@ -34,13 +35,13 @@ inline constexpr std::size_t kMinInsSamples = 10;
 
 // One estimator's time series (NED wind, air data and aerodynamic coefficients of its estimate).
 struct EstimateSeries {
-  std::string status = "ok";  // "ok", "diverged" or "unavailable" (e.g. no vanes for direct)
-  std::string reason;         // empty when ok
-  std::vector<double> t;                   // s
-  std::vector<double> wn, we, wd;          // m/s, wind NED
-  std::vector<double> airspeed;            // m/s
-  std::vector<double> alpha, beta;         // rad
-  std::vector<double> cl, cd;              // -, from the estimator's aerodynamic model
+  std::string status = "ok";        // "ok", "diverged" or "unavailable" (e.g. no vanes for direct)
+  std::string reason;               // empty when ok
+  std::vector<double> t;            // s
+  std::vector<double> wn, we, wd;   // m/s, wind NED
+  std::vector<double> airspeed;     // m/s
+  std::vector<double> alpha, beta;  // rad
+  std::vector<double> cl, cd;       // -, from the estimator's aerodynamic model
 
   std::size_t size() const { return t.size(); }
   void Reserve(std::size_t n);
@@ -49,9 +50,9 @@ struct EstimateSeries {
 
 // EKF internals: the posterior state, wind sigmas and NIS per step, and run-level counts.
 struct EkfDiagnostics {
-  std::vector<double> u, v, w;             // m/s
-  std::vector<double> p, q, r;             // rad/s
-  std::vector<double> psi, theta, phi;     // rad
+  std::vector<double> u, v, w;                       // m/s
+  std::vector<double> p, q, r;                       // rad/s
+  std::vector<double> psi, theta, phi;               // rad
   std::vector<double> sigma_wn, sigma_we, sigma_wd;  // m/s, sqrt of the wind variances
   // NIS per sensor and step; NaN when the sensor was not fused at that step.
   std::array<std::vector<double>, kNumEkfSensors> nis;
@@ -61,11 +62,11 @@ struct EkfDiagnostics {
   std::array<double, kNumEkfSensors> mean_nis{};
   std::array<std::int64_t, kNumEkfSensors> fusions{};
   std::array<std::int64_t, kNumEkfSensors> skipped_rows{};
-  std::int64_t skipped_ins_samples = 0;   // non-finite or non-increasing INS timestamps
-  std::int64_t held_controls = 0;         // non-finite control values replaced by the previous one
-  std::int64_t steps = 0;                 // filter steps run (after initialisation)
-  double rho_kg_m3 = 0.0;                 // air density used
-  std::string rho_source;                 // "log metadata density_kg_m3" or "ISA at altitude_m = ..."
+  std::int64_t skipped_ins_samples = 0;  // non-finite or non-increasing INS timestamps
+  std::int64_t held_controls = 0;        // non-finite control values replaced by the previous one
+  std::int64_t steps = 0;                // filter steps run (after initialisation)
+  double rho_kg_m3 = 0.0;                // air density used
+  std::string rho_source;  // "log metadata density_kg_m3" or "ISA at altitude_m = ..."
 };
 
 struct Estimates {
@@ -77,7 +78,8 @@ struct Estimates {
 
 // Air density for a log: metadata density_kg_m3 (InputError if present but not a positive number),
 // else ISA at options.altitude_m. *source (optional) receives a description.
-double EstimatorAirDensity(const FlightLog& log, const EkfOptions& options, std::string* source = nullptr);
+double EstimatorAirDensity(const FlightLog& log, const EkfOptions& options,
+                           std::string* source = nullptr);
 
 // Throws InputError naming the first required stream or column that is missing or empty (ins, gnss,
 // airspeed, controls), or when the log is too short.
@@ -89,7 +91,9 @@ void RunEkf(const FlightLog& log, const Aircraft& estimator_aircraft, const EkfO
 // AMAE applied to an EKF series (same times; the sample period is the median INS interval).
 EstimateSeries RunAmae(const EstimateSeries& ekf, const AmaeOptions& options);
 
-// All estimators. The direct calculation is "unavailable" when the log has no vanes or when disabled.
-Estimates RunEstimators(const FlightLog& log, const Aircraft& estimator_aircraft, const EstimatorOptions& options);
+// All estimators. The direct calculation is "unavailable" when the log has no vanes or when
+// disabled.
+Estimates RunEstimators(const FlightLog& log, const Aircraft& estimator_aircraft,
+                        const EstimatorOptions& options);
 
 }  // namespace aerosens

@@ -41,10 +41,13 @@ void WriteMetrics(const WindMetrics& m, JsonWriter* j) {
 
 }  // namespace
 
-RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft, const EstimatorOptions& options,
-                      const MetricsOptions& metrics_options, Estimates* estimates_out) {
+RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft,
+                      const EstimatorOptions& options, const MetricsOptions& metrics_options,
+                      Estimates* estimates_out) {
   if (!log.has_truth()) {
-    throw InputError("evaluation needs a flight log with truth columns; this log has none (use `aerosens estimate`)");
+    throw InputError(
+        "evaluation needs a flight log with truth columns; this log has none (use `aerosens "
+        "estimate`)");
   }
   Estimates local;
   Estimates& e = estimates_out ? *estimates_out : local;
@@ -55,7 +58,8 @@ RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft, 
   r.estimators["ekf"] = ComputeWindMetrics(e.ekf, log.truth, t0, metrics_options);
   r.estimators["ekf_amae"] = ComputeWindMetrics(e.ekf_amae, log.truth, t0, metrics_options);
   for (int s = 0; s < kNumEkfSensors; ++s) {
-    r.ekf_mean_nis[EkfSensorName(static_cast<EkfSensor>(s))] = e.ekf_diagnostics.mean_nis[static_cast<std::size_t>(s)];
+    r.ekf_mean_nis[EkfSensorName(static_cast<EkfSensor>(s))] =
+        e.ekf_diagnostics.mean_nis[static_cast<std::size_t>(s)];
   }
   if (auto it = log.metadata.find("scenario"); it != log.metadata.end()) r.scenario = it->second;
   if (auto it = log.metadata.find("seed"); it != log.metadata.end()) {

@@ -1,8 +1,9 @@
-// The single-run evaluation that `aerosens run` and the sweep engine share (DESIGN.md): estimators on
-// a flight log with truth, then the metrics of each estimator.
+// The single-run evaluation that `aerosens run` and the sweep engine share (DESIGN.md): estimators
+// on a flight log with truth, then the metrics of each estimator.
 //
 // Sweeps call Simulate once per (scenario, truth model, seed) and EvaluateLog once per estimator
-// variant on that log (common random numbers); RunScenario is the convenience Simulate + EvaluateLog.
+// variant on that log (common random numbers); RunScenario is the convenience Simulate +
+// EvaluateLog.
 #pragma once
 
 #include <cstdint>
@@ -25,15 +26,15 @@ struct RunResult {
   std::map<std::string, WindMetrics> estimators;  // "direct", "ekf", "ekf_amae"
   // EKF health: mean NIS per sensor (keys "gnss", "airspeed", "rates", "attitude", "accel").
   std::map<std::string, double> ekf_mean_nis;
-  std::string scenario;     // log metadata "scenario" when present
-  std::uint64_t seed = 0;   // log metadata "seed" when present
+  std::string scenario;    // log metadata "scenario" when present
+  std::uint64_t seed = 0;  // log metadata "seed" when present
 };
 
 // Runs the estimators and computes their metrics. The log must have truth (InputError otherwise).
 // `estimates` (optional) receives the estimator time series.
 RunResult EvaluateLog(const FlightLog& log_with_truth, const Aircraft& estimator_aircraft,
-                      const EstimatorOptions& estimator_options, const MetricsOptions& metrics_options,
-                      Estimates* estimates = nullptr);
+                      const EstimatorOptions& estimator_options,
+                      const MetricsOptions& metrics_options, Estimates* estimates = nullptr);
 
 // Simulate(scenario, seed) followed by EvaluateLog. `log` and `estimates` (optional) receive the
 // simulated log and the estimates.

@@ -23,7 +23,8 @@ CoefficientError ParseCoefficientError(std::string_view text) {
   }
   if (!value.empty() && value.front() == '+') value.remove_prefix(1);
   const auto v = ParseDouble(value);
-  if (!v || !std::isfinite(*v)) throw InputError(where + ": '" + std::string(text.substr(eq + 1)) + "' is not a finite number");
+  if (!v || !std::isfinite(*v))
+    throw InputError(where + ": '" + std::string(text.substr(eq + 1)) + "' is not a finite number");
   e.value = e.relative ? *v / 100.0 : *v;
   return e;
 }

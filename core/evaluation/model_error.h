@@ -1,5 +1,7 @@
-// Model errors applied to the estimator's copy of the aircraft only (the truth model stays nominal):
-// `--error CL0=+0.05` adds 0.05 to CL0; `--error CL0=+10%` scales CL0 by 1.10 (relative to its value).
+// Model errors applied to the estimator's copy of the aircraft only (the truth model stays
+// nominal):
+// `--error CL0=+0.05` adds 0.05 to CL0; `--error CL0=+10%` scales CL0 by 1.10 (relative to its
+// value).
 #pragma once
 
 #include <string>
@@ -11,8 +13,8 @@
 namespace aerosens {
 
 struct CoefficientError {
-  std::string name;       // a parameter name of core/aircraft/parameters.h (CL0, CD0, T_p, ...)
-  double value = 0.0;     // absolute offset, or fraction when relative (0.1 for "+10%")
+  std::string name;    // a parameter name of core/aircraft/parameters.h (CL0, CD0, T_p, ...)
+  double value = 0.0;  // absolute offset, or fraction when relative (0.1 for "+10%")
   bool relative = false;
 };
 

@@ -28,7 +28,8 @@ struct Accumulator {
 // Errors of one estimate against one reference (total wind or profile).
 struct WindErrors {
   Accumulator hspeed, hdir_deg, vertical, wn, we, wd;
-  void Add(double wn_est, double we_est, double wd_est, double wn_ref, double we_ref, double wd_ref) {
+  void Add(double wn_est, double we_est, double wd_est, double wn_ref, double we_ref,
+           double wd_ref) {
     hspeed.Add(std::hypot(wn_est, we_est) - std::hypot(wn_ref, we_ref));
     hdir_deg.Add(WrapDeg180((std::atan2(we_est, wn_est) - std::atan2(we_ref, wn_ref)) * kRadToDeg));
     vertical.Add(wd_est - wd_ref);
@@ -39,11 +40,26 @@ struct WindErrors {
 };
 
 void SetAllNaN(WindMetrics* m) {
-  for (double* v : {&m->rmse_hspeed, &m->rmse_hdir_deg, &m->rmse_vertical, &m->rmse_profile_hspeed,
-                    &m->rmse_profile_hdir_deg, &m->rmse_profile_vertical, &m->rmse_hspeed_all, &m->rmse_hdir_deg_all,
-                    &m->rmse_vertical_all, &m->rmse_profile_hspeed_all, &m->rmse_profile_hdir_deg_all,
-                    &m->rmse_profile_vertical_all, &m->mean_alpha_deg, &m->mean_CL, &m->mean_CD,
-                    &m->true_mean_alpha_deg, &m->true_mean_CL, &m->true_mean_CD, &m->bias_wn, &m->bias_we,
+  for (double* v : {&m->rmse_hspeed,
+                    &m->rmse_hdir_deg,
+                    &m->rmse_vertical,
+                    &m->rmse_profile_hspeed,
+                    &m->rmse_profile_hdir_deg,
+                    &m->rmse_profile_vertical,
+                    &m->rmse_hspeed_all,
+                    &m->rmse_hdir_deg_all,
+                    &m->rmse_vertical_all,
+                    &m->rmse_profile_hspeed_all,
+                    &m->rmse_profile_hdir_deg_all,
+                    &m->rmse_profile_vertical_all,
+                    &m->mean_alpha_deg,
+                    &m->mean_CL,
+                    &m->mean_CD,
+                    &m->true_mean_alpha_deg,
+                    &m->true_mean_CL,
+                    &m->true_mean_CD,
+                    &m->bias_wn,
+                    &m->bias_we,
                     &m->bias_wd}) {
     *v = kNaN;
   }
@@ -72,7 +88,8 @@ double Rmse(const std::vector<double>& errors) {
 
 WindMetrics ComputeWindMetrics(const EstimateSeries& est, const TruthStream& truth, double t0_s,
                                const MetricsOptions& options) {
-  if (truth.size() == 0) throw InputError("metrics need a truth stream; the flight log has none (a real flight?)");
+  if (truth.size() == 0)
+    throw InputError("metrics need a truth stream; the flight log has none (a real flight?)");
   WindMetrics m;
   m.status = est.status;
   m.reason = est.reason;
@@ -86,7 +103,8 @@ WindMetrics ComputeWindMetrics(const EstimateSeries& est, const TruthStream& tru
   const std::size_t nt = truth.size();
   for (std::size_t i = 0; i < est.size(); ++i) {
     const double t = est.t[i];
-    if (!std::isfinite(t) || !std::isfinite(est.wn[i]) || !std::isfinite(est.we[i]) || !std::isfinite(est.wd[i])) {
+    if (!std::isfinite(t) || !std::isfinite(est.wn[i]) || !std::isfinite(est.we[i]) ||
+        !std::isfinite(est.wd[i])) {
       continue;
     }
     if (t < truth.t.front() - 1e-9 || t > truth.t.back() + 1e-9) continue;
@@ -99,7 +117,8 @@ WindMetrics ComputeWindMetrics(const EstimateSeries& est, const TruthStream& tru
     }
     const auto at = [&](const std::vector<double>& v) { return v[j] + s * (v[j1] - v[j]); };
     const double wn = at(truth.wn), we = at(truth.we), wd = at(truth.wd);
-    const double wn_p = at(truth.wn_profile), we_p = at(truth.we_profile), wd_p = at(truth.wd_profile);
+    const double wn_p = at(truth.wn_profile), we_p = at(truth.we_profile),
+                 wd_p = at(truth.wd_profile);
     total_all.Add(est.wn[i], est.we[i], est.wd[i], wn, we, wd);
     profile_all.Add(est.wn[i], est.we[i], est.wd[i], wn_p, we_p, wd_p);
     if (t < t_settled) continue;
@@ -117,7 +136,8 @@ WindMetrics ComputeWindMetrics(const EstimateSeries& est, const TruthStream& tru
   m.samples_all = total_all.hspeed.n;
   if (m.samples == 0) {
     m.status = "no_data";
-    m.reason = "no finite estimate after the settling time of " + std::to_string(options.settling_time_s) + " s";
+    m.reason = "no finite estimate after the settling time of " +
+               std::to_string(options.settling_time_s) + " s";
     return m;
   }
   m.rmse_hspeed = total.hspeed.Rms();

@@ -1,17 +1,19 @@
 // Accuracy metrics of one wind estimator on one run (METHOD.md §9).
 //
-// Errors are estimate minus truth at the estimator's sample times; the truth is interpolated linearly in
-// time (exact at the simulator's INS times, where truth is logged). Definitions (NED wind, m/s):
+// Errors are estimate minus truth at the estimator's sample times; the truth is interpolated
+// linearly in time (exact at the simulator's INS times, where truth is logged). Definitions (NED
+// wind, m/s):
 //   horizontal speed error  |W_h,est| - |W_h,true|            (|W_h| = sqrt(wn^2 + we^2))
 //   direction error         wrap(atan2(we, wn)_est - atan2(we, wn)_true) to (-180, 180] deg
 //   vertical error          wd_est - wd_true
 //   bias_wn/we/wd           mean of each component's error (tells a model error from noise)
-// RMSE = sqrt(mean of squared error). "true" is the total wind (profile + turbulence); the *_profile_*
-// fields use the deterministic profile alone. Plain fields are over t >= t0 + settling_time_s (t0 = the
-// first INS time of the log); *_all fields over the whole estimate. mean_alpha_deg, mean_CL and mean_CD
-// are means over the settled samples of the estimate, true_mean_* of the truth at the same times.
-// Samples where the estimate is not finite are left out. A series whose status is not "ok" gives NaN
-// metrics with that status and reason; so does a series with no settled sample (status "no_data").
+// RMSE = sqrt(mean of squared error). "true" is the total wind (profile + turbulence); the
+// *_profile_* fields use the deterministic profile alone. Plain fields are over t >= t0 +
+// settling_time_s (t0 = the first INS time of the log); *_all fields over the whole estimate.
+// mean_alpha_deg, mean_CL and mean_CD are means over the settled samples of the estimate,
+// true_mean_* of the truth at the same times. Samples where the estimate is not finite are left
+// out. A series whose status is not "ok" gives NaN metrics with that status and reason; so does a
+// series with no settled sample (status "no_data").
 #pragma once
 
 #include <cstdint>
@@ -33,9 +35,9 @@ MetricsOptions ParseMetricsOptions(const ConfigNode& node);
 
 struct WindMetrics {
   // Against the total true wind, after settling.
-  double rmse_hspeed = 0.0;     // m/s
-  double rmse_hdir_deg = 0.0;   // deg
-  double rmse_vertical = 0.0;   // m/s
+  double rmse_hspeed = 0.0;    // m/s
+  double rmse_hdir_deg = 0.0;  // deg
+  double rmse_vertical = 0.0;  // m/s
   // Against the profile, after settling.
   double rmse_profile_hspeed = 0.0;
   double rmse_profile_hdir_deg = 0.0;
@@ -65,11 +67,11 @@ struct WindMetrics {
 };
 
 // Metrics of `estimate` against `truth`. InputError when the truth stream is empty.
-WindMetrics ComputeWindMetrics(const EstimateSeries& estimate, const TruthStream& truth, double t0_s,
-                               const MetricsOptions& options);
+WindMetrics ComputeWindMetrics(const EstimateSeries& estimate, const TruthStream& truth,
+                               double t0_s, const MetricsOptions& options);
 
 // Small statistics helpers (exposed for tests and reports).
-double Rmse(const std::vector<double>& errors);   // NaN when empty
-double WrapDeg180(double angle_deg);              // to (-180, 180]
+double Rmse(const std::vector<double>& errors);  // NaN when empty
+double WrapDeg180(double angle_deg);             // to (-180, 180]
 
 }  // namespace aerosens

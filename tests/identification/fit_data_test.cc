@@ -1,5 +1,7 @@
 // Preparation of fit samples from a FlightLog (interpolation, non-finite rows, missing streams,
 // density, window and stride, excitation warnings) and parsing of the fit options.
+#include "identification/fit_data.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include "core/atmosphere/isa.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
-#include "identification/fit_data.h"
 #include "identification/fit_options.h"
 
 namespace aerosens {
@@ -81,7 +82,8 @@ TEST(PrepareFitData, SkipsAndCountsNonFiniteRows) {
   EXPECT_EQ(d.report.skipped_airspeed_rows, 1u);
   EXPECT_EQ(d.samples.size(), 2001u - 2u);
   bool found = false;
-  for (const auto& w : d.report.warnings) found = found || w == "skipped 2 INS rows with non-finite values";
+  for (const auto& w : d.report.warnings)
+    found = found || w == "skipped 2 INS rows with non-finite values";
   EXPECT_TRUE(found);
   // The GNSS gap is bridged by interpolation between its neighbours.
   EXPECT_NEAR(d.samples[300].v_ground_ned(0), 15.0 + 0.1 * d.samples[300].t_s, 1e-9);
@@ -179,7 +181,8 @@ validation: {fraction: 0.25}
 covariance: {coloured_residuals: false, max_lag_s: 1}
 identifiability: {correlation_threshold: 0.9}
 solver: {max_iterations: 50, threads: 2, progress: false}
-)", "fit.yaml");
+)",
+                                              "fit.yaml");
   const FitOptions o = ParseFitOptions(n);
   n.CheckNoUnknownKeys();
   ASSERT_EQ(o.free_params.size(), 4u);

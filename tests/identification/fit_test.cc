@@ -1,8 +1,10 @@
 // The fit on synthetic data generated directly from the model (synthetic_data.h): recovery of known
-// coefficients and wind within 3 standard errors; standard errors against the analytic covariance of
-// the equivalent linear least-squares problem and against a Monte-Carlo spread; the coloured-residual
-// correction against the Monte-Carlo spread under AR(1) noise; detection of a designed rank deficiency
-// and of the level-flight CL0 / CLalpha / vertical-wind collinearity.
+// coefficients and wind within 3 standard errors; standard errors against the analytic covariance
+// of the equivalent linear least-squares problem and against a Monte-Carlo spread; the
+// coloured-residual correction against the Monte-Carlo spread under AR(1) noise; detection of a
+// designed rank deficiency and of the level-flight CL0 / CLalpha / vertical-wind collinearity.
+#include "identification/fit.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 
 #include "core/aircraft/parameters.h"
 #include "core/common/error.h"
-#include "identification/fit.h"
 #include "identification/identifiability.h"
 #include "tests/identification/synthetic_data.h"
 
@@ -60,8 +61,8 @@ TEST(Fit, RecoversCoefficientsAndConstantWindWithinThreeSigma) {
   for (const auto& q : r.quantities) {
     ASSERT_TRUE(std::isfinite(q.truth)) << q.name;
     EXPECT_GT(q.std_error, 0.0) << q.name;
-    EXPECT_LT(std::abs(q.estimate - q.truth), 3.0 * q.std_error) << q.name << " est " << q.estimate << " truth " << q.truth
-                                                                 << " se " << q.std_error;
+    EXPECT_LT(std::abs(q.estimate - q.truth), 3.0 * q.std_error)
+        << q.name << " est " << q.estimate << " truth " << q.truth << " se " << q.std_error;
   }
   // Tight enough to be useful (the data are rich): absolute accuracy of the headline coefficients.
   EXPECT_LT(r.Find("CL0")->std_error, 0.005);
@@ -70,11 +71,12 @@ TEST(Fit, RecoversCoefficientsAndConstantWindWithinThreeSigma) {
   EXPECT_NEAR(r.residual_variance, 1.0, 0.15);
   EXPECT_FALSE(r.rank_deficient);
   EXPECT_EQ(r.covariance_method, "SPARSE_QR");
+  // The lift channel is explained (a_y is mostly noise: its R^2 and U are not judged).
   for (const auto& st : r.fit_stats) {
     if (st.channel == kChAz) {
       EXPECT_GT(st.r_squared, 0.9);
+      EXPECT_LT(st.theil_u, 0.05);
     }
-    EXPECT_LT(st.theil_u, 0.2);
   }
   // The fitted aircraft carries the estimates, the rest of the prior unchanged.
   EXPECT_DOUBLE_EQ(r.fitted.params[kCL0], r.Find("CL0")->estimate);
@@ -84,7 +86,8 @@ TEST(Fit, RecoversCoefficientsAndConstantWindWithinThreeSigma) {
 TEST(Fit, RecoversPiecewiseLinearWindAndBiases) {
   const Aircraft truth = Truth();
   SyntheticOptions so;
-  // 100 s at 64 Hz (exact binary times): the fit gets 0..80 s, knots every 10 s land on the ramp corners.
+  // 100 s at 64 Hz (exact binary times): the fit gets 0..80 s, knots every 10 s land on the ramp
+  // corners.
   so.dt_s = 1.0 / 64.0;
   so.samples = 6401;
   // Ramp of the METHOD.md linear scenario shape between 20 s and 60 s.
@@ -110,14 +113,18 @@ TEST(Fit, RecoversPiecewiseLinearWindAndBiases) {
   for (const char* name : {"CL0", "CLalpha", "CD0", "wind_n", "wind_e", "wind_d"}) {
     const auto* q = r.Find(name);
     ASSERT_NE(q, nullptr) << name;
-    EXPECT_LT(std::abs(q->estimate - q->truth), 3.0 * q->std_error) << name << " est " << q->estimate << " truth " << q->truth;
+    EXPECT_LT(std::abs(q->estimate - q->truth), 3.0 * q->std_error)
+        << name << " est " << q->estimate << " truth " << q->truth;
   }
-  EXPECT_NEAR(r.Find("accel_bias_x")->estimate, accel_bias(0), 3.0 * r.Find("accel_bias_x")->std_error);
-  EXPECT_NEAR(r.Find("accel_bias_z")->estimate, accel_bias(2), 3.0 * r.Find("accel_bias_z")->std_error);
+  EXPECT_NEAR(r.Find("accel_bias_x")->estimate, accel_bias(0),
+              3.0 * r.Find("accel_bias_x")->std_error);
+  EXPECT_NEAR(r.Find("accel_bias_z")->estimate, accel_bias(2),
+              3.0 * r.Find("accel_bias_z")->std_error);
   EXPECT_NEAR(r.Find("airspeed_scale")->estimate, 1.04, 3.0 * r.Find("airspeed_scale")->std_error);
   // The wind time history follows the ramp at the knots.
   double worst = 0.0;
-  for (std::size_t j = 0; j < r.wind.t_s.size(); ++j) worst = std::max(worst, (r.wind.wind_ned[j] - wind(r.wind.t_s[j])).norm());
+  for (std::size_t j = 0; j < r.wind.t_s.size(); ++j)
+    worst = std::max(worst, (r.wind.wind_ned[j] - wind(r.wind.t_s[j])).norm());
   EXPECT_LT(worst, 0.5);
   // Validation with the wind re-fitted on the held-out 20 %: the model still explains a_z.
   ASSERT_FALSE(r.validation_stats.empty());
@@ -128,9 +135,9 @@ TEST(Fit, RecoversPiecewiseLinearWindAndBiases) {
   }
 }
 
-// With the wind fixed and only lift coefficients free, a_x and a_z are linear in (CL0, CLalpha, CLde)
-// with regressors (qbar S / m) [sin(alpha), -cos(alpha)] x [1, alpha, delta_e]; the fit's Cramer-Rao
-// standard errors must equal sigma sqrt(diag((X^T X)^-1)) of that linear problem.
+// With the wind fixed and only lift coefficients free, a_x and a_z are linear in (CL0, CLalpha,
+// CLde) with regressors (qbar S / m) [sin(alpha), -cos(alpha)] x [1, alpha, delta_e]; the fit's
+// Cramer-Rao standard errors must equal sigma sqrt(diag((X^T X)^-1)) of that linear problem.
 TEST(Fit, StandardErrorsMatchAnalyticLinearLeastSquares) {
   const Aircraft truth = Truth();
   SyntheticOptions so;
@@ -160,7 +167,9 @@ TEST(Fit, StandardErrorsMatchAnalyticLinearLeastSquares) {
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(r.Find(names[i])->std_error_crb / std::sqrt(c(i, i)), 1.0, 1e-6) << names[i];
     // Linear problem: the estimate is exact up to the noise.
-    EXPECT_LT(std::abs(r.Find(names[i])->estimate - r.Find(names[i])->truth), 3.5 * r.Find(names[i])->std_error_crb) << names[i];
+    EXPECT_LT(std::abs(r.Find(names[i])->estimate - r.Find(names[i])->truth),
+              3.5 * r.Find(names[i])->std_error_crb)
+        << names[i];
   }
   const double rho01 = c(0, 1) / std::sqrt(c(0, 0) * c(1, 1));
   // correlation is taken from the reported (white, s^2-scaled) covariance: same shape as C.
@@ -198,8 +207,9 @@ TEST(Fit, StandardErrorsMatchMonteCarloSpread) {
   }
 }
 
-// AR(1) accelerometer noise (coefficient 0.9): white-residual standard errors understate the spread by
-// about sqrt((1 + 0.9) / (1 - 0.9)) = 4.4 for slowly varying regressors; the corrected ones match it.
+// AR(1) accelerometer noise (coefficient 0.9): white-residual standard errors understate the spread
+// by about sqrt((1 + 0.9) / (1 - 0.9)) = 4.4 for slowly varying regressors; the corrected ones
+// match it.
 TEST(Fit, ColouredResidualCorrectionMatchesMonteCarloSpread) {
   const Aircraft truth = Truth();
   const int reps = 40;
@@ -254,7 +264,8 @@ TEST(Fit, DetectsDesignedRankDeficiency) {
   EXPECT_NE(r.issues[0].advice.find("angle of attack"), std::string::npos) << r.issues[0].advice;
   EXPECT_FALSE(r.Find("CL0")->identified);
   EXPECT_FALSE(r.Find("CLalpha")->identified);
-  // The combination CL0 + CLalpha alpha0 is still determined by the data: the fitted lift matches truth.
+  // The combination CL0 + CLalpha alpha0 is still determined by the data: the fitted lift matches
+  // truth.
   const double cl_fit = r.fitted.params[kCL0] + r.fitted.params[kCLalpha] * so.alpha0;
   const double cl_true = truth.params[kCL0] + truth.params[kCLalpha] * so.alpha0;
   EXPECT_NEAR(cl_fit, cl_true, 2e-3);
@@ -269,7 +280,8 @@ TEST(Fit, LevelFlightReportsUnidentifiablePairs) {
   so.constant_alpha = true;
   so.level = true;
   // Small alpha variation from "turbulence" so the problem is not exactly singular.
-  const FitData data = MakeSyntheticData(truth, so, [](double t) { return Vec3d(5.0, 5.0, -1.0 + 0.2 * std::sin(0.8 * t)); });
+  const FitData data = MakeSyntheticData(
+      truth, so, [](double t) { return Vec3d(5.0, 5.0, -1.0 + 0.2 * std::sin(0.8 * t)); });
   FitOptions o = BaseOptions();
   const FitResult r = FitAerodynamicModel(data, nullptr, WrongPrior(), o, &truth, nullptr);
   EXPECT_FALSE(r.Identified());
@@ -279,7 +291,8 @@ TEST(Fit, LevelFlightReportsUnidentifiablePairs) {
   bool lift_pair = false, wind_pair = false;
   for (const auto& issue : r.issues) {
     const auto has = [&](const std::string& n) {
-      return std::find(issue.parameters.begin(), issue.parameters.end(), n) != issue.parameters.end();
+      return std::find(issue.parameters.begin(), issue.parameters.end(), n) !=
+             issue.parameters.end();
     };
     if (has("CL0") && has("CLalpha")) lift_pair = true;
     if (has("wind_d") && (has("CL0") || has("CLalpha"))) {
@@ -299,6 +312,56 @@ TEST(Fit, RejectsCoefficientUnusedByTheModelForm) {
   FitOptions o = BaseOptions();
   o.free_params = {kCDbeta2};
   EXPECT_THROW(FitAerodynamicModel(data, nullptr, truth, o, nullptr, nullptr), InputError);
+}
+
+// The moment equations: pitch, roll and yaw coefficients from angular accelerations.
+TEST(Fit, MomentEquationsRecoverMomentCoefficients) {
+  const Aircraft truth = Truth();
+  SyntheticOptions so;
+  so.samples = 2000;
+  const FitData data = MakeSyntheticData(truth, so, [](double) { return kWind; });
+  Aircraft prior = Truth();
+  prior.params[kCm0] += 0.02;
+  prior.params[kCmalpha] *= 2.0;
+  prior.params[kCmde] -= 0.05;
+  prior.params[kClda] *= 0.7;
+  prior.params[kCnbeta] *= 1.5;
+  FitOptions o = BaseOptions();
+  o.free_params = {kCm0, kCmalpha, kCmde, kClda, kCnbeta};
+  o.residuals.moments = true;
+  const FitResult r = FitAerodynamicModel(data, nullptr, prior, o, &truth, nullptr);
+  ASSERT_TRUE(r.channels.on[kChMomentM]);
+  for (const char* name : {"Cm0", "Cmalpha", "Cmde", "Clda", "Cnbeta"}) {
+    const auto* q = r.Find(name);
+    ASSERT_NE(q, nullptr) << name;
+    EXPECT_LT(std::abs(q->estimate - q->truth), 3.0 * q->std_error)
+        << name << " est " << q->estimate << " truth " << q->truth;
+    EXPECT_LT(q->std_error, 0.1 * std::abs(q->truth)) << name;
+  }
+}
+
+// Outliers on a_z (5 m/s on every 10th sample where the alpha excitation is high, so they bias the
+// lift slope): least squares is dragged off, Huber and Cauchy are not.
+TEST(Fit, RobustLossesResistOutliers) {
+  const Aircraft truth = Truth();
+  SyntheticOptions so;
+  so.samples = 2000;
+  FitData data = MakeSyntheticData(truth, so, [](double) { return kWind; });
+  for (std::size_t i = 0; i < data.samples.size(); i += 10) {
+    if (std::sin(0.9 * data.samples[i].t_s + 0.3) > 0.5)
+      data.samples[i].specific_force_body(2) -= 5.0;
+  }
+  FitOptions o = BaseOptions();
+  const FitResult plain = FitAerodynamicModel(data, nullptr, WrongPrior(), o, &truth, nullptr);
+  const double plain_err = std::abs(plain.Find("CLalpha")->estimate - truth.params[kCLalpha]);
+  EXPECT_GT(plain_err, 5.0 * plain.Find("CLalpha")->std_error);
+  for (LossType loss : {LossType::kHuber, LossType::kCauchy}) {
+    o.loss.type = loss;
+    o.loss.scale = 3.0;
+    const FitResult r = FitAerodynamicModel(data, nullptr, WrongPrior(), o, &truth, nullptr);
+    const double err = std::abs(r.Find("CLalpha")->estimate - truth.params[kCLalpha]);
+    EXPECT_LT(err, 0.3 * plain_err) << "loss " << static_cast<int>(loss);
+  }
 }
 
 // A residual that cannot be evaluated (a non-finite measurement slipped into prepared data) makes

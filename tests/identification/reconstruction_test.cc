@@ -14,8 +14,13 @@
 namespace aerosens {
 namespace {
 
-Vec3d Omega(double t) { return Vec3d(0.3 * std::sin(0.9 * t), 0.15 * std::sin(1.4 * t + 0.3), 0.12 + 0.05 * std::sin(0.5 * t)); }
-Vec3d GroundVelocity(double t) { return Vec3d(15.0 * std::cos(0.12 * t), 15.0 * std::sin(0.12 * t), 0.8 * std::sin(0.7 * t)); }
+Vec3d Omega(double t) {
+  return Vec3d(0.3 * std::sin(0.9 * t), 0.15 * std::sin(1.4 * t + 0.3),
+               0.12 + 0.05 * std::sin(0.5 * t));
+}
+Vec3d GroundVelocity(double t) {
+  return Vec3d(15.0 * std::cos(0.12 * t), 15.0 * std::sin(0.12 * t), 0.8 * std::sin(0.7 * t));
+}
 Vec3d GroundAcceleration(double t) {
   return Vec3d(-1.8 * std::sin(0.12 * t), 1.8 * std::cos(0.12 * t), 0.56 * std::cos(0.7 * t));
 }
@@ -29,8 +34,9 @@ TEST(FlightPathReconstruction, SmoothsAttitudeAndVelocityAndFindsBiases) {
   const double dt = 0.01, fine = 0.001;
   const int n = 6000;
   const Vec3d gyro_bias(0.004, -0.006, 0.003);  // rad/s
-  const Vec3d accel_bias(0.05, -0.04, 0.10);     // m/s^2
-  const double att_sigma = 1.0 * kDegToRad, gyro_sigma = 0.5 * kDegToRad, accel_sigma = 0.1, gnss_sigma = 0.3;
+  const Vec3d accel_bias(0.05, -0.04, 0.10);    // m/s^2
+  const double att_sigma = 1.0 * kDegToRad, gyro_sigma = 0.5 * kDegToRad, accel_sigma = 0.1,
+               gnss_sigma = 0.3;
   Rng rng(7, "reconstruction");
   InsStream ins;
   GnssStream gnss;
@@ -66,7 +72,8 @@ TEST(FlightPathReconstruction, SmoothsAttitudeAndVelocityAndFindsBiases) {
     for (int s = 0; s < 10; ++s) {
       const double ts = t + s * fine;
       const auto f = [&](const Vec3d& e, double tt) { return EulerRates(e(1), e(2), Omega(tt)); };
-      const Vec3d k1 = f(eta, ts), k2 = f(eta + 0.5 * fine * k1, ts + 0.5 * fine), k3 = f(eta + 0.5 * fine * k2, ts + 0.5 * fine),
+      const Vec3d k1 = f(eta, ts), k2 = f(eta + 0.5 * fine * k1, ts + 0.5 * fine),
+                  k3 = f(eta + 0.5 * fine * k2, ts + 0.5 * fine),
                   k4 = f(eta + fine * k3, ts + fine);
       eta += fine / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
@@ -96,7 +103,8 @@ TEST(FlightPathReconstruction, SmoothsAttitudeAndVelocityAndFindsBiases) {
   v_raw = std::sqrt(v_raw / (3 * gnss_count));
   v_smooth = std::sqrt(v_smooth / (3 * count));
   EXPECT_NEAR(att_raw, att_sigma, 0.05 * att_sigma);
-  EXPECT_LT(att_smooth, att_raw / 5.0) << "smoothed attitude rms " << att_smooth * kRadToDeg << " deg";
+  EXPECT_LT(att_smooth, att_raw / 5.0)
+      << "smoothed attitude rms " << att_smooth * kRadToDeg << " deg";
   EXPECT_NEAR(v_raw, gnss_sigma, 0.1 * gnss_sigma);
   EXPECT_LT(v_smooth, v_raw / 4.0) << "smoothed velocity rms " << v_smooth << " m/s";
   for (int i = 0; i < 3; ++i) {

@@ -1,9 +1,10 @@
 // The documented refit example (docs/identification.md) end to end: simulate the identification
-// scenario with the truth model, fit CL0, CLalpha and CD0 (and the wind) from the deliberately wrong
-// prior, and check
+// scenario with the truth model, fit CL0, CLalpha and CD0 (and the wind) from the deliberately
+// wrong prior, and check
 //  - each fitted coefficient within 3 standard errors of the truth and within 0.01, 0.2, 0.002;
 //  - the mean fitted wind within 0.3 m/s of the mean true wind, per component;
-//  - the steady scenario estimated by the EKF with the fitted model: vertical-wind RMSE within 25 % of
+//  - the steady scenario estimated by the EKF with the fitted model: vertical-wind RMSE within 25 %
+//  of
 //    the RMSE with the true model (and below the prior's);
 //  - the same fit on a log without maneuvers reports the unidentifiable pairs.
 #include <gtest/gtest.h>
@@ -43,7 +44,8 @@ Refit RunRefit(const std::string& config) {
   r.truth = *truth;
   r.prior = LoadAircraft(r.job.prior);
   r.result = FitFlightLog(log, r.prior, r.job.options, &r.truth, nullptr);
-  std::cout << FormatEstimateTable(r.result) << FormatIssues(r.result) << FormatChannelTable(r.result);
+  std::cout << FormatEstimateTable(r.result) << FormatIssues(r.result)
+            << FormatChannelTable(r.result);
   for (const auto& w : r.result.warnings) std::cout << "warning: " << w << "\n";
   return r;
 }
@@ -69,7 +71,8 @@ TEST(RefitStudy, RecoversCoefficientsAndWindAndRepairsTheEstimator) {
   }
   EXPECT_TRUE(f.Identified());
 
-  // The steady scenario estimated with the true, prior and fitted models (same log: common random numbers).
+  // The steady scenario estimated with the true, prior and fitted models (same log: common random
+  // numbers).
   const Scenario steady = LoadScenario(Repo("configs/scenarios/steady.yaml"));
   const EstimatorOptions est = LoadEstimatorOptions(steady.estimator_config);
   FlightLog log;
@@ -80,8 +83,8 @@ TEST(RefitStudy, RecoversCoefficientsAndWindAndRepairsTheEstimator) {
   const double rmse_truth = with_truth.estimators.at("ekf").rmse_vertical;
   const double rmse_prior = with_prior.estimators.at("ekf").rmse_vertical;
   const double rmse_fit = with_fit.estimators.at("ekf").rmse_vertical;
-  std::cout << "steady scenario, EKF vertical-wind RMSE: true model " << rmse_truth << ", prior " << rmse_prior << ", fitted " << rmse_fit
-            << " m/s\n";
+  std::cout << "steady scenario, EKF vertical-wind RMSE: true model " << rmse_truth << ", prior "
+            << rmse_prior << ", fitted " << rmse_fit << " m/s\n";
   EXPECT_LT(std::abs(rmse_fit - rmse_truth), 0.25 * rmse_truth);
   EXPECT_GT(rmse_prior, rmse_fit);
 }
@@ -92,7 +95,10 @@ TEST(RefitStudy, WithoutManeuversReportsUnidentifiablePairs) {
   EXPECT_FALSE(f.Identified());
   bool lift_pair = false;
   for (const auto& issue : f.issues) {
-    const auto has = [&](const std::string& n) { return std::find(issue.parameters.begin(), issue.parameters.end(), n) != issue.parameters.end(); };
+    const auto has = [&](const std::string& n) {
+      return std::find(issue.parameters.begin(), issue.parameters.end(), n) !=
+             issue.parameters.end();
+    };
     if (has("CL0") && has("CLalpha")) lift_pair = true;
   }
   EXPECT_TRUE(lift_pair);
@@ -100,7 +106,8 @@ TEST(RefitStudy, WithoutManeuversReportsUnidentifiablePairs) {
   EXPECT_FALSE(f.Find("CLalpha")->identified);
   // The excitation warnings say why.
   bool pitch_warning = false;
-  for (const auto& w : f.warnings) pitch_warning = pitch_warning || w.find("no pitch excitation") != std::string::npos;
+  for (const auto& w : f.warnings)
+    pitch_warning = pitch_warning || w.find("no pitch excitation") != std::string::npos;
   EXPECT_TRUE(pitch_warning);
 }
 

@@ -1,16 +1,16 @@
-// The sample residual against a direct evaluation of the model, its autodiff Jacobian against central
-// finite differences, and the coloured-residual covariance against the analytic long-run variance of
-// an AR(1) process.
-#include <gtest/gtest.h>
+// The sample residual against a direct evaluation of the model, its autodiff Jacobian against
+// central finite differences, and the coloured-residual covariance against the analytic long-run
+// variance of an AR(1) process.
+#include "identification/residuals.h"
 
 #include <ceres/dynamic_autodiff_cost_function.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "core/aircraft/parameters.h"
 #include "core/math/random.h"
 #include "identification/covariance.h"
-#include "identification/residuals.h"
 #include "tests/identification/synthetic_data.h"
 
 namespace aerosens {
@@ -66,14 +66,21 @@ TEST(SampleResidual, MatchesDirectModelEvaluation) {
   const Vec3d vb = f.s.r_body_ned * (f.s.v_ground_ned - wind);
   const auto fm = ComputeForcesMoments(a, a.params, vb, f.s.omega_body, f.s.controls, 1.2);
   const Vec3d accel = fm.force_body / a.mass_kg + Vec3d(bx, 0.0, bz);
-  const Vec3d m_meas = f.mp.inertia * f.s.omega_dot_body + f.s.omega_body.cross(f.mp.inertia * f.s.omega_body);
-  const double expected[kNumFitChannels] = {
-      accel(0) - f.s.specific_force_body(0), accel(1) - f.s.specific_force_body(1), accel(2) - f.s.specific_force_body(2),
-      scale * vb.norm() - f.s.airspeed_m_s, std::atan2(vb(2), vb(0)) - f.s.alpha_vane_rad,
-      std::asin(vb(1) / vb.norm()) - f.s.beta_vane_rad, fm.moment_body(0) - m_meas(0), fm.moment_body(1) - m_meas(1),
-      fm.moment_body(2) - m_meas(2)};
+  const Vec3d m_meas =
+      f.mp.inertia * f.s.omega_dot_body + f.s.omega_body.cross(f.mp.inertia * f.s.omega_body);
+  const double expected[kNumFitChannels] = {accel(0) - f.s.specific_force_body(0),
+                                            accel(1) - f.s.specific_force_body(1),
+                                            accel(2) - f.s.specific_force_body(2),
+                                            scale * vb.norm() - f.s.airspeed_m_s,
+                                            std::atan2(vb(2), vb(0)) - f.s.alpha_vane_rad,
+                                            std::asin(vb(1) / vb.norm()) - f.s.beta_vane_rad,
+                                            fm.moment_body(0) - m_meas(0),
+                                            fm.moment_body(1) - m_meas(1),
+                                            fm.moment_body(2) - m_meas(2)};
   for (int c = 0; c < kNumFitChannels; ++c) {
-    EXPECT_NEAR(r[static_cast<std::size_t>(c)], expected[c] / f.channels.sigma[static_cast<std::size_t>(c)], 1e-10) << kFitChannelNames[static_cast<std::size_t>(c)];
+    EXPECT_NEAR(r[static_cast<std::size_t>(c)],
+                expected[c] / f.channels.sigma[static_cast<std::size_t>(c)], 1e-10)
+        << kFitChannelNames[static_cast<std::size_t>(c)];
   }
 }
 
@@ -84,7 +91,8 @@ TEST(SampleResidual, AutodiffJacobianMatchesCentralDifferences) {
   const std::vector<int> sizes = {5, 3, 3, 1, 1, 1};
   for (int s : sizes) cost.AddParameterBlock(s);
   cost.SetNumResiduals(kNumFitChannels);
-  std::vector<std::vector<double>> x = {{0.1, 3.9, 0.02, -0.1, 9.0}, {4.0, 5.0, -1.0}, {5.0, 4.0, -0.5}, {0.05}, {-0.1}, {1.03}};
+  std::vector<std::vector<double>> x = {
+      {0.1, 3.9, 0.02, -0.1, 9.0}, {4.0, 5.0, -1.0}, {5.0, 4.0, -0.5}, {0.05}, {-0.1}, {1.03}};
   std::vector<const double*> ptrs;
   for (auto& b : x) ptrs.push_back(b.data());
   std::vector<std::vector<double>> jac(sizes.size());
@@ -105,17 +113,20 @@ TEST(SampleResidual, AutodiffJacobianMatchesCentralDifferences) {
       cost.Evaluate(ptrs.data(), rm.data(), nullptr);
       x[b][static_cast<std::size_t>(k)] += h;
       for (int c = 0; c < kNumFitChannels; ++c) {
-        const double fd = (rp[static_cast<std::size_t>(c)] - rm[static_cast<std::size_t>(c)]) / (2.0 * h);
+        const double fd =
+            (rp[static_cast<std::size_t>(c)] - rm[static_cast<std::size_t>(c)]) / (2.0 * h);
         const double ad = jac[b][static_cast<std::size_t>(c * sizes[b] + k)];
-        EXPECT_NEAR(ad, fd, 1e-5 * std::max(1.0, std::abs(fd))) << "block " << b << " param " << k << " channel " << c;
+        EXPECT_NEAR(ad, fd, 1e-5 * std::max(1.0, std::abs(fd)))
+            << "block " << b << " param " << k << " channel " << c;
       }
     }
   }
 }
 
-// Estimating a mean from an AR(1) series x_k = rho x_{k-1} + sqrt(1 - rho^2) e_k (unit variance): the
-// variance of the sample mean is (1/N) (1 + rho) / (1 - rho) for N much larger than the correlation
-// time; with the Bartlett taper over L lags it is (1/N) sum_{|tau| <= L} (1 - |tau| / (L + 1)) rho^|tau|.
+// Estimating a mean from an AR(1) series x_k = rho x_{k-1} + sqrt(1 - rho^2) e_k (unit variance):
+// the variance of the sample mean is (1/N) (1 + rho) / (1 - rho) for N much larger than the
+// correlation time; with the Bartlett taper over L lags it is (1/N) sum_{|tau| <= L} (1 - |tau| /
+// (L + 1)) rho^|tau|.
 TEST(ColouredResidualCovariance, MatchesAr1LongRunVariance) {
   const int n = 20000;
   const double rho = 0.8;
@@ -131,7 +142,8 @@ TEST(ColouredResidualCovariance, MatchesAr1LongRunVariance) {
   const Eigen::MatrixXd z = Eigen::MatrixXd::Constant(n, 1, 1.0 / n);
   const Eigen::MatrixXd cov = ColouredResidualCovariance(z, r, n, 1, lag);
   double expected = 0.0;
-  for (int tau = -lag; tau <= lag; ++tau) expected += (1.0 - std::abs(tau) / (lag + 1.0)) * std::pow(rho, std::abs(tau));
+  for (int tau = -lag; tau <= lag; ++tau)
+    expected += (1.0 - std::abs(tau) / (lag + 1.0)) * std::pow(rho, std::abs(tau));
   expected /= n;
   EXPECT_NEAR(cov(0, 0) / expected, 1.0, 0.1);
   EXPECT_NEAR(expected * n, (1.0 + rho) / (1.0 - rho), 0.3);  // taper close to the untapered value

@@ -1,8 +1,9 @@
 // Zero heap allocations per estimator step after construction (issue 6; DESIGN.md: no heap
-// allocation inside per-step loops). This binary links the counting global operator new and delete of
-// tests/core/sim/allocation_counter.cc (so it is a test binary of its own), flies the steady scenario
-// for 20 s, and counts the allocations of whole EKF steps (Predict, BeginUpdate, every fusion,
-// EndStep) with and without the GNSS rows, and of AMAE steps, after construction and a warm-up.
+// allocation inside per-step loops). This binary links the counting global operator new and delete
+// of tests/core/sim/allocation_counter.cc (so it is a test binary of its own), flies the steady
+// scenario for 20 s, and counts the allocations of whole EKF steps (Predict, BeginUpdate, every
+// fusion, EndStep) with and without the GNSS rows, and of AMAE steps, after construction and a
+// warm-up.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -42,12 +43,14 @@ struct StepInput {
 class AllocationTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    Scenario scenario = LoadScenario(std::string(AEROSENS_SOURCE_DIR) + "/configs/scenarios/steady.yaml");
+    Scenario scenario =
+        LoadScenario(std::string(AEROSENS_SOURCE_DIR) + "/configs/scenarios/steady.yaml");
     scenario.sim.duration_s = 20.0;
     log_ = new FlightLog(Simulate(scenario, 7));
     aircraft_ = new Aircraft(scenario.truth_aircraft);
-    options_ = new EstimatorOptions(scenario.estimator_config.empty() ? EstimatorOptions{}
-                                                                       : LoadEstimatorOptions(scenario.estimator_config));
+    options_ = new EstimatorOptions(scenario.estimator_config.empty()
+                                        ? EstimatorOptions{}
+                                        : LoadEstimatorOptions(scenario.estimator_config));
     steps_ = new std::vector<StepInput>(MakeSteps(*log_));
   }
   static void TearDownTestSuite() {
@@ -67,7 +70,8 @@ class AllocationTest : public ::testing::Test {
       s.dt_s = i == 0 ? 0.0 : t - log.ins.t[i - 1];
       while (ic < log.controls.size() && log.controls.t[ic] <= t + kTimeTolerance_s) ++ic;
       const std::size_t c = ic == 0 ? 0 : ic - 1;
-      s.u = Controls<double>{log.controls.delta_a[c], log.controls.delta_e[c], log.controls.delta_p[c]};
+      s.u = Controls<double>{log.controls.delta_a[c], log.controls.delta_e[c],
+                             log.controls.delta_p[c]};
       s.u_prev = steps.empty() ? s.u : steps.back().u;
       s.rates = Vec3d(log.ins.p[i], log.ins.q[i], log.ins.r[i]);
       s.euler = Vec3d(log.ins.psi[i], log.ins.theta[i], log.ins.phi[i]);
@@ -92,8 +96,8 @@ class AllocationTest : public ::testing::Test {
     Ekf ekf(EkfModelConstants(*aircraft_, EstimatorAirDensity(log, options_->ekf)), options_->ekf);
     StateVector x0;
     const TruthStream& tr = log.truth;
-    x0 << tr.u[0], tr.v[0], tr.w[0], tr.p[0], tr.q[0], tr.r[0], tr.psi[0], tr.theta[0], tr.phi[0], tr.wn[0],
-        tr.we[0], tr.wd[0];
+    x0 << tr.u[0], tr.v[0], tr.w[0], tr.p[0], tr.q[0], tr.r[0], tr.psi[0], tr.theta[0], tr.phi[0],
+        tr.wn[0], tr.we[0], tr.wd[0];
     ekf.Initialize(x0);
     for (std::size_t k = 1; k <= kWarmupSteps; ++k) Step((*steps_)[k], (*steps_)[k].has_gnss, &ekf);
     return ekf;

@@ -1,12 +1,13 @@
 // AMAE (METHOD.md §7) against a brute-force reference that recomputes both trailing means from the
 // raw samples at every step, and the properties of its weights.
+#include "core/estimation/amae.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
-#include "core/estimation/amae.h"
 #include "core/math/random.h"
 
 namespace aerosens {
@@ -44,7 +45,8 @@ TEST(Amae, EqualsBruteForceWindowedMeans) {
     const double out = amae.Step(x[i]);
     const double y1 = BruteMean(x, i + 1, n1);
     const double y2 = BruteMean(x, i + 1, n2);
-    const double c = std::clamp(o.gain_per_m_s * (o.threshold_m_s - std::abs(y1 - y2)), -o.weight_long, o.weight_short);
+    const double c = std::clamp(o.gain_per_m_s * (o.threshold_m_s - std::abs(y1 - y2)),
+                                -o.weight_long, o.weight_short);
     const double ref = (o.weight_long + c) * y1 + (o.weight_short - c) * y2 + o.weight_raw * x[i];
     ASSERT_NEAR(out, ref, 1e-11) << "sample " << i;
     saw_long |= c == o.weight_short;

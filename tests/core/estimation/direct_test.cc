@@ -1,23 +1,30 @@
 // The direct calculation (METHOD.md §8) is exact on noiseless data: a log built so that the wind
 // triangle V_g = R V_b + W holds exactly, with the ground velocity linear in time so that linear
 // interpolation of 10 Hz GNSS is exact at the 100 Hz INS times.
+#include "core/estimation/direct.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
 #include "core/aircraft/aircraft.h"
-#include "core/estimation/direct.h"
 #include "core/math/rotations.h"
 
 namespace aerosens {
 namespace {
 
-std::string Config(const std::string& rel) { return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel; }
+std::string Config(const std::string& rel) {
+  return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel;
+}
 
-Vec3d TrueWind(double t) { return Vec3d(4.0 + 0.3 * std::sin(0.7 * t), 5.0 - 0.2 * t, -1.0 + 0.1 * std::cos(1.3 * t)); }
+Vec3d TrueWind(double t) {
+  return Vec3d(4.0 + 0.3 * std::sin(0.7 * t), 5.0 - 0.2 * t, -1.0 + 0.1 * std::cos(1.3 * t));
+}
 Vec3d GroundVelocity(double t) { return Vec3d(20.0 + 0.5 * t, 6.0 - 0.25 * t, -0.3 + 0.05 * t); }
-Vec3d Euler(double t) { return Vec3d(0.3 + 0.05 * t, 0.04 + 0.01 * std::sin(t), 0.1 * std::sin(0.5 * t)); }
+Vec3d Euler(double t) {
+  return Vec3d(0.3 + 0.05 * t, 0.04 + 0.01 * std::sin(t), 0.1 * std::sin(0.5 * t));
+}
 
 // INS, airspeed, vanes and controls at 100 Hz, GNSS at `gnss_rate_hz`, all noiseless.
 FlightLog MakeLog(double gnss_rate_hz) {
@@ -26,7 +33,8 @@ FlightLog MakeLog(double gnss_rate_hz) {
   for (int k = 0; k < n; ++k) {
     const double t = 0.01 * k;
     const Vec3d e = Euler(t);
-    const Vec3d v_air = RotationNedFromBody(e(0), e(1), e(2)).transpose() * (GroundVelocity(t) - TrueWind(t));
+    const Vec3d v_air =
+        RotationNedFromBody(e(0), e(1), e(2)).transpose() * (GroundVelocity(t) - TrueWind(t));
     const AirData<double> a = ComputeAirData(v_air);
     log.ins.t.push_back(t);
     log.ins.p.push_back(0.01);
@@ -102,7 +110,8 @@ TEST(Direct, CoefficientsComeFromTheEstimatorModelAtTheMeasuredAirData) {
   const FlightLog log = MakeLog(10.0);
   const EstimateSeries s = RunDirect(log, ac, DirectOptions{});
   const AirData<double> air{log.airspeed.v[5], log.vanes.alpha[5], log.vanes.beta[5]};
-  const auto c = EvaluateCoefficients(ac, ac.params, air, Vec3d(0.01, 0.02, -0.01), Controls<double>{0.0, 0.02, 0.4});
+  const auto c = EvaluateCoefficients(ac, ac.params, air, Vec3d(0.01, 0.02, -0.01),
+                                      Controls<double>{0.0, 0.02, 0.4});
   EXPECT_DOUBLE_EQ(s.cl[5], c.CL);
   EXPECT_DOUBLE_EQ(s.cd[5], c.CD);
   EXPECT_DOUBLE_EQ(s.alpha[5], log.vanes.alpha[5]);

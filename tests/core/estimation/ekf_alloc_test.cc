@@ -1,6 +1,6 @@
 // Zero heap allocations per EKF step: this binary replaces the global operator new with a counting
-// one. A filter step (predict, all fusions, health check) must not allocate, and RunEkf must allocate
-// the same number of times whatever the log length (all buffers are reserved once).
+// one. A filter step (predict, all fusions, health check) must not allocate, and RunEkf must
+// allocate the same number of times whatever the log length (all buffers are reserved once).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -36,7 +36,9 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace aerosens {
 namespace {
 
-std::string Config(const std::string& rel) { return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel; }
+std::string Config(const std::string& rel) {
+  return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel;
+}
 
 TEST(EkfAllocations, FilterStepsDoNotAllocate) {
   const Aircraft ac = LoadAircraft(Config("aircraft/study_flying_wing.yaml"));

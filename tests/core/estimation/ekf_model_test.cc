@@ -1,6 +1,8 @@
-// The EKF's fast model path against its templated definition (the shared simulator equations), and its
-// hand-derived Jacobians against central finite differences of that definition (relative error < 1e-6)
-// and against exact jets (ceres::Jet through the shared templates).
+// The EKF's fast model path against its templated definition (the shared simulator equations), and
+// its hand-derived Jacobians against central finite differences of that definition (relative error
+// < 1e-6) and against exact jets (ceres::Jet through the shared templates).
+#include "core/estimation/ekf_model.h"
+
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
@@ -8,12 +10,13 @@
 #include <string>
 
 #include "core/aircraft/aircraft.h"
-#include "core/estimation/ekf_model.h"
 
 namespace aerosens {
 namespace {
 
-std::string Config(const std::string& rel) { return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel; }
+std::string Config(const std::string& rel) {
+  return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel;
+}
 
 // A state away from every symmetry: sideslip, rates on all axes, bank, pitch and yaw.
 StateVector TestState(int variant) {
@@ -124,7 +127,8 @@ TEST_P(EkfModelTest, ProcessJacobianMatchesCentralDifferences) {
       StateVector xp = x, xm = x;
       xp(j) += h;
       xm(j) -= h;
-      a_fd.col(j) = (ProcessDerivative<double>(constants_, xp, u) - ProcessDerivative<double>(constants_, xm, u)) /
+      a_fd.col(j) = (ProcessDerivative<double>(constants_, xp, u) -
+                     ProcessDerivative<double>(constants_, xm, u)) /
                     (2.0 * h);
     }
     ExpectEntriesClose(a, a_fd, 1e-6, 1e-2, "df/dx variant " + std::to_string(v));
@@ -145,7 +149,9 @@ TEST_P(EkfModelTest, ObservationJacobianMatchesCentralDifferences) {
       StateVector xp = x, xm = x;
       xp(j) += step;
       xm(j) -= step;
-      fd.col(j) = (Observation<double>(constants_, xp, u) - Observation<double>(constants_, xm, u)) / (2.0 * step);
+      fd.col(j) =
+          (Observation<double>(constants_, xp, u) - Observation<double>(constants_, xm, u)) /
+          (2.0 * step);
     }
     EXPECT_LT(RelativeError(h, fd), 1e-6) << "variant " << v;
     ExpectEntriesClose(h, fd, 1e-6, 1e-2, "dh/dx variant " + std::to_string(v));

@@ -1,7 +1,9 @@
 // The EKF update and prediction against independent dense-matrix references: the sequential Joseph
 // update equals the batch update K = P H^T (H P H^T + R)^-1 of METHOD.md §6, the NIS equals
-// y^T S^-1 y, sub-stepping equals repeated prediction, and the wind noise coupling leaves the ground
-// velocity untouched. Plus health handling: yaw wrap, non-finite inputs and divergence.
+// y^T S^-1 y, sub-stepping equals repeated prediction, and the wind noise coupling leaves the
+// ground velocity untouched. Plus health handling: yaw wrap, non-finite inputs and divergence.
+#include "core/estimation/ekf.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,12 +11,13 @@
 #include <string>
 
 #include "core/aircraft/aircraft.h"
-#include "core/estimation/ekf.h"
 
 namespace aerosens {
 namespace {
 
-std::string Config(const std::string& rel) { return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel; }
+std::string Config(const std::string& rel) {
+  return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel;
+}
 
 class EkfTest : public ::testing::Test {
  protected:
@@ -102,9 +105,12 @@ TEST_F(EkfTest, PredictionIsForwardEulerWithFPFtPlusQ) {
   StateMatrix f;
   model.EulerStep(x0_, u_, dt, &x_next, &f);
   StateVector q;
-  q << options.q_air_velocity_m_s2, options.q_rate_rad_s2, options.q_attitude_rad_s, options.q_wind_m_s2;
-  const StateMatrix p_ref = f * p0 * f.transpose() + StateMatrix(q.cwiseProduct(q).asDiagonal()) * dt;
-  for (int i = 0; i < State::kSize; ++i) EXPECT_NEAR(ekf.x()(i), x_next(i), 1e-12 * (1.0 + std::abs(x_next(i))));
+  q << options.q_air_velocity_m_s2, options.q_rate_rad_s2, options.q_attitude_rad_s,
+      options.q_wind_m_s2;
+  const StateMatrix p_ref =
+      f * p0 * f.transpose() + StateMatrix(q.cwiseProduct(q).asDiagonal()) * dt;
+  for (int i = 0; i < State::kSize; ++i)
+    EXPECT_NEAR(ekf.x()(i), x_next(i), 1e-12 * (1.0 + std::abs(x_next(i))));
   EXPECT_LT((ekf.P() - p_ref).cwiseAbs().maxCoeff(), 1e-12 * p_ref.cwiseAbs().maxCoeff());
 }
 
@@ -159,8 +165,10 @@ TEST_F(EkfTest, YawInnovationIsWrapped) {
   // The measurement is 1 deg away across the wrap; the estimate moves towards it, not 359 deg back.
   const double psi_deg = ekf.x()(State::kPsi) * kRadToDeg;
   EXPECT_GT(std::abs(psi_deg), 179.5);
-  EXPECT_NEAR(ekf.step_nis(EkfSensor::kAttitude),
-              std::pow(1.0 * kDegToRad, 2) / (std::pow(2.0 * kDegToRad, 2) + std::pow(1.0 * kDegToRad, 2)), 1e-9);
+  EXPECT_NEAR(
+      ekf.step_nis(EkfSensor::kAttitude),
+      std::pow(1.0 * kDegToRad, 2) / (std::pow(2.0 * kDegToRad, 2) + std::pow(1.0 * kDegToRad, 2)),
+      1e-9);
 }
 
 TEST_F(EkfTest, NonFiniteMeasurementRowsAreSkippedAndCounted) {

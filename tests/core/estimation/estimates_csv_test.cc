@@ -1,5 +1,7 @@
 // The estimates CSV reads back with the shared CSV reader: documented columns, one row per estimate
 // time, empty groups where an estimator has no sample, values bit-exact.
+#include "core/estimation/estimates_csv.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include <string>
 
 #include "core/common/csv.h"
-#include "core/estimation/estimates_csv.h"
 
 namespace aerosens {
 namespace {
@@ -17,7 +18,8 @@ EstimateSeries Series(std::vector<double> t, double offset) {
   EstimateSeries s;
   s.t = t;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    for (auto* v : {&s.wn, &s.we, &s.wd, &s.airspeed, &s.alpha, &s.beta, &s.cl, &s.cd}) v->push_back(offset + 0.1 * i);
+    for (auto* v : {&s.wn, &s.we, &s.wd, &s.airspeed, &s.alpha, &s.beta, &s.cl, &s.cd})
+      v->push_back(offset + 0.1 * i);
   }
   return s;
 }
@@ -28,7 +30,8 @@ TEST(EstimatesCsv, ColumnsRowsAndValuesReadBack) {
   e.ekf_amae = Series({0.01, 0.02, 0.03}, 2.0);
   e.direct = Series({0.0, 0.01, 0.02, 0.03}, 3.0 + 1.0 / 3.0);
   EkfDiagnostics& d = e.ekf_diagnostics;
-  for (auto* v : {&d.u, &d.v, &d.w, &d.p, &d.q, &d.r, &d.psi, &d.theta, &d.phi, &d.sigma_wn, &d.sigma_we, &d.sigma_wd}) {
+  for (auto* v : {&d.u, &d.v, &d.w, &d.p, &d.q, &d.r, &d.psi, &d.theta, &d.phi, &d.sigma_wn,
+                  &d.sigma_we, &d.sigma_wd}) {
     *v = {7.0, 8.0, 9.0};
   }
   for (auto& v : d.nis) v = {std::numeric_limits<double>::quiet_NaN(), 2.5, 3.5};
@@ -48,7 +51,7 @@ TEST(EstimatesCsv, ColumnsRowsAndValuesReadBack) {
   in.RequireColumn("ekf_theta_rad");
   ASSERT_TRUE(in.Next());
   EXPECT_EQ(in.Double(0), 0.0);
-  EXPECT_TRUE(in.IsEmpty(ekf_wn));               // no EKF estimate at t = 0
+  EXPECT_TRUE(in.IsEmpty(ekf_wn));                   // no EKF estimate at t = 0
   EXPECT_EQ(in.Double(direct_wn), 3.0 + 1.0 / 3.0);  // exact round trip
   ASSERT_TRUE(in.Next());
   EXPECT_EQ(in.Double(ekf_wn), 1.0);

@@ -1,5 +1,7 @@
-// The estimator config: the shipped default.yaml, the built-in copy and the in-class defaults agree;
-// bad keys and values are InputErrors naming file, line and key.
+// The estimator config: the shipped default.yaml, the built-in copy and the in-class defaults
+// agree; bad keys and values are InputErrors naming file, line and key.
+#include "core/estimation/estimator_options.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
@@ -7,12 +9,13 @@
 #include "core/common/error.h"
 #include "core/config/config_node.h"
 #include "core/estimation/default_configs.h"
-#include "core/estimation/estimator_options.h"
 
 namespace aerosens {
 namespace {
 
-std::string Config(const std::string& rel) { return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel; }
+std::string Config(const std::string& rel) {
+  return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel;
+}
 
 void ExpectSame(const EstimatorOptions& a, const EstimatorOptions& b) {
   const EkfOptions& x = a.ekf;
@@ -64,7 +67,8 @@ TEST(EstimatorOptions, BuiltInAircraftIsTheStudyFlyingWing) {
   const Aircraft a = DefaultEstimatorAircraft();
   const Aircraft b = LoadAircraft(Config("aircraft/study_flying_wing.yaml"));
   EXPECT_EQ(a.name, b.name);
-  for (int i = 0; i < kNumParams; ++i) EXPECT_EQ(a.params[i], b.params[i]) << kParamNames[static_cast<std::size_t>(i)];
+  for (int i = 0; i < kNumParams; ++i)
+    EXPECT_EQ(a.params[i], b.params[i]) << kParamNames[static_cast<std::size_t>(i)];
   EXPECT_EQ(a.mass_kg, b.mass_kg);
 }
 
@@ -74,7 +78,8 @@ TEST(EstimatorOptions, ReadsEveryEntryInItsUnit) {
       "  measurement_noise: {theta_deg: 2.0, r_deg_s: 0.25, ay_m_s2: 0.3}\n"
       "  process_noise: {wind_d_m_s2: 0.7, q_rad_s2: 0.05, wind_couples_air_velocity: false}\n"
       "  initial_sigma: {phi_deg: 4.0}\n"
-      "amae: {long_window_s: 20, short_window_s: 3, weight_long: 0.5, weight_short: 0.3, weight_raw: 0.2}\n"
+      "amae: {long_window_s: 20, short_window_s: 3, weight_long: 0.5, weight_short: 0.3, "
+      "weight_raw: 0.2}\n"
       "direct: {gnss_alignment: hold}\n",
       "test.yaml"));
   EXPECT_DOUBLE_EQ(o.ekf.sigma_attitude_rad(1), 2.0 * kDegToRad);
@@ -106,7 +111,8 @@ TEST(EstimatorOptions, BadInputNamesFileLineAndKey) {
   EXPECT_NE(negative.find("airspeed_m_s"), std::string::npos) << negative;
   const std::string wrong_type = ErrorOf("amae:\n  long_window_s: long\n");
   EXPECT_NE(wrong_type.find("long_window_s"), std::string::npos) << wrong_type;
-  const std::string weights = ErrorOf("amae: {weight_long: 0.5, weight_short: 0.5, weight_raw: 0.2}\n");
+  const std::string weights =
+      ErrorOf("amae: {weight_long: 0.5, weight_short: 0.5, weight_raw: 0.2}\n");
   EXPECT_NE(weights.find("sum"), std::string::npos) << weights;
   const std::string windows = ErrorOf("amae: {long_window_s: 1, short_window_s: 2}\n");
   EXPECT_NE(windows.find("greater"), std::string::npos) << windows;

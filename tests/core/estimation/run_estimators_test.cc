@@ -1,6 +1,8 @@
 // RunEstimators on flight logs: the filter driven by the real simulator (noiseless log converges to
 // the true wind; irregular GNSS with dropouts), and bad input (missing streams and columns named,
 // non-finite samples skipped and counted, too-short logs rejected).
+#include "core/estimation/run_estimators.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 
 #include "core/atmosphere/isa.h"
 #include "core/common/error.h"
-#include "core/estimation/run_estimators.h"
 #include "core/metrics/metrics.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulator.h"
@@ -17,7 +18,9 @@
 namespace aerosens {
 namespace {
 
-std::string Config(const std::string& rel) { return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel; }
+std::string Config(const std::string& rel) {
+  return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel;
+}
 
 Scenario ShortSteady(double duration_s) {
   Scenario s = LoadScenario(Config("scenarios/steady.yaml"));
@@ -52,8 +55,9 @@ TEST(RunEstimators, NoiselessLogConvergesToTheTrueWind) {
   const FlightLog log = Simulate(s, 1);
   const Estimates e = RunEstimators(log, s.truth_aircraft, EstimatorOptions{});
   ASSERT_EQ(e.ekf.status, "ok") << e.ekf.reason;
-  // The filter starts from the measurements (airspeed along the lift-inverted alpha, zero sideslip),
-  // so its initial wind is off; after convergence it must sit on the truth (steady: 5, 5, -1).
+  // The filter starts from the measurements (airspeed along the lift-inverted alpha, zero
+  // sideslip), so its initial wind is off; after convergence it must sit on the truth (steady: 5,
+  // 5, -1).
   const std::size_t n = e.ekf.size();
   ASSERT_GT(n, 3000u);
   double max_err = 0.0;
@@ -69,7 +73,8 @@ TEST(RunEstimators, NoiselessLogConvergesToTheTrueWind) {
   EXPECT_NEAR(m.mean_CL, m.true_mean_CL, 1e-3);
   EXPECT_NEAR(m.mean_CD, m.true_mean_CD, 1e-4);
   // The direct calculation is exact up to GNSS interpolation on noiseless data.
-  const WindMetrics d = ComputeWindMetrics(e.direct, log.truth, log.ins.t.front(), MetricsOptions{});
+  const WindMetrics d =
+      ComputeWindMetrics(e.direct, log.truth, log.ins.t.front(), MetricsOptions{});
   EXPECT_LT(d.rmse_hspeed, 0.02);
 }
 
@@ -82,7 +87,8 @@ TEST(RunEstimators, IrregularGnssWithDropoutsAtFiveHertz) {
   ASSERT_LT(log.gnss.size(), 160u);  // 200 epochs, about 30 % lost
   const Estimates e = RunEstimators(log, s.truth_aircraft, EstimatorOptions{});
   ASSERT_EQ(e.ekf.status, "ok") << e.ekf.reason;
-  EXPECT_EQ(e.ekf_diagnostics.fusions[static_cast<int>(EkfSensor::kGnss)], static_cast<std::int64_t>(log.gnss.size()) - 1);
+  EXPECT_EQ(e.ekf_diagnostics.fusions[static_cast<int>(EkfSensor::kGnss)],
+            static_cast<std::int64_t>(log.gnss.size()) - 1);
   const WindMetrics m = ComputeWindMetrics(e.ekf, log.truth, log.ins.t.front(), MetricsOptions{});
   EXPECT_LT(m.rmse_hspeed, 0.25);
   EXPECT_LT(m.rmse_hdir_deg, 2.5);
@@ -128,11 +134,28 @@ TEST(RunEstimators, NonFiniteSamplesAreSkippedAndCounted) {
   EXPECT_EQ(d.skipped_ins_samples, 1);
   EXPECT_EQ(e.ekf.size(), log.ins.size() - 1);
   for (std::size_t i = 0; i < e.ekf.size(); ++i) {
-    ASSERT_TRUE(std::isfinite(e.ekf.wn[i]) && std::isfinite(e.ekf.we[i]) && std::isfinite(e.ekf.wd[i]) &&
-                std::isfinite(e.ekf.cl[i]) && std::isfinite(e.ekf.cd[i]))
+    ASSERT_TRUE(std::isfinite(e.ekf.wn[i]) && std::isfinite(e.ekf.we[i]) &&
+                std::isfinite(e.ekf.wd[i]) && std::isfinite(e.ekf.cl[i]) &&
+                std::isfinite(e.ekf.cd[i]))
         << "sample " << i;
     ASSERT_TRUE(std::isfinite(e.ekf_amae.wn[i])) << "sample " << i;
   }
+}
+
+TEST(RunEstimators, DivergenceStopsTheRunWithAStatus) {
+  const Scenario s = ShortSteady(10.0);
+  const FlightLog log = Simulate(s, 8);
+  Aircraft absurd = s.truth_aircraft;
+  absurd.params[kTp] = 1e306;  // thrust overflows: the state goes non-finite
+  const Estimates e = RunEstimators(log, absurd, EstimatorOptions{});
+  EXPECT_EQ(e.ekf.status, "diverged");
+  EXPECT_NE(e.ekf.reason.find("non-finite"), std::string::npos) << e.ekf.reason;
+  EXPECT_LT(e.ekf.size(), log.ins.size());
+  for (std::size_t i = 0; i < e.ekf.size(); ++i) ASSERT_TRUE(std::isfinite(e.ekf.wn[i]));
+  EXPECT_EQ(e.ekf_amae.status, "diverged");
+  const WindMetrics m = ComputeWindMetrics(e.ekf, log.truth, log.ins.t.front(), MetricsOptions{});
+  EXPECT_EQ(m.status, "diverged");
+  EXPECT_TRUE(std::isnan(m.rmse_vertical));
 }
 
 TEST(RunEstimators, MissingStreamsAndColumnsAreNamed) {
@@ -148,8 +171,9 @@ TEST(RunEstimators, MissingStreamsAndColumnsAreNamed) {
   {
     FlightLog log = good;
     log.controls = ControlStream{};
-    EXPECT_NE(InputErrorMessage([&] { RunEstimators(log, ac, EstimatorOptions{}); }).find("'controls'"),
-              std::string::npos);
+    EXPECT_NE(
+        InputErrorMessage([&] { RunEstimators(log, ac, EstimatorOptions{}); }).find("'controls'"),
+        std::string::npos);
   }
   {
     FlightLog log = good;
@@ -168,7 +192,8 @@ TEST(RunEstimators, MissingStreamsAndColumnsAreNamed) {
 TEST(RunEstimators, TooShortLogIsAnError) {
   Scenario s = ShortSteady(0.05);  // 5 INS samples at 100 Hz
   const FlightLog log = Simulate(s, 6);
-  const std::string msg = InputErrorMessage([&] { RunEstimators(log, s.truth_aircraft, EstimatorOptions{}); });
+  const std::string msg =
+      InputErrorMessage([&] { RunEstimators(log, s.truth_aircraft, EstimatorOptions{}); });
   EXPECT_NE(msg.find("too short"), std::string::npos) << msg;
 }
 
@@ -176,7 +201,8 @@ TEST(RunEstimators, NoUsableGnssBeforeTheEndIsAnError) {
   const Scenario s = ShortSteady(5.0);
   FlightLog log = Simulate(s, 7);
   for (double& v : log.gnss.vn) v = std::numeric_limits<double>::quiet_NaN();
-  const std::string msg = InputErrorMessage([&] { RunEstimators(log, s.truth_aircraft, EstimatorOptions{}); });
+  const std::string msg =
+      InputErrorMessage([&] { RunEstimators(log, s.truth_aircraft, EstimatorOptions{}); });
   EXPECT_NE(msg.find("cannot initialise"), std::string::npos) << msg;
 }
 

@@ -1,12 +1,15 @@
-// Scenario-level claims of the estimator (issue "The aerodynamic-model EKF, AMAE, ..."), on a reduced
-// run so that the test stays fast: the four shipped scenarios shortened to 60 s, seeds 1 and 2, default
-// sensors, turbulence and estimator settings. The full 10-seed, 90 s table is in docs/method.md
-// (scripts/method_results.sh).
+// Scenario-level claims of the estimator (issue "The aerodynamic-model EKF, AMAE, ..."), on a
+// reduced run so that the test stays fast: the four shipped scenarios shortened to 60 s, seeds 1
+// and 2, default sensors, turbulence and estimator settings. The full 10-seed, 90 s table is in
+// docs/method.md (scripts/method_results.sh).
 //   - the EKF without vanes beats the direct calculation with vanes on all three wind metrics;
 //   - EKF against the total wind: hspeed RMSE <= 0.2 m/s, direction <= 2 deg, vertical <= 0.2 m/s;
 //   - AMAE lowers the RMSE against the profile in the steady scenario;
-//   - model errors: estimated alpha moves opposite to a CL0 error, estimated C_D with a CD0 error (small
+//   - model errors: estimated alpha moves opposite to a CL0 error, estimated C_D with a CD0 error
+//   (small
 //     and large errors), and the vertical RMSE is smallest at zero error.
+#include "core/evaluation/evaluate.h"
+
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -16,14 +19,15 @@
 
 #include "core/common/error.h"
 #include "core/estimation/default_configs.h"
-#include "core/evaluation/evaluate.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulator.h"
 
 namespace aerosens {
 namespace {
 
-std::string Config(const std::string& rel) { return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel; }
+std::string Config(const std::string& rel) {
+  return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel;
+}
 
 constexpr int kSeeds = 2;
 constexpr double kDurationS = 60.0;
@@ -41,7 +45,8 @@ class EvaluateTest : public ::testing::Test {
       ScenarioLogs& s = (*logs_)[name];
       s.scenario = LoadScenario(Config(std::string("scenarios/") + name + ".yaml"));
       s.scenario.sim.duration_s = kDurationS;
-      for (int seed = 1; seed <= kSeeds; ++seed) s.logs.push_back(Simulate(s.scenario, static_cast<std::uint64_t>(seed)));
+      for (int seed = 1; seed <= kSeeds; ++seed)
+        s.logs.push_back(Simulate(s.scenario, static_cast<std::uint64_t>(seed)));
     }
   }
   static void TearDownTestSuite() {
@@ -50,18 +55,21 @@ class EvaluateTest : public ::testing::Test {
   }
 
   // Mean over the seeds of each estimator's metrics.
-  static std::map<std::string, WindMetrics> MeanMetrics(const std::string& scenario, const Aircraft& estimator_aircraft) {
+  static std::map<std::string, WindMetrics> MeanMetrics(const std::string& scenario,
+                                                        const Aircraft& estimator_aircraft) {
     const ScenarioLogs& s = logs_->at(scenario);
     std::map<std::string, WindMetrics> mean;
     for (const FlightLog& log : s.logs) {
-      const RunResult r = EvaluateLog(log, estimator_aircraft, DefaultEstimatorOptions(), MetricsOptions{});
+      const RunResult r =
+          EvaluateLog(log, estimator_aircraft, DefaultEstimatorOptions(), MetricsOptions{});
       for (const auto& [name, m] : r.estimators) {
         EXPECT_EQ(m.status, "ok") << scenario << " " << name << ": " << m.reason;
         WindMetrics& acc = mean[name];
-        for (auto field : {&WindMetrics::rmse_hspeed, &WindMetrics::rmse_hdir_deg, &WindMetrics::rmse_vertical,
-                           &WindMetrics::rmse_profile_hspeed, &WindMetrics::rmse_profile_hdir_deg,
-                           &WindMetrics::rmse_profile_vertical, &WindMetrics::mean_alpha_deg, &WindMetrics::mean_CD,
-                           &WindMetrics::mean_CL}) {
+        for (auto field :
+             {&WindMetrics::rmse_hspeed, &WindMetrics::rmse_hdir_deg, &WindMetrics::rmse_vertical,
+              &WindMetrics::rmse_profile_hspeed, &WindMetrics::rmse_profile_hdir_deg,
+              &WindMetrics::rmse_profile_vertical, &WindMetrics::mean_alpha_deg,
+              &WindMetrics::mean_CD, &WindMetrics::mean_CL}) {
           acc.*field += m.*field / kSeeds;
         }
       }
@@ -126,7 +134,8 @@ TEST_F(EvaluateTest, ModelErrorsMoveAlphaAndDragTheExpectedWay) {
 
 TEST_F(EvaluateTest, ResultJsonHasTheDocumentedForm) {
   const ScenarioLogs& s = logs_->at("abrupt");
-  const RunResult r = EvaluateLog(s.logs.front(), s.scenario.truth_aircraft, DefaultEstimatorOptions(), MetricsOptions{});
+  const RunResult r = EvaluateLog(s.logs.front(), s.scenario.truth_aircraft,
+                                  DefaultEstimatorOptions(), MetricsOptions{});
   EXPECT_EQ(r.scenario, "abrupt");
   EXPECT_EQ(r.seed, 1u);
   const YAML::Node j = YAML::Load(RunResultToJson(r));
@@ -136,15 +145,17 @@ TEST_F(EvaluateTest, ResultJsonHasTheDocumentedForm) {
   for (const char* name : {"direct", "ekf", "ekf_amae"}) {
     const YAML::Node m = j["estimators"][name];
     ASSERT_TRUE(m.IsMap()) << name;
-    for (const char* key : {"rmse_hspeed", "rmse_hdir_deg", "rmse_vertical", "rmse_profile_hspeed",
-                            "rmse_profile_hdir_deg", "rmse_profile_vertical", "mean_alpha_deg", "mean_CL", "mean_CD",
-                            "true_mean_alpha_deg", "true_mean_CL", "true_mean_CD", "bias_wn", "bias_we", "bias_wd"}) {
+    for (const char* key :
+         {"rmse_hspeed", "rmse_hdir_deg", "rmse_vertical", "rmse_profile_hspeed",
+          "rmse_profile_hdir_deg", "rmse_profile_vertical", "mean_alpha_deg", "mean_CL", "mean_CD",
+          "true_mean_alpha_deg", "true_mean_CL", "true_mean_CD", "bias_wn", "bias_we", "bias_wd"}) {
       ASSERT_TRUE(m[key].IsDefined()) << name << "." << key;
       EXPECT_DOUBLE_EQ(m[key].as<double>(), m[key].as<double>());
     }
     EXPECT_EQ(m["status"].as<std::string>(), "ok");
   }
-  EXPECT_DOUBLE_EQ(j["estimators"]["ekf"]["rmse_vertical"].as<double>(), r.estimators.at("ekf").rmse_vertical);
+  EXPECT_DOUBLE_EQ(j["estimators"]["ekf"]["rmse_vertical"].as<double>(),
+                   r.estimators.at("ekf").rmse_vertical);
   EXPECT_TRUE(j["ekf_mean_nis"]["gnss"].IsDefined());
 }
 
@@ -163,9 +174,11 @@ TEST_F(EvaluateTest, RunScenarioIsSimulatePlusEvaluateLog) {
   Scenario sc = logs_->at("steady").scenario;
   sc.sim.duration_s = 20.0;
   FlightLog log;
-  const RunResult r = RunScenario(sc, sc.truth_aircraft, DefaultEstimatorOptions(), 9, MetricsOptions{}, &log);
+  const RunResult r =
+      RunScenario(sc, sc.truth_aircraft, DefaultEstimatorOptions(), 9, MetricsOptions{}, &log);
   EXPECT_EQ(r.seed, 9u);
-  const RunResult again = EvaluateLog(Simulate(sc, 9), sc.truth_aircraft, DefaultEstimatorOptions(), MetricsOptions{});
+  const RunResult again =
+      EvaluateLog(Simulate(sc, 9), sc.truth_aircraft, DefaultEstimatorOptions(), MetricsOptions{});
   EXPECT_EQ(RunResultToJson(r), RunResultToJson(again));
   EXPECT_NEAR(log.ins.t.back(), 20.0, 0.011);
 }

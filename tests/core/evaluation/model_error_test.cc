@@ -1,15 +1,18 @@
 // Parsing and applying --error NAME=VALUE[%] model errors (estimator copy only).
+#include "core/evaluation/model_error.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "core/common/error.h"
-#include "core/evaluation/model_error.h"
 
 namespace aerosens {
 namespace {
 
-std::string Config(const std::string& rel) { return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel; }
+std::string Config(const std::string& rel) {
+  return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel;
+}
 
 TEST(ModelError, AbsoluteAndRelativeForms) {
   const CoefficientError a = ParseCoefficientError("CL0=+0.05");

@@ -1,4 +1,6 @@
 // Wind metrics on hand-made series whose errors are known in closed form.
+#include "core/metrics/metrics.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,7 +8,6 @@
 
 #include "core/common/error.h"
 #include "core/math/types.h"
-#include "core/metrics/metrics.h"
 
 namespace aerosens {
 namespace {
@@ -46,10 +47,12 @@ EstimateSeries Constant(double wn, double we, double wd, double dt = 0.1, double
 }
 
 TEST(Metrics, ConstantOffsetsGiveClosedFormErrors) {
-  const WindMetrics m = ComputeWindMetrics(Constant(3.1, 4.0, -0.8), Truth(), 0.0, MetricsOptions{});
+  const WindMetrics m =
+      ComputeWindMetrics(Constant(3.1, 4.0, -0.8), Truth(), 0.0, MetricsOptions{});
   ASSERT_EQ(m.status, "ok");
   EXPECT_NEAR(m.rmse_hspeed, std::hypot(3.1, 4.0) - 5.0, 1e-12);
-  EXPECT_NEAR(m.rmse_hdir_deg, std::abs(std::atan2(4.0, 3.1) - std::atan2(4.0, 3.0)) * kRadToDeg, 1e-10);
+  EXPECT_NEAR(m.rmse_hdir_deg, std::abs(std::atan2(4.0, 3.1) - std::atan2(4.0, 3.0)) * kRadToDeg,
+              1e-10);
   EXPECT_NEAR(m.rmse_vertical, 0.2, 1e-12);
   EXPECT_NEAR(m.bias_wn, 0.1, 1e-12);
   EXPECT_NEAR(m.bias_we, 0.0, 1e-12);
@@ -104,7 +107,8 @@ TEST(Metrics, SettlingTimeExcludesTheStart) {
 
 TEST(Metrics, TruthIsInterpolatedAtEstimateTimes) {
   TruthStream truth = Truth();
-  for (std::size_t i = 0; i < truth.size(); ++i) truth.wd[i] = -1.0 + 0.1 * truth.t[i];  // linear in t
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    truth.wd[i] = -1.0 + 0.1 * truth.t[i];  // linear in t
   EstimateSeries est = Constant(3.0, 4.0, 0.0, 0.013, 29.9);
   for (std::size_t i = 0; i < est.size(); ++i) est.wd[i] = -1.0 + 0.1 * est.t[i];
   const WindMetrics m = ComputeWindMetrics(est, truth, 0.0, MetricsOptions{});
@@ -128,7 +132,8 @@ TEST(Metrics, NonOkSeriesAndNonFiniteSamples) {
   EXPECT_EQ(g.samples, 200);
   EXPECT_NEAR(g.rmse_hspeed, 0.0, 1e-12);
 
-  const WindMetrics none = ComputeWindMetrics(Constant(3.0, 4.0, -1.0, 0.1, 5.0), Truth(), 0.0, MetricsOptions{});
+  const WindMetrics none =
+      ComputeWindMetrics(Constant(3.0, 4.0, -1.0, 0.1, 5.0), Truth(), 0.0, MetricsOptions{});
   EXPECT_EQ(none.status, "no_data");
   EXPECT_THROW(ComputeWindMetrics(gaps, TruthStream{}, 0.0, MetricsOptions{}), InputError);
 }
