@@ -5,16 +5,15 @@
 // BM_IdentCostJacobian: one evaluation of the cost, the residuals and the sparse Jacobian of the
 // fit problem through ceres::Problem::Evaluate: the SampleResidual functor of
 // identification/residuals.h with Ceres autodiff, one residual block per sample of the fit window,
-// parameter blocks as in the fit (the free coefficients, the two wind knots around each sample).
-// "items" are samples (residual blocks).
+// parameter blocks as in the fit (the free coefficients, the two wind knots around each sample),
+// plus the wind-smoothness blocks between knots: the problem the fit solves, at the prior.
+// "items" are samples.
 //
 // BM_IdentFit: FitFlightLog on the simulated log: data preparation and flight-path reconstruction,
 // the Ceres solve, covariance, identifiability and validation, without writing anything.
 #include <benchmark/benchmark.h>
 #include <ceres/ceres.h>
 
-#include <algorithm>
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -25,6 +24,7 @@
 #include "identification/fit.h"
 #include "identification/fit_data.h"
 #include "identification/fit_job.h"
+#include "identification/fit_problem.h"
 #include "identification/residuals.h"
 
 namespace aerosens::bench {
@@ -54,92 +54,33 @@ const IdentInputs& Inputs() {
   return *inputs;
 }
 
-// The fit problem at the prior, built from the public residual functor.
-class CostProblem {
- public:
-  explicit CostProblem(const IdentInputs& in) : in_(in), mp_(in.prior.mass_kg, in.prior.Inertia()) {
-    const FitOptions& o = in.job.options;
-    channels_ = SelectChannels(o, in.fit);
-    layout_.free_params = o.free_params;
-    layout_.wind_knots = o.wind.model == WindModel::kFixed      ? 0
-                         : o.wind.model == WindModel::kConstant ? 1
-                                                                : 2;
-    layout_.accel_axes = o.biases.accel_axes;
-    layout_.airspeed_scale = o.biases.airspeed_scale;
-    layout_.fixed_wind_ned = o.wind.fixed_ned;
-    knots_ = MakeWindKnots(o.wind, in.fit.t_begin(), in.fit.t_end());
-    if (layout_.wind_knots == 2 && knots_.wind_ned.size() < 2) layout_.wind_knots = 1;
-    coeffs_.clear();
-    for (int p : layout_.free_params) coeffs_.push_back(in.prior.params[p]);
-    wind_.assign(3 * std::max<std::size_t>(knots_.wind_ned.size(), 1), 0.0);
-    bias_ = {0.0, 0.0, 0.0};
-    ceres::Problem::Options po;
-    problem_ = std::make_unique<ceres::Problem>(po);
-    for (const FitSample& s : in.fit.samples) {
-      std::size_t j = 0;
-      double lambda = 0.0;
-      knots_.Locate(s.t_s, &j, &lambda);
-      auto* cost = new ceres::DynamicAutoDiffCostFunction<SampleResidual, 8>(new SampleResidual(
-          &in.prior, &mp_, &s, in.fit.density_kg_m3, &layout_, &channels_, lambda));
-      std::vector<double*> args;
-      if (!coeffs_.empty()) {
-        cost->AddParameterBlock(static_cast<int>(coeffs_.size()));
-        args.push_back(coeffs_.data());
-      }
-      if (layout_.wind_knots >= 1) {
-        cost->AddParameterBlock(3);
-        args.push_back(&wind_[3 * j]);
-        if (layout_.wind_knots == 2) {
-          cost->AddParameterBlock(3);
-          args.push_back(&wind_[3 * std::min(j + 1, knots_.wind_ned.size() - 1)]);
-        }
-      }
-      for (int i = 0; i < 3; ++i) {
-        if (!layout_.accel_axes[static_cast<std::size_t>(i)]) continue;
-        cost->AddParameterBlock(1);
-        args.push_back(&bias_[static_cast<std::size_t>(i)]);
-      }
-      if (layout_.airspeed_scale) {
-        cost->AddParameterBlock(1);
-        args.push_back(&scale_);
-      }
-      cost->SetNumResiduals(channels_.Count());
-      problem_->AddResidualBlock(cost, nullptr, args);
-    }
-  }
-
-  ceres::Problem& problem() { return *problem_; }
-  std::size_t samples() const { return in_.fit.samples.size(); }
-
- private:
-  const IdentInputs& in_;
-  MassProperties mp_;
-  ChannelSet channels_;
-  ResidualLayout layout_;
-  WindKnots knots_;
-  std::vector<double> coeffs_;
-  std::vector<double> wind_;
-  std::array<double, 3> bias_{};
-  double scale_ = 1.0;
-  std::unique_ptr<ceres::Problem> problem_;
+// The fit problem at the prior: the one FitAerodynamicModel solves (identification/fit_problem.h).
+struct CostProblem {
+  explicit CostProblem(const IdentInputs& in)
+      : channels(SelectChannels(in.job.options, in.fit)),
+        problem(in.fit, in.prior, in.job.options, channels, MakeLayout(in.job.options), &warnings) {}
+  std::vector<std::string> warnings;
+  ChannelSet channels;
+  FitProblem problem;
 };
 
 void BM_IdentCostJacobian(benchmark::State& state) {
-  CostProblem cp(Inputs());
+  const IdentInputs& in = Inputs();
+  CostProblem cp(in);
   ceres::Problem::EvaluateOptions eo;
   eo.num_threads = 1;
   double cost = 0.0;
   std::vector<double> residuals;
   ceres::CRSMatrix jacobian;
   for (auto _ : state) {
-    if (!cp.problem().Evaluate(eo, &cost, &residuals, nullptr, &jacobian)) {
+    if (!cp.problem.problem().Evaluate(eo, &cost, &residuals, nullptr, &jacobian)) {
       state.SkipWithError("ceres::Problem::Evaluate failed");
       break;
     }
     benchmark::DoNotOptimize(jacobian.values.data());
   }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(cp.samples()));
-  state.counters["samples"] = static_cast<double>(cp.samples());
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(in.fit.samples.size()));
+  state.counters["samples"] = static_cast<double>(in.fit.samples.size());
   state.counters["residuals"] = static_cast<double>(residuals.size());
   state.counters["unknowns"] = static_cast<double>(jacobian.num_cols);
 }

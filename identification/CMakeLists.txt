@@ -8,6 +8,7 @@ add_library(aerosens_identification
   residuals.cc
   covariance.cc
   identifiability.cc
+  fit_problem.cc
   fit.cc
   fit_report.cc
   fit_job.cc)

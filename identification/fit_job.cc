@@ -72,7 +72,9 @@ FlightLog AcquireFitLog(const FitJob& job, std::string* description,
                         std::optional<Aircraft>* scenario_truth, std::vector<std::string>* notes) {
   if (!job.log_file.empty()) {
     *description = job.log_file.string();
-    return LoadFlightLog(job.log_file, job.ulog_map, notes);
+    // Non-finite samples are read, then skipped and counted by the fit (fit_data.h).
+    return LoadFlightLog(job.log_file, job.ulog_map, notes,
+                         FlightLogReadOptions{.allow_non_finite_samples = true});
   }
   if (job.scenario.empty())
     throw InputError("no flight log: give log.file or log.simulate in the fit config, or --log");

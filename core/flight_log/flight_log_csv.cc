@@ -271,7 +271,8 @@ void WriteFlightLogCsv(const FlightLog& log, const std::filesystem::path& path) 
   file.Commit();
 }
 
-FlightLog ReadFlightLogCsv(std::istream& in, const std::string& origin) {
+FlightLog ReadFlightLogCsv(std::istream& in, const std::string& origin,
+                           const FlightLogReadOptions& options) {
   CsvReader csv(in, origin);
   FlightLog log;
 
@@ -390,7 +391,7 @@ FlightLog ReadFlightLogCsv(std::istream& in, const std::string& origin) {
                                 "' is not (a stream's cells are all filled or all empty)");
       }
       GroupTime(log, g).push_back(t);
-      const bool finite = MustBeFinite(g);
+      const bool finite = MustBeFinite(g) && !options.allow_non_finite_samples;
       for (std::size_t j = 0; j < gc.csv.size(); ++j) {
         const double v = finite ? csv.FiniteDouble(gc.csv[j]) : csv.Double(gc.csv[j]);
         kColumns[gc.schema[j]].get(log).push_back(v);
@@ -401,14 +402,15 @@ FlightLog ReadFlightLogCsv(std::istream& in, const std::string& origin) {
   return log;
 }
 
-FlightLog ReadFlightLogCsv(const std::filesystem::path& path) {
+FlightLog ReadFlightLogCsv(const std::filesystem::path& path,
+                           const FlightLogReadOptions& options) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path.string() + ": file not found");
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path.string() + ": is a directory, expected a flight log CSV");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot read file");
-  return ReadFlightLogCsv(in, path.string());
+  return ReadFlightLogCsv(in, path.string(), options);
 }
 
 }  // namespace aerosens

@@ -54,8 +54,17 @@ void WriteFlightLogCsv(const FlightLog& log, std::ostream& out);
 // Writes atomically (AtomicFile): the target appears only when complete.
 void WriteFlightLogCsv(const FlightLog& log, const std::filesystem::path& path);
 
+struct FlightLogReadOptions {
+  // Accept nan/inf in the required streams too (every other check stays). For consumers that skip
+  // and count non-finite samples themselves, such as the identification fit; the estimators and
+  // CheckFlightLog need finite required streams.
+  bool allow_non_finite_samples = false;
+};
+
 // Strict readers; `origin` names the source in errors.
-FlightLog ReadFlightLogCsv(std::istream& in, const std::string& origin);
-FlightLog ReadFlightLogCsv(const std::filesystem::path& path);
+FlightLog ReadFlightLogCsv(std::istream& in, const std::string& origin,
+                           const FlightLogReadOptions& options = {});
+FlightLog ReadFlightLogCsv(const std::filesystem::path& path,
+                           const FlightLogReadOptions& options = {});
 
 }  // namespace aerosens

@@ -25,9 +25,9 @@ bool IsUlogFile(const std::filesystem::path& path) {
 }
 
 FlightLog LoadFlightLog(const std::filesystem::path& path, const std::filesystem::path& ulog_map,
-                        std::vector<std::string>* notes) {
+                        std::vector<std::string>* notes, const FlightLogReadOptions& csv_options) {
   if (!std::filesystem::exists(path)) throw InputError(path.string() + ": no such file");
-  if (!IsUlogFile(path)) return ReadFlightLogCsv(path);
+  if (!IsUlogFile(path)) return ReadFlightLogCsv(path, csv_options);
   const UlogMap map = ulog_map.empty() ? DefaultUlogMap() : LoadUlogMap(ulog_map);
   const UlogFile ulog = UlogFile::Load(path);
   std::vector<std::string> local;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/flight_log/flight_log.h"
+#include "core/flight_log/flight_log_csv.h"
 
 namespace aerosens {
 
@@ -17,8 +18,10 @@ bool IsUlogFile(const std::filesystem::path& path);
 
 // InputError on unreadable or bad input (naming the file and the offset, line, topic or field).
 // `notes`, when given, receives the ULog conversion notes and reader warnings (nothing for a CSV).
+// `csv_options` applies to a CSV log.
 FlightLog LoadFlightLog(const std::filesystem::path& path,
                         const std::filesystem::path& ulog_map = {},
-                        std::vector<std::string>* notes = nullptr);
+                        std::vector<std::string>* notes = nullptr,
+                        const FlightLogReadOptions& csv_options = {});
 
 }  // namespace aerosens

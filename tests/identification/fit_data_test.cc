@@ -4,12 +4,20 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/aircraft/parameters.h"
 #include "core/atmosphere/isa.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
+#include "core/flight_log/flight_log_csv.h"
+#include "identification/fit_job.h"
 #include "identification/fit_options.h"
 
 namespace aerosens {
@@ -87,6 +95,69 @@ TEST(PrepareFitData, SkipsAndCountsNonFiniteRows) {
   EXPECT_TRUE(found);
   // The GNSS gap is bridged by interpolation between its neighbours.
   EXPECT_NEAR(d.samples[300].v_ground_ned(0), 15.0 + 0.1 * d.samples[300].t_s, 1e-9);
+}
+
+// A CSV log whose INS cells read "nan" on two rows: the strict reader (estimators) rejects it, naming
+// the line and column; the fit job reads it and the fit skips and counts those rows.
+TEST(PrepareFitData, CsvLogWithNanRowsIsReadByTheFitAndTheRowsCounted) {
+  std::ostringstream csv;
+  WriteFlightLogCsv(LevelLog(), csv);
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(csv.str());
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  std::size_t header = 0;
+  while (lines[header].rfind("t_s,", 0) != 0) ++header;
+  std::vector<std::string> columns;
+  {
+    std::istringstream in(lines[header]);
+    for (std::string c; std::getline(in, c, ',');) columns.push_back(c);
+  }
+  const auto ax_col = static_cast<std::size_t>(
+      std::find(columns.begin(), columns.end(), "ins_ax_m_s2") - columns.begin());
+  ASSERT_LT(ax_col, columns.size());
+  const auto set_cell = [&](std::size_t row, const std::string& value) {
+    std::vector<std::string> cells;
+    std::istringstream in(lines[header + 1 + row]);
+    for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+    cells.resize(columns.size());
+    cells[ax_col] = value;
+    std::string joined;
+    for (std::size_t i = 0; i < cells.size(); ++i) joined += (i ? "," : "") + cells[i];
+    lines[header + 1 + row] = joined;
+  };
+  set_cell(40, "nan");
+  set_cell(41, "NaN");
+  const std::filesystem::path path =
+      std::filesystem::path(::testing::TempDir()) / "aerosens_fit_nan_rows.csv";
+  {
+    std::ofstream out(path);
+    for (const auto& line : lines) out << line << "\n";
+  }
+  const std::size_t bad_line = header + 1 + 40 + 1;  // 1-based line of row 40
+  try {
+    ReadFlightLogCsv(path);
+    ADD_FAILURE() << "the strict reader accepted a nan in a required stream";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path.string() + ":" + std::to_string(bad_line)), std::string::npos) << what;
+    EXPECT_NE(what.find("ins_ax_m_s2"), std::string::npos) << what;
+  }
+  FitJob job;
+  job.log_file = path;
+  std::string description;
+  const FlightLog log = AcquireFitLog(job, &description, nullptr);
+  ASSERT_EQ(log.ins.t.size(), 2001u);
+  EXPECT_TRUE(std::isnan(log.ins.ax[40]));
+  const FitData d = PrepareFitData(log, NoReconstruction());
+  EXPECT_EQ(d.report.skipped_ins_rows, 2u);
+  EXPECT_EQ(d.samples.size(), 2001u - 2u);
+  bool found = false;
+  for (const auto& w : d.report.warnings)
+    found = found || w == "skipped 2 INS rows with non-finite values";
+  EXPECT_TRUE(found);
+  std::filesystem::remove(path);
 }
 
 TEST(PrepareFitData, NamesTheColumnsOfAMissingStream) {
