@@ -99,16 +99,24 @@ using StateVectorT = Eigen::Matrix<T, State::kSize, 1>;
 template <typename T>
 using ObsVectorT = Eigen::Matrix<T, Obs::kSize, 1>;
 
+// Aerodynamic and propulsive forces and moments (body axes) at the state's air-relative velocity and
+// rates, through the shared templated model.
+template <typename T>
+ForcesMoments<T> StateForcesMoments(const EkfModelConstants& k, const StateVectorT<T>& x,
+                                    const Controls<double>& u) {
+  const Controls<T> uc{T(u.delta_a), T(u.delta_e), T(u.delta_p)};
+  const ModelParameters<T> params = k.aircraft.params.template Cast<T>();
+  return ComputeForcesMoments(k.aircraft, params, Vec3<T>(x.template segment<3>(State::kU)),
+                              Vec3<T>(x.template segment<3>(State::kP)), uc, T(k.rho_kg_m3));
+}
+
 // dx/dt = f(x, u) of METHOD.md §6 through the shared templated model.
 template <typename T>
 StateVectorT<T> ProcessDerivative(const EkfModelConstants& k, const StateVectorT<T>& x,
                                   const Controls<double>& u) {
   const Vec3<T> v_air = x.template segment<3>(State::kU);
   const Vec3<T> omega = x.template segment<3>(State::kP);
-  const Controls<T> uc{T(u.delta_a), T(u.delta_e), T(u.delta_p)};
-  const ModelParameters<T> params = k.aircraft.params.template Cast<T>();
-  const ForcesMoments<T> fm =
-      ComputeForcesMoments(k.aircraft, params, v_air, omega, uc, T(k.rho_kg_m3));
+  const ForcesMoments<T> fm = StateForcesMoments(k, x, u);
   StateVectorT<T> d;
   d.template segment<3>(State::kU) =
       TranslationalAcceleration(k.mass, v_air, omega, fm.force_body,
@@ -125,10 +133,7 @@ ObsVectorT<T> Observation(const EkfModelConstants& k, const StateVectorT<T>& x,
                           const Controls<double>& u) {
   const Vec3<T> v_air = x.template segment<3>(State::kU);
   const Vec3<T> omega = x.template segment<3>(State::kP);
-  const Controls<T> uc{T(u.delta_a), T(u.delta_e), T(u.delta_p)};
-  const ModelParameters<T> params = k.aircraft.params.template Cast<T>();
-  const ForcesMoments<T> fm =
-      ComputeForcesMoments(k.aircraft, params, v_air, omega, uc, T(k.rho_kg_m3));
+  const ForcesMoments<T> fm = StateForcesMoments(k, x, u);
   ObsVectorT<T> z;
   z.template segment<3>(Obs::kVn) =
       RotationNedFromBody(x(State::kPsi), x(State::kTheta), x(State::kPhi)) * v_air +
