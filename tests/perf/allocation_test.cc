@@ -3,7 +3,7 @@
 // of tests/core/sim/allocation_counter.cc (so it is a test binary of its own), flies the steady
 // scenario for 20 s, and counts the allocations of whole EKF steps (Predict, BeginUpdate, every
 // fusion, EndStep) with and without the GNSS rows, and of AMAE steps, after construction and a
-// warm-up.
+// warm-up; and RunEkf's allocations do not grow with the log's length.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/aircraft/aircraft.h"
 #include "core/estimation/amae.h"
 #include "core/estimation/ekf.h"
 #include "core/estimation/estimator_options.h"
@@ -192,6 +193,49 @@ TEST_F(AllocationTest, AmaeStepAllocatesNothing) {
   for (std::size_t i = 2; i < tr.size(); ++i) w = amae.Step(Vec3d(tr.wn[i], tr.we[i], tr.wd[i]));
   EXPECT_EQ(AllocationCount() - before, 0) << "over " << tr.size() - 2 << " AMAE steps";
   EXPECT_TRUE(w.allFinite());
+}
+
+// Sub-stepped predictions (a 50 ms gap) and every fusion, on a filter that is not fed from a log.
+TEST(EkfAllocations, FilterStepsDoNotAllocate) {
+  const Aircraft ac =
+      LoadAircraft(std::string(AEROSENS_SOURCE_DIR) + "/configs/aircraft/study_flying_wing.yaml");
+  Ekf ekf(EkfModelConstants(ac, 1.219), EkfOptions{});
+  StateVector x0;
+  x0 << 16.7, 0.0, 0.8, 0.0, 0.0, 0.0, 0.3, 0.03, 0.0, 5.0, 5.0, -1.0;
+  ekf.Initialize(x0);
+  const Controls<double> u{0.0, 0.02, 0.4};
+  const std::int64_t before = AllocationCount();
+  for (int k = 0; k < 5000; ++k) {
+    ekf.Predict(k % 7 == 0 ? 0.05 : 0.01, u);
+    ekf.BeginUpdate(u);
+    ekf.FuseRates(Vec3d(0.001, -0.002, 0.0005));
+    ekf.FuseAttitude(Vec3d(0.3, 0.03, 0.001));
+    ekf.FuseAirspeed(16.72);
+    if (k % 10 == 0) ekf.FuseGnss(Vec3d(21.0, 9.8, -1.0));
+    ekf.FuseAccelerometer(Vec3d(0.1, 0.0, -9.7));
+    ASSERT_TRUE(ekf.EndStep()) << ekf.reason();
+  }
+  EXPECT_EQ(AllocationCount() - before, 0);
+}
+
+// RunEkf reserves its buffers once: the same number of allocations for a 10 s and a 30 s log.
+TEST(EkfAllocations, RunEkfAllocationsDoNotGrowWithLogLength) {
+  Scenario s = LoadScenario(std::string(AEROSENS_SOURCE_DIR) + "/configs/scenarios/steady.yaml");
+  s.sim.duration_s = 10.0;
+  const FlightLog short_log = Simulate(s, 1);
+  s.sim.duration_s = 30.0;
+  const FlightLog long_log = Simulate(s, 1);
+  std::int64_t counts[2];
+  int i = 0;
+  for (const FlightLog* log : {&short_log, &long_log}) {
+    EstimateSeries series;
+    EkfDiagnostics diag;
+    const std::int64_t before = AllocationCount();
+    RunEkf(*log, s.truth_aircraft, EkfOptions{}, &series, &diag);
+    counts[i++] = AllocationCount() - before;
+    ASSERT_EQ(series.status, "ok");
+  }
+  EXPECT_EQ(counts[0], counts[1]);
 }
 
 }  // namespace

@@ -7,5 +7,3 @@ aerosens_add_test(test_core_estimation SOURCES
   run_estimators_test.cc
   estimator_options_test.cc
   estimates_csv_test.cc)
-# Own binary: it replaces the global operator new to count allocations.
-aerosens_add_test(test_core_estimation_alloc SOURCES ekf_alloc_test.cc)
