@@ -1,1 +1,2 @@
 aerosens_add_test(test_core_aircraft SOURCES aero_model_test.cc)
+aerosens_add_test(test_core_aircraft_yaml SOURCES aircraft_yaml_test.cc)

@@ -1,0 +1,46 @@
+// The aircraft file round trip (AircraftToYaml then ParseAircraft): the study aircraft reads back exactly,
+// and an angle limit given in whole degrees is written back as the same whole number.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "core/aircraft/aircraft.h"
+#include "core/config/config_node.h"
+
+namespace aerosens {
+namespace {
+
+TEST(AircraftYaml, RoundTripIsExactAndKeepsWholeDegrees) {
+  const Aircraft ac =
+      LoadAircraft(std::string(AEROSENS_SOURCE_DIR) + "/configs/aircraft/study_flying_wing.yaml");
+  const std::string text = AircraftToYaml(ac, "round trip");
+  EXPECT_NE(text.find("elevon_max_deg: 30\n"), std::string::npos) << text;
+  const Aircraft back = ParseAircraft(ConfigNode::LoadString(text, "round_trip.yaml"));
+  EXPECT_EQ(back.name, ac.name);
+  EXPECT_EQ(back.mass_kg, ac.mass_kg);
+  EXPECT_EQ(back.jx_kgm2, ac.jx_kgm2);
+  EXPECT_EQ(back.jy_kgm2, ac.jy_kgm2);
+  EXPECT_EQ(back.jz_kgm2, ac.jz_kgm2);
+  EXPECT_EQ(back.jxz_kgm2, ac.jxz_kgm2);
+  EXPECT_EQ(back.wing_area_m2, ac.wing_area_m2);
+  EXPECT_EQ(back.span_m, ac.span_m);
+  EXPECT_EQ(back.chord_m, ac.chord_m);
+  EXPECT_EQ(back.elevon_max_rad, ac.elevon_max_rad);
+  for (std::size_t i = 0; i < kParamNames.size(); ++i)
+    EXPECT_EQ(back.params[static_cast<int>(i)], ac.params[static_cast<int>(i)]) << kParamNames[i];
+}
+
+// Not every double in radians is reachable through deg * pi / 180: such a limit reads back within
+// one unit in the last place.
+TEST(AircraftYaml, AnAwkwardLimitReadsBackWithinOneUlp) {
+  Aircraft ac =
+      LoadAircraft(std::string(AEROSENS_SOURCE_DIR) + "/configs/aircraft/study_flying_wing.yaml");
+  ac.elevon_max_rad = 0.4321;  // not a short figure in degrees
+  const Aircraft back = ParseAircraft(ConfigNode::LoadString(AircraftToYaml(ac), "awkward.yaml"));
+  EXPECT_GE(back.elevon_max_rad, std::nextafter(ac.elevon_max_rad, 0.0));
+  EXPECT_LE(back.elevon_max_rad, std::nextafter(ac.elevon_max_rad, 1.0));
+}
+
+}  // namespace
+}  // namespace aerosens
