@@ -111,5 +111,38 @@ BENCHMARK(BM_SweepThroughput)
     ->MeasureProcessCPUTime()
     ->Iterations(1);
 
+// The main job: `make demo`'s sweep, configs/sweeps/study.yaml (29 design points x 16 seeds = 464
+// runs of 90 s) with its analysis, exactly as `aerosens sweep` runs it (RunStudy), at 1 thread and
+// at every hardware thread, common random numbers on. One iteration each: the time is the study's
+// wall-clock time (issue 4's target: under 10 s on 2 cores).
+void BM_StudySweep(benchmark::State& state) {
+  sweeps::EngineOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  ScratchDir scratch;
+  std::uint64_t runs = 0, failed = 0;
+  int n = 0;
+  for (auto _ : state) {
+    const std::filesystem::path dir = scratch.path() / ("study_" + std::to_string(n++));
+    const sweeps::SweepSummary s = sweeps::RunStudy(
+        std::string(AEROSENS_SOURCE_DIR) + "/configs/sweeps/study.yaml", dir, options);
+    runs += s.runs_executed;
+    failed += s.runs_failed;
+    state.PauseTiming();
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+    state.ResumeTiming();
+  }
+  if (failed > 0) state.SkipWithError("some study runs failed");
+  state.SetItemsProcessed(static_cast<std::int64_t>(runs));
+}
+BENCHMARK(BM_StudySweep)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(std::max(1, static_cast<int>(std::thread::hardware_concurrency())))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(1);
+
 }  // namespace
 }  // namespace aerosens::bench
