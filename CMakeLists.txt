@@ -34,6 +34,12 @@ find_package(yaml-cpp REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
+# Optional MPI sweep backend (docs/cluster.md): ON when an MPI C++ library is found.
+find_package(MPI COMPONENTS CXX QUIET)
+option(AEROSENS_MPI "Build the MPI sweep backend (mpirun -n N aerosens sweep ...)" ${MPI_CXX_FOUND})
+if(AEROSENS_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "AEROSENS_MPI=ON but no MPI C++ library was found (apt-get install libopenmpi-dev openmpi-bin)")
+endif()
 
 # Git revision, recorded in study.json and logs for provenance.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

@@ -1,10 +1,16 @@
-// `aerosens sweep STUDY.yaml -o DIR [--threads N] [--resume] [--no-crn]`: runs a study's
-// model-error sweep in parallel (sweeps/engine.h), writes DIR/results.csv, study.json and
+// `aerosens sweep STUDY.yaml -o DIR [--threads N] [--resume] [--no-crn] [--shard K/N]`: runs a
+// study's model-error sweep in parallel (sweeps/engine.h), writes DIR/results.csv, study.json and
 // design.csv, then the analysis files (sweeps/analysis.h). Progress goes to stderr: a bar on a
 // terminal, plain lines otherwise.
+//
+// Scale-out (docs/cluster.md): `--shard K/N` runs shard K of N into a shard directory (no
+// analysis; `aerosens merge` combines the shards). Under an MPI launcher (mpirun, srun; detected
+// from its environment, sweeps/mpi_launch.h) a build with AEROSENS_MPI initialises MPI and runs
+// the sweep across the ranks (sweeps/mpi_backend.h); without a launcher no MPI call is made.
 #include <unistd.h>
 
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -14,7 +20,12 @@
 #include "core/common/error.h"
 #include "sweeps/analysis.h"
 #include "sweeps/engine.h"
+#include "sweeps/mpi_launch.h"
+#include "sweeps/shard.h"
 #include "sweeps/study_model.h"
+#ifdef AEROSENS_HAVE_MPI
+#include "sweeps/mpi_backend.h"
+#endif
 
 namespace aerosens::cli {
 namespace {
@@ -26,11 +37,11 @@ struct SweepArgs {
   bool resume = false;
   bool no_crn = false;
   double progress_interval_s = 5.0;
+  std::string shard;           // "K/N" or empty
+  double rank_timeout_s = 60.0;  // s, MPI only
 };
 
-int RunSweepCommand(const SweepArgs& args) {
-  sweeps::StudyModel model(sweeps::LoadStudySpec(args.study));
-  const sweeps::StudyPlan plan = model.BuildPlan();
+sweeps::EngineOptions MakeOptions(const SweepArgs& args) {
   sweeps::EngineOptions options;
   options.threads = args.threads;
   options.resume = args.resume;
@@ -38,17 +49,17 @@ int RunSweepCommand(const SweepArgs& args) {
   options.progress = &std::cerr;
   options.progress_terminal = ::isatty(STDERR_FILENO) != 0;
   options.progress_interval_s = args.progress_interval_s;
+  if (!args.shard.empty()) options.shard = sweeps::ParseShard(args.shard);
+  return options;
+}
+
+void PrintResult(const SweepArgs& args, const sweeps::StudyPlan& plan,
+                 const sweeps::EngineOptions& options, const sweeps::SweepSummary& s,
+                 const std::string& where) {
   const std::filesystem::path dir(args.output);
-  const std::string threads =
-      args.threads > 0 ? std::to_string(args.threads) + " threads" : "all cores";
-  std::fprintf(stderr, "sweep: study '%s': %zu design points x %zu seeds = %llu runs on %s%s\n",
-               plan.study_name.c_str(), plan.num_points(), plan.replications(),
-               static_cast<unsigned long long>(plan.num_runs()), threads.c_str(),
-               args.no_crn ? ", common random numbers off" : "");
-  const sweeps::SweepSummary s =
-      sweeps::RunSweep(plan, model.Functions(), model.Provenance(), options, dir);
-  const sweeps::AnalysisSummary a = sweeps::AnalyzeStudy(dir);
-  std::printf("study         %s\n", plan.study_name.c_str());
+  std::printf("study         %s%s\n", plan.study_name.c_str(),
+              options.shard.enabled() ? (" (shard " + options.shard.ToString() + ")").c_str()
+                                      : "");
   std::printf(
       "runs          %llu total: %llu run now, %llu kept from before; %llu failed (%llu rows)\n",
       static_cast<unsigned long long>(s.runs_total),
@@ -57,16 +68,118 @@ int RunSweepCommand(const SweepArgs& args) {
       static_cast<unsigned long long>(s.runs_failed),
       static_cast<unsigned long long>(s.rows_failed));
   std::printf(
-      "time          %.2f s wall on %d thread(s) (%llu truth flights simulated, %.2f s; estimators "
-      "%.2f s, "
-      "thread-seconds)\n",
-      s.wall_s, s.threads, static_cast<unsigned long long>(s.simulations), s.simulate_thread_s,
-      s.evaluate_thread_s);
+      "time          %.2f s wall on %s (%llu truth flights simulated, %.2f s; estimators "
+      "%.2f s, thread-seconds)\n",
+      s.wall_s, where.c_str(), static_cast<unsigned long long>(s.simulations),
+      s.simulate_thread_s, s.evaluate_thread_s);
   std::printf("results       %s\n", (dir / "results.csv").string().c_str());
+  if (options.shard.enabled()) {
+    std::printf("next          when all %d shards are done: aerosens merge DIR... -o OUT\n",
+                options.shard.count);
+    return;
+  }
+  const sweeps::AnalysisSummary a = sweeps::AnalyzeStudy(dir);
   std::printf("analysis      ");
   for (std::size_t i = 0; i < a.files.size(); ++i)
     std::printf("%s%s", i ? ", " : "", a.files[i].c_str());
   std::printf(" (%zu of %zu design points with failed runs)\n", a.points_with_failures, a.points);
+}
+
+#ifdef AEROSENS_HAVE_MPI
+int RunMpiSweep(const SweepArgs& args) {
+  sweeps::mpi::Session mpi(nullptr, nullptr);
+  // Every rank loads the spec; all stop together if one of them cannot.
+  std::unique_ptr<sweeps::StudyModel> model;
+  sweeps::StudyPlan plan;
+  sweeps::EngineOptions options;
+  int code = 0;
+  std::exception_ptr error;
+  try {
+    options = MakeOptions(args);
+    model = std::make_unique<sweeps::StudyModel>(sweeps::LoadStudySpec(args.study));
+    plan = model->BuildPlan();
+  } catch (const InputError&) {
+    code = kExitBadInput;
+    error = std::current_exception();
+  } catch (...) {
+    code = kExitJobFailed;
+    error = std::current_exception();
+  }
+  const int all = sweeps::mpi::AgreeOnCode(code);
+  const int root_code = sweeps::mpi::BroadcastFromRoot(code);
+  if (all != 0) {
+    if (mpi.rank() == 0) {
+      if (error) std::rethrow_exception(error);
+      throw InputError("another MPI rank could not load " + args.study + " (see its message)");
+    }
+    if (error && root_code == 0) {  // rank 0 reports its own error, the same as ours
+      try {
+        std::rethrow_exception(error);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "aerosens: MPI rank %d: error: %s\n", mpi.rank(), e.what());
+      }
+    }
+    return all;
+  }
+  if (mpi.rank() == 0) {
+    std::fprintf(stderr,
+                 "sweep: study '%s': %zu design points x %zu seeds = %llu runs%s on %d MPI "
+                 "ranks (%s each)%s\n",
+                 plan.study_name.c_str(), plan.num_points(), plan.replications(),
+                 static_cast<unsigned long long>(plan.num_runs()),
+                 options.shard.enabled() ? (", shard " + options.shard.ToString()).c_str() : "",
+                 mpi.size(),
+                 args.threads > 0 ? (std::to_string(args.threads) + " threads").c_str()
+                                  : "all their cores",
+                 args.no_crn ? ", common random numbers off" : "");
+  } else {
+    options.progress = nullptr;
+  }
+  sweeps::mpi::MpiOptions mpi_options;
+  mpi_options.rank_timeout_s = args.rank_timeout_s;
+  try {
+    const sweeps::SweepSummary s = sweeps::mpi::RunSweepMpi(
+        mpi, plan, model->Functions(), model->Provenance(), options, mpi_options,
+        std::filesystem::path(args.output));
+    if (mpi.rank() == 0) {
+      PrintResult(args, plan, options, s,
+                  std::to_string(mpi.size()) + " MPI ranks (" + std::to_string(s.threads) +
+                      " thread(s) on rank 0)");
+    }
+  } catch (const sweeps::mpi::PeerFailed& e) {
+    return e.code;
+  }
+  return kExitOk;
+}
+#endif
+
+int RunSweepCommand(const SweepArgs& args) {
+  const int launched = sweeps::MpiLaunchSize();
+#ifdef AEROSENS_HAVE_MPI
+  if (launched > 0) return RunMpiSweep(args);
+#else
+  if (launched > 1) {
+    throw InputError(
+        "started by an MPI launcher with " + std::to_string(launched) +
+        " ranks, but this aerosens was built without MPI (AEROSENS_MPI=OFF): every rank would run "
+        "the whole study into the same directory; rebuild with MPI or use --shard K/N "
+        "(docs/cluster.md)");
+  }
+#endif
+  const sweeps::EngineOptions options = MakeOptions(args);
+  sweeps::StudyModel model(sweeps::LoadStudySpec(args.study));
+  const sweeps::StudyPlan plan = model.BuildPlan();
+  const std::filesystem::path dir(args.output);
+  const std::string threads =
+      args.threads > 0 ? std::to_string(args.threads) + " threads" : "all cores";
+  std::fprintf(stderr, "sweep: study '%s': %zu design points x %zu seeds = %llu runs%s on %s%s\n",
+               plan.study_name.c_str(), plan.num_points(), plan.replications(),
+               static_cast<unsigned long long>(plan.num_runs()),
+               options.shard.enabled() ? (", shard " + options.shard.ToString()).c_str() : "",
+               threads.c_str(), args.no_crn ? ", common random numbers off" : "");
+  const sweeps::SweepSummary s =
+      sweeps::RunSweep(plan, model.Functions(), model.Provenance(), options, dir);
+  PrintResult(args, plan, options, s, std::to_string(s.threads) + " thread(s)");
   return kExitOk;
 }
 
@@ -90,6 +203,16 @@ void AddSweepCommand(CLI::App& root, Commands& commands) {
                 "Continue an interrupted sweep in DIR: keep its completed runs, redo the rest");
   app->add_flag("--no-crn", args->no_crn,
                 "Simulate the truth flight for every run instead of once per (scenario, seed)");
+  app->add_option("--shard", args->shard,
+                  "Run only shard K of N (K = 1..N, e.g. ${SLURM_ARRAY_TASK_ID}/N) into a shard "
+                  "directory; combine the shards with `aerosens merge` (docs/cluster.md)");
+#ifdef AEROSENS_HAVE_MPI
+  app->add_option("--rank-timeout", args->rank_timeout_s,
+                  "Under MPI: seconds of silence after which a rank is treated as lost and its "
+                  "runs go to the others")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+#endif
   app->add_option("--progress-interval", args->progress_interval_s,
                   "Seconds between progress lines when stderr is not a terminal")
       ->capture_default_str()

@@ -26,6 +26,7 @@ void AddSweepCommand(CLI::App& root, Commands& commands);
 void AddLogCommand(CLI::App& root, Commands& commands);
 void AddFitCommand(CLI::App& root, Commands& commands);
 void AddReportCommand(CLI::App& root, Commands& commands);
+void AddMergeCommand(CLI::App& root, Commands& commands);
 
 
 }  // namespace aerosens::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   cli::AddLogCommand(root, commands);
   cli::AddFitCommand(root, commands);
   cli::AddReportCommand(root, commands);
+  cli::AddMergeCommand(root, commands);
 
   try {
     root.parse(argc, argv);

@@ -6,10 +6,13 @@ add_library(aerosens_sweeps
   designs.cc
   distributions.cc
   engine.cc
+  merge.cc
+  mpi_launch.cc
   progress.cc
   result_store.cc
   run_output.cc
   sensitivity.cc
+  shard.cc
   sobol_sequence.cc
   study_model.cc
   study_plan.cc
@@ -17,3 +20,9 @@ add_library(aerosens_sweeps
 add_library(aerosens::sweeps ALIAS aerosens_sweeps)
 target_include_directories(aerosens_sweeps PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerosens_sweeps PUBLIC aerosens::core TBB::tbb PRIVATE aerosens_warnings)
+if(AEROSENS_MPI)
+  # The MPI backend (sweeps/mpi_backend.h); AEROSENS_HAVE_MPI tells apps/cmd_sweep.cc it exists.
+  target_sources(aerosens_sweeps PRIVATE mpi_backend.cc)
+  target_link_libraries(aerosens_sweeps PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(aerosens_sweeps PUBLIC AEROSENS_HAVE_MPI=1)
+endif()

@@ -5,6 +5,7 @@
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -44,6 +45,12 @@ std::string UtcNow() {
   return buf;
 }
 
+std::string HostName() {
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
+  return buf;
+}
+
 std::string OneLine(std::string text) {
   for (char& c : text) {
     if (c == '\n' || c == '\r') c = ' ';
@@ -51,15 +58,30 @@ std::string OneLine(std::string text) {
   return text;
 }
 
-struct Group {
-  std::size_t truth = 0;
-  int replication = 0;
-  std::vector<std::uint64_t> runs;
-};
-
 struct Counts {
   std::uint64_t runs = 0, runs_failed = 0, rows_failed = 0;
 };
+
+void WriteDesignCsv(const StudyPlan& plan, const std::filesystem::path& path) {
+  std::string text = "point_id,block,row,step,moved_factor,scenario,truth_variant";
+  for (std::size_t f = 0; f < plan.factor_names.size(); ++f) {
+    if (plan.factor_is_column[f]) text += "," + CsvQuote(plan.factor_names[f]);
+  }
+  text += "\n";
+  for (std::size_t p = 0; p < plan.design.size(); ++p) {
+    const PointTag& t = plan.design.tags[p];
+    text += std::to_string(p) + "," + t.block + "," + std::to_string(t.row) + "," +
+            std::to_string(t.step) + ",";
+    if (t.factor >= 0) text += CsvQuote(plan.factor_names[static_cast<std::size_t>(t.factor)]);
+    text += "," + CsvQuote(plan.point_scenario[p]) + "," + std::to_string(plan.point_truth[p]);
+    for (std::size_t f = 0; f < plan.factor_names.size(); ++f) {
+      if (plan.factor_is_column[f]) text += "," + FormatDouble(plan.design.values[p][f]);
+    }
+    text += "\n";
+  }
+  WriteFileAtomically(path, text);
+}
+
 
 Counts CountResults(const std::filesystem::path& path) {
   Counts c;
@@ -89,24 +111,12 @@ Counts CountResults(const std::filesystem::path& path) {
   return c;
 }
 
-void WriteDesignCsv(const StudyPlan& plan, const std::filesystem::path& path) {
-  std::string text = "point_id,block,row,step,moved_factor,scenario,truth_variant";
-  for (std::size_t f = 0; f < plan.factor_names.size(); ++f) {
-    if (plan.factor_is_column[f]) text += "," + CsvQuote(plan.factor_names[f]);
+std::string IdentityHash(const std::map<std::string, std::string>& identity) {
+  std::string text;
+  for (const auto& [k, v] : identity) {
+    if (k != "shard") text += k + "=" + v + "\n";
   }
-  text += "\n";
-  for (std::size_t p = 0; p < plan.design.size(); ++p) {
-    const PointTag& t = plan.design.tags[p];
-    text += std::to_string(p) + "," + t.block + "," + std::to_string(t.row) + "," +
-            std::to_string(t.step) + ",";
-    if (t.factor >= 0) text += CsvQuote(plan.factor_names[static_cast<std::size_t>(t.factor)]);
-    text += "," + CsvQuote(plan.point_scenario[p]) + "," + std::to_string(plan.point_truth[p]);
-    for (std::size_t f = 0; f < plan.factor_names.size(); ++f) {
-      if (plan.factor_is_column[f]) text += "," + FormatDouble(plan.design.values[p][f]);
-    }
-    text += "\n";
-  }
-  WriteFileAtomically(path, text);
+  return HashHex(text);
 }
 
 struct StudyJsonState {
@@ -116,6 +126,13 @@ struct StudyJsonState {
   bool crn = true;
   Counts counts;
   const SweepSummary* summary = nullptr;
+  const std::map<std::string, std::string>* identity = nullptr;
+  ShardSpec shard;
+  std::uint64_t runs_in_scope = 0;
+  std::string missing_runs;  // ranges; only when not complete
+  std::uint64_t runs_missing = 0;
+  std::string reason;
+  const std::vector<RankRecord>* ranks = nullptr;
 };
 
 void WriteStudyJson(const StudyPlan& plan, const StudyProvenance& prov, const StudyJsonState& st,
@@ -125,16 +142,19 @@ void WriteStudyJson(const StudyPlan& plan, const StudyProvenance& prov, const St
   j.Field("format_version", kStudyJsonFormatVersion);
   j.Field("study", plan.study_name);
   j.Field("status", st.status);
+  if (!st.reason.empty()) j.Field("interruption", st.reason);
   j.Field("spec_file", prov.spec_file.string());
   j.Field("spec_text", prov.spec_text);
   j.Key("identity").BeginObject();
-  for (const auto& [k, v] : plan.identity) j.Field(k, v);
+  for (const auto& [k, v] : *st.identity) j.Field(k, v);
   j.EndObject();
+  j.Field("identity_hash", IdentityHash(*st.identity));
   j.Key("config_hashes").BeginObject();
   for (const auto& [k, v] : prov.config_hashes) j.Field(k, v);
   j.EndObject();
   j.Field("aerosens_version", std::string(Version()));
   j.Field("git_revision", std::string(GitRevision()));
+  j.Field("host", HostName());
   j.Field("seed", prov.study_seed);
   j.Key("seeds").BeginArray(true);
   for (auto s : plan.seeds) j.Value(s);
@@ -163,6 +183,32 @@ void WriteStudyJson(const StudyPlan& plan, const StudyProvenance& prov, const St
   j.EndArray();
   j.Field("threads", st.threads);
   j.Field("common_random_numbers", st.crn);
+  if (st.shard.enabled()) {
+    j.Key("shard").BeginObject();
+    j.Field("index", st.shard.index);
+    j.Field("count", st.shard.count);
+    j.Field("assignment", "round-robin over truth-flight groups");
+    j.Field("study_runs_total", plan.num_runs());
+    j.EndObject();
+  }
+  if (st.ranks && !st.ranks->empty()) {
+    j.Key("mpi").BeginObject();
+    j.Field("ranks", static_cast<std::uint64_t>(st.ranks->size()));
+    j.Key("per_rank").BeginArray();
+    for (const RankRecord& r : *st.ranks) {
+      j.BeginObject();
+      j.Field("rank", r.rank);
+      j.Field("host", r.host);
+      j.Field("threads", r.threads);
+      j.Field("runs", r.runs);
+      j.Field("groups", r.groups);
+      j.Field("simulations", r.simulations);
+      j.Field("lost", r.lost);
+      j.EndObject();
+    }
+    j.EndArray();
+    j.EndObject();
+  }
   j.Field("start_time", st.start_time);
   if (st.end_time.empty()) {
     j.Key("end_time").Null();
@@ -170,7 +216,7 @@ void WriteStudyJson(const StudyPlan& plan, const StudyProvenance& prov, const St
     j.Field("end_time", st.end_time);
   }
   j.Key("counts").BeginObject();
-  j.Field("runs_total", plan.num_runs());
+  j.Field("runs_total", st.runs_in_scope);
   j.Field("runs_done", st.counts.runs);
   j.Field("runs_failed", st.counts.runs_failed);
   j.Field("rows_failed", st.counts.rows_failed);
@@ -178,7 +224,9 @@ void WriteStudyJson(const StudyPlan& plan, const StudyProvenance& prov, const St
     j.Field("runs_resumed", st.summary->runs_resumed);
     j.Field("runs_executed", st.summary->runs_executed);
   }
+  if (st.status != "complete") j.Field("runs_missing", st.runs_missing);
   j.EndObject();
+  if (st.status != "complete") j.Field("missing_runs", st.missing_runs);
   if (st.summary) {
     j.Key("timing").BeginObject();
     j.Field("wall_s", st.summary->wall_s);
@@ -191,9 +239,10 @@ void WriteStudyJson(const StudyPlan& plan, const StudyProvenance& prov, const St
   WriteFileAtomically(path, j.TakeString());
 }
 
-// Compares the identity recorded in DIR/study.json with the plan's; InputError naming the mismatch.
-// Returns the recorded start time of the study.
-std::string CheckSameStudy(const StudyPlan& plan, const std::filesystem::path& study_json,
+// Compares the identity recorded in DIR/study.json with `expected`; InputError naming the
+// mismatch. Returns the recorded start time of the study.
+std::string CheckSameStudy(const std::map<std::string, std::string>& expected,
+                           const std::filesystem::path& study_json,
                            const std::filesystem::path& dir) {
   YAML::Node root;
   try {
@@ -209,28 +258,33 @@ std::string CheckSameStudy(const StudyPlan& plan, const std::filesystem::path& s
   }
   // The study's name first, then the rest of its own identity, then the config files.
   std::vector<std::pair<std::string, std::string>> ordered;
-  if (auto it = plan.identity.find("study"); it != plan.identity.end()) ordered.emplace_back(*it);
-  for (const auto& [k, v] : plan.identity) {
+  if (auto it = expected.find("study"); it != expected.end()) ordered.emplace_back(*it);
+  for (const auto& [k, v] : expected) {
     if (k != "study" && k.rfind("config ", 0) != 0) ordered.emplace_back(k, v);
   }
-  for (const auto& [k, v] : plan.identity) {
+  for (const auto& [k, v] : expected) {
     if (k.rfind("config ", 0) == 0) ordered.emplace_back(k, v);
   }
   for (const auto& [key, value] : ordered) {
     const YAML::Node have = identity[key];
     const std::string recorded = have && have.IsScalar() ? have.Scalar() : "(absent)";
     if (recorded != value) {
+      const std::string hint =
+          key == "shard" ? "; resume a shard directory with the same --shard K/N it was made with"
+                         : "; use another output directory";
       throw InputError(dir.string() + " holds a different study: its " + key + " is '" + recorded +
-                       "' but '" + value +
-                       "' for this spec; use another output directory (nothing was changed)");
+                       "' but '" + value + "' for this spec" + hint + " (nothing was changed)");
     }
   }
   for (const auto& kv : identity) {
     const std::string key = kv.first.as<std::string>();
-    if (!plan.identity.count(key)) {
-      throw InputError(
-          dir.string() + " holds a different study: it records " + key +
-          " which this spec does not use; use another output directory (nothing was changed)");
+    if (!expected.count(key)) {
+      const std::string hint =
+          key == "shard" ? "; it is a shard directory: resume it with --shard " +
+                               kv.second.as<std::string>("K/N")
+                         : "; use another output directory";
+      throw InputError(dir.string() + " holds a different study: it records " + key +
+                       " which this run does not use" + hint + " (nothing was changed)");
     }
   }
   const YAML::Node start = root["start_time"];
@@ -249,238 +303,428 @@ std::string ResultsHeader(const StudyPlan& plan) {
   return h;
 }
 
-SweepSummary RunSweep(const StudyPlan& plan, const RunFunctions& functions,
-                      const StudyProvenance& provenance, const EngineOptions& options,
-                      const std::filesystem::path& dir) {
-  const auto t_start = std::chrono::steady_clock::now();
-  SweepSummary summary;
-  summary.runs_total = plan.num_runs();
+// ---------------------------------------------------------------------------------------------
+// GroupRunner
+
+GroupRunner::GroupRunner(const StudyPlan& plan, const RunFunctions& functions,
+                         bool common_random_numbers)
+    : plan_(plan), functions_(functions), crn_(common_random_numbers) {}
+
+RunRows GroupRunner::Evaluate(const RunSpec& run, const FlightLog* truth,
+                              const std::string& sim_error) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RunOutput out;
+  std::string error = sim_error;
+  bool ok = truth != nullptr;
+  if (ok) {
+    try {
+      out = functions_.evaluate(*truth, run.point_id, run.seed);
+    } catch (const std::exception& e) {
+      ok = false;
+      error = e.what();
+    }
+  }
+  const double wall_ms = SecondsSince(t0) * 1000.0;
+  evaluate_us_ += static_cast<std::int64_t>(wall_ms * 1000.0);
+  RunRows rows;
+  rows.run_id = run.run_id;
+  const std::vector<double>& values = plan_.design.values[run.point_id];
+  for (const std::string& est : plan_.estimators) {
+    EstimatorOutcome outcome;
+    if (ok) {
+      auto it = out.estimators.find(est);
+      if (it != out.estimators.end()) {
+        outcome = it->second;
+      } else {
+        outcome.status = "missing";
+        outcome.reason = "the run function returned no result for " + est;
+      }
+    } else {
+      outcome.status = "error";
+      outcome.reason = error;
+    }
+    if (outcome.status != "ok") {
+      rows.failed = true;
+      outcome.metrics.fill(std::numeric_limits<double>::quiet_NaN());
+    }
+    std::string& text = rows.text;
+    text += std::to_string(run.run_id) + "," + std::to_string(run.point_id) + "," +
+            std::to_string(run.seed) + "," + CsvQuote(plan_.point_scenario[run.point_id]) + "," +
+            est + "," + CsvQuote(OneLine(outcome.status));
+    for (std::size_t f = 0; f < plan_.factor_names.size(); ++f) {
+      if (!plan_.factor_is_column[f]) continue;
+      text += ",";
+      AppendDouble(values[f], &text);
+    }
+    for (const std::string& m : plan_.metrics) {
+      text += ",";
+      AppendDouble(outcome.metrics[*MetricIndex(m)], &text);
+    }
+    text += ",";
+    AppendDouble(std::round(wall_ms * 1000.0) / 1000.0, &text);
+    text += "," + CsvQuote(OneLine(outcome.reason)) + "\n";
+  }
+  ++runs_;
+  return rows;
+}
+
+void GroupRunner::Run(const WorkGroup& group, const std::function<void(RunRows&&)>& sink,
+                      const std::atomic<bool>& cancelled) {
+  if (cancelled || group.runs.empty()) return;
+  ++groups_;
+  const std::uint64_t seed = plan_.seeds[static_cast<std::size_t>(group.replication)];
+  auto simulate = [&](std::string* sim_error) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::shared_ptr<const FlightLog> truth;
+    try {
+      truth = functions_.simulate(group.truth, seed);
+      if (!truth) *sim_error = "simulation: no flight log";
+    } catch (const std::exception& e) {
+      *sim_error = std::string("simulation: ") + e.what();
+    }
+    ++simulations_;
+    simulate_us_ += static_cast<std::int64_t>(SecondsSince(t0) * 1e6);
+    return truth;
+  };
+  if (!crn_) {
+    // A fresh flight per run (same seed, so the same results).
+    auto one = [&](std::uint64_t id) {
+      if (cancelled) return;
+      std::string sim_error;
+      const std::shared_ptr<const FlightLog> truth = simulate(&sim_error);
+      sink(Evaluate(plan_.Run(id), truth.get(), sim_error));
+    };
+    if (group.runs.size() == 1) {
+      one(group.runs[0]);
+      return;
+    }
+    tbb::this_task_arena::isolate([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, group.runs.size(), 1),
+          [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) one(group.runs[i]);
+          },
+          tbb::simple_partitioner());
+    });
+    return;
+  }
+  std::string sim_error;
+  const std::shared_ptr<const FlightLog> truth = simulate(&sim_error);
+  if (group.runs.size() == 1) {
+    if (!cancelled) sink(Evaluate(plan_.Run(group.runs[0]), truth.get(), sim_error));
+    return;
+  }
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, group.runs.size(), 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            if (cancelled) return;
+            sink(Evaluate(plan_.Run(group.runs[i]), truth.get(), sim_error));
+          }
+        },
+        tbb::simple_partitioner());
+  });
+}
+
+GroupRunner::Stats GroupRunner::stats() const {
+  Stats s;
+  s.runs = runs_;
+  s.groups = groups_;
+  s.simulations = simulations_;
+  s.simulate_thread_s = static_cast<double>(simulate_us_.load()) * 1e-6;
+  s.evaluate_thread_s = static_cast<double>(evaluate_us_.load()) * 1e-6;
+  return s;
+}
+
+int ResolveThreads(int threads) {
+  return threads > 0 ? threads : tbb::info::default_concurrency();
+}
+
+void RunPulledGroups(int threads, const std::function<bool(WorkGroup*)>& next,
+                     const std::function<void(const WorkGroup&)>& process) {
+  const int hw = tbb::info::default_concurrency();
+  // More threads than cores only when asked for (TBB caps its workers at the core count otherwise).
+  std::optional<tbb::global_control> allow;
+  if (threads > hw)
+    allow.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  std::atomic<bool> stop{false};
+  std::exception_ptr fatal;
+  std::mutex fatal_mutex;
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, threads, 1),
+        [&](const tbb::blocked_range<int>&) {
+          WorkGroup g;
+          while (!stop) {
+            try {
+              if (!next(&g)) break;
+              process(g);
+            } catch (...) {
+              std::lock_guard<std::mutex> lock(fatal_mutex);
+              if (!fatal) fatal = std::current_exception();
+              stop = true;
+            }
+          }
+        },
+        tbb::simple_partitioner());
+  });
+  if (fatal) std::rethrow_exception(fatal);
+}
+
+// ---------------------------------------------------------------------------------------------
+// SweepSession
+
+struct SweepSession::State {
+  std::map<std::string, std::string> identity;
+  std::string start_time;
+  std::chrono::steady_clock::time_point t_start;
+  std::unique_ptr<ResultStore> store;
+  std::unique_ptr<Progress> progress;
+  mutable std::mutex mutex;       // guards the fields below and study.json writes
+  std::vector<char> in_scope;     // per run_id
+  std::vector<char> done;         // per run_id
+  std::uint64_t done_count = 0;   // in scope, resumed included
+  std::uint64_t executed = 0;
+  std::vector<RankRecord> ranks;
+};
+
+SweepSession::SweepSession(const StudyPlan& plan, const StudyProvenance& provenance,
+                           const EngineOptions& options, std::filesystem::path dir)
+    : plan_(plan), provenance_(provenance), options_(options), dir_(std::move(dir)),
+      state_(std::make_unique<State>()) {
+  State& st = *state_;
+  st.t_start = std::chrono::steady_clock::now();
   if (plan.num_runs() == 0) throw InputError("empty design: the study has no runs");
   if (plan.estimators.empty()) throw InputError("the study keeps no estimator");
 
-  const std::filesystem::path results_path = dir / "results.csv";
-  const std::filesystem::path study_json = dir / "study.json";
-  const std::filesystem::path design_path = dir / "design.csv";
+  const std::filesystem::path results_path = dir_ / "results.csv";
+  const std::filesystem::path study_json = dir_ / "study.json";
   std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    throw InputError(dir.string() + ": cannot create the results directory" +
+  std::filesystem::create_directories(dir_, ec);
+  if (ec || !std::filesystem::is_directory(dir_)) {
+    throw InputError(dir_.string() + ": cannot create the results directory" +
                      (ec ? ": " + ec.message() : ""));
   }
   const bool has_results = std::filesystem::exists(results_path);
   const bool has_study = std::filesystem::exists(study_json);
   if (!options.resume && (has_results || has_study)) {
-    throw InputError(dir.string() +
+    throw InputError(dir_.string() +
                      " already holds sweep results; pass --resume to continue that study or choose "
                      "another output directory (nothing was changed)");
   }
   if (has_results && !has_study) {
-    throw InputError(dir.string() +
+    throw InputError(dir_.string() +
                      " has results.csv but no study.json: not a sweep directory this version can "
                      "resume; use another output directory (nothing was changed)");
   }
-  std::string first_start_time;
-  if (has_study) first_start_time = CheckSameStudy(plan, study_json, dir);
+  st.identity = plan.identity;
+  if (options.shard.enabled()) st.identity["shard"] = options.shard.ToString();
+  if (has_study) st.start_time = CheckSameStudy(st.identity, study_json, dir_);
+  if (st.start_time.empty()) st.start_time = UtcNow();
 
   const std::string header = ResultsHeader(plan);
   RecoveredResults recovered;
   if (has_results) recovered = RecoverResults(results_path, header, plan.estimators.size());
-  summary.runs_resumed = recovered.complete_runs.size();
 
-  const int hw = tbb::info::default_concurrency();
-  const int threads = options.threads > 0 ? options.threads : hw;
-  summary.threads = threads;
+  st.in_scope.assign(plan.num_runs(), 0);
+  st.done.assign(plan.num_runs(), 0);
+  for (const WorkGroup& g : TruthFlightGroups(plan)) {
+    if (!options.shard.Holds(g.index)) continue;
+    WorkGroup todo = g;
+    todo.runs.clear();
+    for (std::uint64_t id : g.runs) {
+      st.in_scope[id] = 1;
+      ++runs_in_scope_;
+      if (recovered.complete_runs.count(id)) {
+        st.done[id] = 1;
+        ++runs_resumed_;
+      } else {
+        todo.runs.push_back(id);
+      }
+    }
+    if (!todo.runs.empty()) pending_.push_back(std::move(todo));
+  }
+  for (std::uint64_t id : recovered.complete_runs) {
+    if (id >= plan.num_runs() || !st.in_scope[id]) {
+      throw InputError(results_path.string() + ": holds run " + std::to_string(id) +
+                       ", which is not part of this " +
+                       (options.shard.enabled() ? "shard (" + options.shard.ToString() + ")"
+                                                : std::string("study")) +
+                       "; use another output directory (nothing was changed)");
+    }
+  }
+  st.done_count = runs_resumed_;
+  threads_ = ResolveThreads(options.threads);
 
-  StudyJsonState state;
-  state.status = "running";
-  state.start_time = first_start_time.empty() ? UtcNow() : first_start_time;
-  state.threads = threads;
-  state.crn = options.common_random_numbers;
-  state.counts.runs = summary.runs_resumed;
-  WriteDesignCsv(plan, design_path);
-  WriteStudyJson(plan, provenance, state, study_json);
+  WriteDesignCsv(plan, dir_ / "design.csv");
+  WriteJson("running", "", nullptr);
+  st.store = std::make_unique<ResultStore>(results_path, header);
+  st.progress =
+      std::make_unique<Progress>(options.progress, options.progress_terminal,
+                                 options.progress_interval_s, runs_in_scope_, runs_resumed_);
+}
 
-  // Work groups: runs sharing a truth flight (CRN), in run order.
-  std::vector<Group> groups;
+SweepSession::~SweepSession() = default;
+
+void SweepSession::WriteJson(const std::string& status, const std::string& reason,
+                             const SweepSummary* summary) {
+  State& st = *state_;
+  StudyJsonState js;
+  js.status = status;
+  js.reason = reason;
+  js.start_time = st.start_time;
+  if (status == "complete") js.end_time = UtcNow();
+  js.threads = threads_;
+  js.crn = options_.common_random_numbers;
+  js.identity = &st.identity;
+  js.shard = options_.shard;
+  js.runs_in_scope = runs_in_scope_;
+  js.ranks = &st.ranks;
+  js.summary = summary;
+  const std::filesystem::path results_path = dir_ / "results.csv";
+  if (std::filesystem::exists(results_path)) {
+    js.counts = CountResults(results_path);
+  } else {
+    js.counts.runs = st.done_count;
+  }
+  if (status != "complete") {
+    std::vector<std::uint64_t> missing;
+    for (std::uint64_t id = 0; id < st.done.size(); ++id) {
+      if (st.in_scope[id] && !st.done[id]) missing.push_back(id);
+    }
+    js.runs_missing = missing.size();
+    js.missing_runs = FormatRunRanges(missing);
+  }
+  WriteStudyJson(plan_, provenance_, js, dir_ / "study.json");
+}
+
+bool SweepSession::Accept(RunRows&& rows) {
+  State& st = *state_;
   {
-    std::map<std::pair<std::size_t, int>, std::size_t> index;
-    for (std::uint64_t id = 0; id < plan.num_runs(); ++id) {
-      if (recovered.complete_runs.count(id)) continue;
-      const RunSpec run = plan.Run(id);
-      const std::size_t truth = plan.point_truth[run.point_id];
-      if (options.common_random_numbers) {
-        auto [it, inserted] = index.try_emplace({truth, run.replication}, groups.size());
-        if (inserted) groups.push_back({truth, run.replication, {}});
-        groups[it->second].runs.push_back(id);
-      } else {
-        groups.push_back({truth, run.replication, {id}});
-      }
-    }
+    std::lock_guard<std::mutex> lock(st.mutex);
+    if (rows.run_id >= st.done.size() || !st.in_scope[rows.run_id] || st.done[rows.run_id])
+      return false;
+    st.store->Append(rows.text);
+    st.done[rows.run_id] = 1;
+    ++st.done_count;
+    ++st.executed;
   }
+  st.store->MaybeSync(options_.sync_interval_s);
+  st.progress->RunDone(rows.failed);
+  return true;
+}
 
-  ResultStore store(results_path, header);
-  Progress progress(options.progress, options.progress_terminal, options.progress_interval_s,
-                    plan.num_runs(), summary.runs_resumed);
-  std::atomic<bool> cancelled{false};
-  std::exception_ptr fatal;
-  std::mutex fatal_mutex;
-  std::atomic<std::uint64_t> executed{0}, simulations{0};
-  std::atomic<std::int64_t> simulate_us{0}, evaluate_us{0};
+bool SweepSession::IsDone(std::uint64_t run_id) const {
+  std::lock_guard<std::mutex> lock(state_->mutex);
+  return run_id < state_->done.size() && state_->done[run_id];
+}
 
-  auto fail = [&](std::exception_ptr e) {
-    std::lock_guard<std::mutex> lock(fatal_mutex);
-    if (!fatal) fatal = e;
-    cancelled = true;
-  };
+std::uint64_t SweepSession::runs_remaining() const {
+  std::lock_guard<std::mutex> lock(state_->mutex);
+  return runs_in_scope_ - state_->done_count;
+}
 
-  auto format_rows = [&](const RunSpec& run, const RunOutput* out, const std::string& error,
-                         double wall_ms) {
-    std::string text;
-    bool any_failed = false;
-    const std::vector<double>& values = plan.design.values[run.point_id];
-    for (const std::string& est : plan.estimators) {
-      EstimatorOutcome outcome;
-      if (out) {
-        auto it = out->estimators.find(est);
-        if (it != out->estimators.end()) {
-          outcome = it->second;
-        } else {
-          outcome.status = "missing";
-          outcome.reason = "the run function returned no result for " + est;
-        }
-      } else {
-        outcome.status = "error";
-        outcome.reason = error;
-      }
-      if (outcome.status != "ok") {
-        any_failed = true;
-        outcome.metrics.fill(std::numeric_limits<double>::quiet_NaN());
-      }
-      text += std::to_string(run.run_id) + "," + std::to_string(run.point_id) + "," +
-              std::to_string(run.seed) + "," + CsvQuote(plan.point_scenario[run.point_id]) + "," +
-              est + "," + CsvQuote(OneLine(outcome.status));
-      for (std::size_t f = 0; f < plan.factor_names.size(); ++f) {
-        if (!plan.factor_is_column[f]) continue;
-        text += ",";
-        AppendDouble(values[f], &text);
-      }
-      for (const std::string& m : plan.metrics) {
-        text += ",";
-        AppendDouble(outcome.metrics[*MetricIndex(m)], &text);
-      }
-      text += ",";
-      AppendDouble(std::round(wall_ms * 1000.0) / 1000.0, &text);
-      text += "," + CsvQuote(OneLine(outcome.reason)) + "\n";
-    }
-    return std::make_pair(text, any_failed);
-  };
-
-  auto evaluate_run = [&](std::uint64_t id, const FlightLog* truth, const std::string& sim_error) {
-    if (cancelled) return;
-    const RunSpec run = plan.Run(id);
-    const auto t0 = std::chrono::steady_clock::now();
-    RunOutput out;
-    std::string error = sim_error;
-    bool ok = truth != nullptr;
-    if (ok) {
-      try {
-        out = functions.evaluate(*truth, run.point_id, run.seed);
-      } catch (const std::exception& e) {
-        ok = false;
-        error = e.what();
-      }
-    }
-    const double wall_ms = SecondsSince(t0) * 1000.0;
-    evaluate_us += static_cast<std::int64_t>(wall_ms * 1000.0);
-    const auto [text, any_failed] = format_rows(run, ok ? &out : nullptr, error, wall_ms);
-    try {
-      store.Append(text);
-      store.MaybeSync(options.sync_interval_s);
-    } catch (...) {
-      fail(std::current_exception());
-      return;
-    }
-    ++executed;
-    progress.RunDone(any_failed);
-  };
-
-  auto process_group = [&](const Group& g) {
-    if (cancelled) return;
-    const auto t0 = std::chrono::steady_clock::now();
-    std::shared_ptr<const FlightLog> truth;
-    std::string sim_error;
-    try {
-      truth = functions.simulate(g.truth, plan.seeds[static_cast<std::size_t>(g.replication)]);
-      if (!truth) sim_error = "simulation: no flight log";
-    } catch (const std::exception& e) {
-      sim_error = std::string("simulation: ") + e.what();
-    }
-    ++simulations;
-    simulate_us += static_cast<std::int64_t>(SecondsSince(t0) * 1e6);
-    if (g.runs.size() == 1) {
-      evaluate_run(g.runs[0], truth.get(), sim_error);
-      return;
-    }
-    tbb::this_task_arena::isolate([&] {
-      tbb::parallel_for(
-          tbb::blocked_range<std::size_t>(0, g.runs.size(), 1),
-          [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i)
-              evaluate_run(g.runs[i], truth.get(), sim_error);
-          },
-          tbb::simple_partitioner());
-    });
-  };
-
-  // More threads than cores only when asked for (TBB caps its workers at the core count otherwise).
-  std::optional<tbb::global_control> allow;
-  if (threads > hw)
-    allow.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, groups.size(), 1),
-        [&](const tbb::blocked_range<std::size_t>& r) {
-          for (std::size_t i = r.begin(); i != r.end(); ++i) process_group(groups[i]);
-        },
-        tbb::simple_partitioner());
-  });
-  progress.Finish();
-
-  summary.runs_executed = executed;
-  summary.simulations = simulations;
-  summary.simulate_thread_s = static_cast<double>(simulate_us.load()) * 1e-6;
-  summary.evaluate_thread_s = static_cast<double>(evaluate_us.load()) * 1e-6;
-  if (fatal) {
-    try {
-      store.Sync();
-    } catch (...) {
-    }
-    state.status = "interrupted";
-    state.counts = CountResults(results_path);
-    summary.wall_s = SecondsSince(t_start);
-    state.summary = &summary;
-    try {
-      WriteStudyJson(plan, provenance, state, study_json);
-    } catch (...) {
-    }
-    std::rethrow_exception(fatal);
+std::vector<std::uint64_t> SweepSession::MissingRuns() const {
+  std::lock_guard<std::mutex> lock(state_->mutex);
+  std::vector<std::uint64_t> missing;
+  for (std::uint64_t id = 0; id < state_->done.size(); ++id) {
+    if (state_->in_scope[id] && !state_->done[id]) missing.push_back(id);
   }
-  store.Sync();
+  return missing;
+}
+
+void SweepSession::SetRanks(std::vector<RankRecord> ranks) {
+  std::lock_guard<std::mutex> lock(state_->mutex);
+  state_->ranks = std::move(ranks);
+}
+
+void SweepSession::MarkInterrupted(const std::string& reason) noexcept {
+  try {
+    std::lock_guard<std::mutex> lock(state_->mutex);
+    try {
+      state_->store->Sync();
+    } catch (...) {
+    }
+    SweepSummary summary;
+    summary.runs_total = runs_in_scope_;
+    summary.runs_resumed = runs_resumed_;
+    summary.runs_executed = state_->executed;
+    summary.wall_s = SecondsSince(state_->t_start);
+    summary.threads = threads_;
+    WriteJson("interrupted", reason, &summary);
+  } catch (...) {
+  }
+}
+
+SweepSummary SweepSession::Finish(const GroupRunner::Stats& stats) {
+  State& st = *state_;
+  st.progress->Finish();
+  SweepSummary summary;
+  summary.runs_total = runs_in_scope_;
+  summary.runs_resumed = runs_resumed_;
+  summary.runs_executed = st.executed;
+  summary.simulations = stats.simulations;
+  summary.simulate_thread_s = stats.simulate_thread_s;
+  summary.evaluate_thread_s = stats.evaluate_thread_s;
+  summary.threads = threads_;
+  const std::filesystem::path results_path = dir_ / "results.csv";
+  st.store->Sync();
+  const std::vector<std::uint64_t> missing = MissingRuns();
+  if (!missing.empty()) {
+    const std::string ranges = FormatRunRanges(missing);
+    MarkInterrupted(std::to_string(missing.size()) + " runs missing");
+    throw JobError(dir_.string() + ": " + std::to_string(missing.size()) + " of " +
+                   std::to_string(runs_in_scope_) + " runs missing (run_id " + ranges +
+                   "); rerun the same command with --resume to complete them");
+  }
   SortResultsByRunId(results_path);
-  state.counts = CountResults(results_path);
-  summary.runs_failed = state.counts.runs_failed;
-  summary.rows_failed = state.counts.rows_failed;
-  if (state.counts.runs != plan.num_runs()) {
-    throw JobError(results_path.string() + ": " + std::to_string(state.counts.runs) +
-                   " runs recorded, " + std::to_string(plan.num_runs()) + " expected");
+  const Counts counts = CountResults(results_path);
+  summary.runs_failed = counts.runs_failed;
+  summary.rows_failed = counts.rows_failed;
+  if (counts.runs != runs_in_scope_) {
+    throw JobError(results_path.string() + ": " + std::to_string(counts.runs) +
+                   " runs recorded, " + std::to_string(runs_in_scope_) + " expected");
   }
-  state.status = "complete";
-  state.end_time = UtcNow();
-  summary.wall_s = SecondsSince(t_start);
-  state.summary = &summary;
-  WriteStudyJson(plan, provenance, state, study_json);
+  summary.wall_s = SecondsSince(st.t_start);
+  std::lock_guard<std::mutex> lock(st.mutex);
+  WriteJson("complete", "", &summary);
   return summary;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+SweepSummary RunSweep(const StudyPlan& plan, const RunFunctions& functions,
+                      const StudyProvenance& provenance, const EngineOptions& options,
+                      const std::filesystem::path& dir) {
+  SweepSession session(plan, provenance, options, dir);
+  GroupRunner runner(plan, functions, options.common_random_numbers);
+  const std::vector<WorkGroup>& groups = session.pending();
+  std::atomic<std::size_t> next_group{0};
+  std::atomic<bool> cancelled{false};
+  try {
+    RunPulledGroups(
+        session.threads(),
+        [&](WorkGroup* g) {
+          const std::size_t i = next_group++;
+          if (i >= groups.size()) return false;
+          *g = groups[i];
+          return true;
+        },
+        [&](const WorkGroup& g) {
+          try {
+            runner.Run(g, [&](RunRows&& rows) { session.Accept(std::move(rows)); }, cancelled);
+          } catch (...) {
+            cancelled = true;
+            throw;
+          }
+        });
+  } catch (const std::exception& e) {
+    session.MarkInterrupted(e.what());
+    throw;
+  }
+  return session.Finish(runner.stats());
 }
 
 }  // namespace aerosens::sweeps

@@ -12,3 +12,19 @@ target_compile_definitions(sweeps_engine_test PRIVATE AEROSENS_CRASH_CHILD="$<TA
 
 aerosens_add_test(sweeps_study_test SOURCES study_test.cc LIBS aerosens::sweeps)
 aerosens_add_test(sweeps_analysis_test SOURCES analysis_test.cc LIBS aerosens::sweeps)
+
+# Shards and merge (docs/cluster.md).
+aerosens_add_test(sweeps_shard_merge_test SOURCES shard_merge_test.cc LIBS aerosens::sweeps)
+aerosens_add_test(sweeps_cluster_cli_test SOURCES cluster_cli_test.cc LIBS aerosens::sweeps)
+add_dependencies(sweeps_cluster_cli_test aerosens)
+target_compile_definitions(sweeps_cluster_cli_test PRIVATE AEROSENS_BINARY="$<TARGET_FILE:aerosens>")
+if(AEROSENS_MPI)
+  target_compile_definitions(sweeps_cluster_cli_test PRIVATE AEROSENS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  # Helper program of sweeps_mpi_test: the fake study through the MPI backend, run under mpirun.
+  add_executable(sweeps_mpi_child mpi_child.cc)
+  target_link_libraries(sweeps_mpi_child PRIVATE aerosens::sweeps aerosens_warnings)
+  aerosens_add_test(sweeps_mpi_test SOURCES mpi_test.cc LIBS aerosens::sweeps)
+  add_dependencies(sweeps_mpi_test sweeps_mpi_child)
+  target_compile_definitions(sweeps_mpi_test PRIVATE AEROSENS_MPI_CHILD="$<TARGET_FILE:sweeps_mpi_child>"
+                             AEROSENS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

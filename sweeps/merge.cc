@@ -1,0 +1,446 @@
+#include "sweeps/merge.h"
+
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "core/common/atomic_file.h"
+#include "core/common/csv.h"
+#include "core/common/error.h"
+#include "core/common/json.h"
+#include "sweeps/analysis.h"
+#include "sweeps/result_store.h"
+#include "sweeps/shard.h"
+
+namespace aerosens::sweeps {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot read file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string Scalar(const YAML::Node& node) {
+  return node && node.IsScalar() ? node.Scalar() : std::string("(absent)");
+}
+
+// node[a][b], or a null node when either is absent (yaml-cpp throws on a child of a missing node).
+YAML::Node Child(const YAML::Node& node, const char* a, const char* b) {
+  const YAML::Node first = node[a];
+  if (!first || !first.IsMap()) return YAML::Node();
+  const YAML::Node second = first[b];
+  return second ? second : YAML::Node();
+}
+
+// Writes a node read from JSON back as JSON: quoted scalars (tag "!") as strings, plain ones as
+// numbers, booleans or null, so that a study.json passes through unchanged.
+void EmitJson(const YAML::Node& node, JsonWriter* j) {
+  switch (node.Type()) {
+    case YAML::NodeType::Map:
+      j->BeginObject();
+      for (const auto& kv : node) {
+        j->Key(kv.first.Scalar());
+        EmitJson(kv.second, j);
+      }
+      j->EndObject();
+      return;
+    case YAML::NodeType::Sequence: {
+      bool flat = true;
+      for (const auto& item : node) flat = flat && item.IsScalar();
+      j->BeginArray(flat);
+      for (const auto& item : node) EmitJson(item, j);
+      j->EndArray();
+      return;
+    }
+    case YAML::NodeType::Scalar: {
+      const std::string& s = node.Scalar();
+      if (node.Tag() == "!") {
+        j->Value(s);
+      } else if (s == "true" || s == "false") {
+        j->Value(s == "true");
+      } else if (s == "null" || s == "~") {
+        j->Null();
+      } else if (const auto i = ParseInt64(s)) {
+        j->Value(*i);
+      } else {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (end && *end == '\0' && !s.empty()) {
+          j->Value(v);
+        } else {
+          j->Value(s);
+        }
+      }
+      return;
+    }
+    default:
+      j->Null();
+  }
+}
+
+struct Shard {
+  fs::path dir;
+  YAML::Node json;
+  int index = 0, count = 0;
+  std::string design_csv;
+  std::vector<std::string> lines;  // results.csv without the header
+  std::string header;
+};
+
+Shard ReadShard(const fs::path& dir) {
+  Shard s;
+  s.dir = dir;
+  if (!fs::is_directory(dir)) throw InputError(dir.string() + ": not a directory");
+  const fs::path json = dir / "study.json";
+  if (!fs::exists(json)) {
+    throw InputError(dir.string() + ": not a shard directory: no study.json (expected the output "
+                                    "of `aerosens sweep STUDY.yaml -o DIR --shard K/N`)");
+  }
+  try {
+    s.json = YAML::LoadFile(json.string());
+  } catch (const YAML::Exception& e) {
+    throw InputError(json.string() + ": not valid JSON: " + e.msg);
+  }
+  if (!s.json.IsMap()) throw InputError(json.string() + ": expected a JSON object");
+  const YAML::Node shard = s.json["shard"];
+  if (!shard || !shard.IsMap()) {
+    throw InputError(dir.string() +
+                     ": not a shard directory: its study.json has no `shard` field (it was not "
+                     "made with --shard K/N); only shard directories can be merged");
+  }
+  try {
+    s.index = shard["index"].as<int>();
+    s.count = shard["count"].as<int>();
+  } catch (const YAML::Exception&) {
+    throw InputError(json.string() + ": shard.index and shard.count must be integers");
+  }
+  if (s.count < 1 || s.index < 1 || s.index > s.count) {
+    throw InputError(json.string() + ": shard " + std::to_string(s.index) + "/" +
+                     std::to_string(s.count) + " is not a valid K/N");
+  }
+  const fs::path design = dir / "design.csv", results = dir / "results.csv";
+  if (!fs::exists(design)) throw InputError(dir.string() + ": no design.csv: not a shard directory");
+  if (!fs::exists(results))
+    throw InputError(dir.string() + ": no results.csv: not a shard directory");
+  s.design_csv = ReadText(design);
+  std::istringstream in(ReadText(results));
+  std::string line;
+  std::getline(in, s.header);
+  while (std::getline(in, line)) s.lines.push_back(line);
+  return s;
+}
+
+// InputError unless `other` is a shard of the same study as `first`.
+void CheckSameStudy(const Shard& first, const Shard& other) {
+  const std::string where = other.dir.string() + " is not a shard of the study in " +
+                            first.dir.string() + ": its ";
+  auto same = [&](const char* key) {
+    const std::string a = Scalar(first.json[key]), b = Scalar(other.json[key]);
+    if (a != b) {
+      std::string hint;
+      if (std::string(key) == "git_revision" || std::string(key) == "aerosens_version")
+        hint = " (shards must be run by the same aerosens build; rerun this shard with it)";
+      throw InputError(where + key + " is '" + b + "' but '" + a + "'" + hint);
+    }
+  };
+  same("format_version");
+  same("study");
+  const YAML::Node ia = first.json["identity"], ib = other.json["identity"];
+  if (!ia.IsMap() || !ib.IsMap()) throw InputError(where + "identity is missing");
+  for (const auto& kv : ia) {
+    const std::string key = kv.first.Scalar();
+    if (key == "shard") continue;
+    if (Scalar(ib[key]) != Scalar(kv.second)) {
+      throw InputError(where + "identity." + key + " is '" + Scalar(ib[key]) + "' but '" +
+                       Scalar(kv.second) + "'");
+    }
+  }
+  for (const auto& kv : ib) {
+    if (kv.first.Scalar() != "shard" && !ia[kv.first.Scalar()])
+      throw InputError(where + "identity has " + kv.first.Scalar() + ", which the first has not");
+  }
+  for (const char* key : {"identity_hash", "aerosens_version", "git_revision"}) same(key);
+  if (other.count != first.count) {
+    throw InputError(where + "shard count is " + std::to_string(other.count) + " (shard " +
+                     std::to_string(other.index) + "/" + std::to_string(other.count) +
+                     ") but " + std::to_string(first.count) +
+                     " (the shards of one merge must all come from the same --shard K/N split)");
+  }
+  if (other.design_csv != first.design_csv)
+    throw InputError(where + "design.csv differs");
+  if (other.header != first.header)
+    throw InputError(where + "results.csv header differs");
+}
+
+std::vector<std::size_t> PointTruth(const Shard& s) {
+  std::istringstream in(s.design_csv);
+  std::string line;
+  std::vector<std::string> fields;
+  std::getline(in, line);
+  SplitCsvLine(line, &fields);
+  const auto col = std::find(fields.begin(), fields.end(), "truth_variant");
+  if (col == fields.end())
+    throw InputError((s.dir / "design.csv").string() + ": no truth_variant column");
+  const std::size_t c = static_cast<std::size_t>(col - fields.begin());
+  std::vector<std::size_t> truth;
+  while (std::getline(in, line)) {
+    if (!SplitCsvLine(line, &fields) || fields.size() <= c)
+      throw InputError((s.dir / "design.csv").string() + ": malformed row");
+    const auto v = ParseInt64(fields[c]);
+    if (!v || *v < 0) throw InputError((s.dir / "design.csv").string() + ": bad truth_variant");
+    truth.push_back(static_cast<std::size_t>(*v));
+  }
+  return truth;
+}
+
+std::string ShardName(int index, int count) {
+  return std::to_string(index) + "/" + std::to_string(count);
+}
+
+}  // namespace
+
+MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path& out) {
+  if (shard_dirs.empty()) throw InputError("merge: no shard directories given");
+  if (fs::exists(out)) {
+    throw InputError(out.string() +
+                     " already exists; merge writes a new directory (choose another -o)");
+  }
+  std::vector<Shard> shards;
+  for (const fs::path& d : shard_dirs) shards.push_back(ReadShard(d));
+  const Shard& first = shards.front();
+  for (std::size_t i = 1; i < shards.size(); ++i) CheckSameStudy(first, shards[i]);
+  const int count = first.count;
+  std::map<int, std::size_t> by_index;
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    auto [it, inserted] = by_index.emplace(shards[i].index, i);
+    if (!inserted) {
+      throw InputError(shards[it->second].dir.string() + " and " + shards[i].dir.string() +
+                       " are both shard " + ShardName(shards[i].index, count) +
+                       " (duplicate runs); give each shard once");
+    }
+  }
+
+  const std::size_t replications = first.json["seeds"].IsSequence() ? first.json["seeds"].size() : 0;
+  const std::vector<WorkGroup> groups = TruthFlightGroups(PointTruth(first), replications);
+  std::uint64_t num_runs = 0;
+  for (const WorkGroup& g : groups) num_runs += g.runs.size();
+  const std::vector<int> shard_of = ShardOfRuns(groups, num_runs, count);
+  const std::size_t rows_per_run =
+      first.json["estimators"].IsSequence() ? first.json["estimators"].size() : 0;
+  if (rows_per_run == 0) throw InputError((first.dir / "study.json").string() + ": no estimators");
+  std::vector<std::string> header_fields;
+  SplitCsvLine(first.header, &header_fields);
+
+  // run_id -> (shard, rows); runs with a wrong row count are left out (missing).
+  std::map<std::uint64_t, std::pair<std::size_t, std::vector<const std::string*>>> runs;
+  std::vector<std::string> problems;
+  std::map<std::uint64_t, std::vector<std::size_t>> duplicates;
+  for (std::size_t si = 0; si < shards.size(); ++si) {
+    const Shard& s = shards[si];
+    std::map<std::uint64_t, std::vector<const std::string*>> own;
+    std::vector<std::string> fields;
+    for (const std::string& line : s.lines) {
+      if (!SplitCsvLine(line, &fields) || fields.size() != header_fields.size()) continue;
+      const auto id = ParseInt64(fields[0]);
+      if (!id || *id < 0) continue;
+      own[static_cast<std::uint64_t>(*id)].push_back(&line);
+    }
+    for (auto& [id, rows] : own) {
+      if (id >= num_runs || shard_of[id] != s.index) {
+        throw InputError(s.dir.string() + " (shard " + ShardName(s.index, count) +
+                         ") holds run " + std::to_string(id) + ", which " +
+                         (id >= num_runs ? std::string("the study does not have")
+                                         : "belongs to shard " + ShardName(shard_of[id], count)) +
+                         ": not a shard of this study");
+      }
+      if (rows.size() != rows_per_run) {
+        if (rows.size() > rows_per_run) duplicates[id].push_back(si);
+        continue;  // a run cut short: missing
+      }
+      auto [it, inserted] = runs.try_emplace(id, si, std::move(rows));
+      if (!inserted) duplicates[id].push_back(si);
+    }
+  }
+  if (!duplicates.empty()) {
+    std::vector<std::uint64_t> ids;
+    for (const auto& [id, where] : duplicates) ids.push_back(id);
+    const std::size_t si = duplicates.begin()->second.front();
+    problems.push_back(std::to_string(ids.size()) + " duplicate runs (run_id " +
+                       FormatRunRanges(ids) + "), e.g. in " + shards[si].dir.string());
+  }
+  // Missing runs, per shard.
+  std::map<int, std::vector<std::uint64_t>> missing;
+  std::map<int, std::uint64_t> expected;
+  for (std::uint64_t id = 0; id < num_runs; ++id) {
+    ++expected[shard_of[id]];
+    if (!runs.count(id)) missing[shard_of[id]].push_back(id);
+  }
+  std::uint64_t missing_total = 0;
+  for (const auto& [k, ids] : missing) {
+    missing_total += ids.size();
+    const std::string name = ShardName(k, count);
+    auto it = by_index.find(k);
+    if (it == by_index.end()) {
+      problems.push_back("shard " + name + " not given: its " + std::to_string(ids.size()) +
+                         " runs are missing; run it with `aerosens sweep STUDY.yaml -o DIR "
+                         "--shard " + name + "` and merge again");
+    } else {
+      const fs::path& d = shards[it->second].dir;
+      problems.push_back("shard " + name + " (" + d.string() + ") is incomplete: " +
+                         std::to_string(ids.size()) + " of " + std::to_string(expected[k]) +
+                         " runs missing (run_id " + FormatRunRanges(ids) +
+                         "); complete it with `aerosens sweep STUDY.yaml -o " + d.string() +
+                         " --shard " + name + " --resume`");
+    }
+  }
+  if (!problems.empty()) {
+    std::string msg = "merge refused (" + std::to_string(missing_total) + " of " +
+                      std::to_string(num_runs) + " runs missing, nothing written):";
+    for (const auto& p : problems) msg += "\n  " + p;
+    throw InputError(msg);
+  }
+
+  // Results ordered by run_id, and the counts.
+  MergeSummary summary;
+  summary.study = Scalar(first.json["study"]);
+  summary.shards = count;
+  summary.runs_total = num_runs;
+  std::string results = first.header + "\n";
+  std::vector<std::string> fields;
+  for (const auto& [id, entry] : runs) {
+    bool failed = false;
+    for (const std::string* line : entry.second) {
+      results += *line + "\n";
+      SplitCsvLine(*line, &fields);
+      if (fields[5] != "ok") {
+        failed = true;
+        ++summary.rows_failed;
+      }
+    }
+    summary.runs_failed += failed;
+  }
+
+  // study.json: the first shard's, made whole.
+  std::string start_time, end_time;
+  double wall_max = 0, wall_sum = 0, sim_s = 0, eval_s = 0;
+  std::uint64_t simulations = 0, resumed = 0, executed = 0;
+  for (const Shard& s : shards) {
+    const std::string st = s.json["start_time"].as<std::string>("");
+    const std::string et = s.json["end_time"].IsScalar() ? s.json["end_time"].Scalar() : "";
+    if (!st.empty() && (start_time.empty() || st < start_time)) start_time = st;
+    if (et > end_time) end_time = et;
+    const YAML::Node t = s.json["timing"];
+    if (t && t.IsMap()) {
+      const double w = t["wall_s"].as<double>(0);
+      wall_max = std::max(wall_max, w);
+      wall_sum += w;
+      sim_s += t["simulate_thread_s"].as<double>(0);
+      eval_s += t["evaluate_thread_s"].as<double>(0);
+      simulations += t["simulations"].as<std::uint64_t>(0);
+    }
+    resumed += Child(s.json, "counts", "runs_resumed").as<std::uint64_t>(0);
+    executed += Child(s.json, "counts", "runs_executed").as<std::uint64_t>(0);
+  }
+  JsonWriter j;
+  j.BeginObject();
+  for (const auto& kv : first.json) {
+    const std::string key = kv.first.Scalar();
+    if (key == "shard" || key == "missing_runs" || key == "interruption" || key == "mpi")
+      continue;
+    j.Key(key);
+    if (key == "status") {
+      j.Value("complete");
+    } else if (key == "identity") {
+      j.BeginObject();
+      for (const auto& id : kv.second) {
+        if (id.first.Scalar() != "shard") j.Field(id.first.Scalar(), id.second.Scalar());
+      }
+      j.EndObject();
+    } else if (key == "start_time") {
+      j.Value(start_time);
+    } else if (key == "end_time") {
+      j.Value(end_time);
+    } else if (key == "counts") {
+      j.BeginObject();
+      j.Field("runs_total", num_runs);
+      j.Field("runs_done", num_runs);
+      j.Field("runs_failed", summary.runs_failed);
+      j.Field("rows_failed", summary.rows_failed);
+      j.Field("runs_resumed", resumed);
+      j.Field("runs_executed", executed);
+      j.EndObject();
+    } else if (key == "timing") {
+      j.BeginObject();
+      j.Field("wall_s", wall_max);
+      j.Field("simulate_thread_s", sim_s);
+      j.Field("evaluate_thread_s", eval_s);
+      j.Field("simulations", simulations);
+      j.Field("shards_wall_s_sum", wall_sum);
+      j.EndObject();
+    } else {
+      EmitJson(kv.second, &j);
+    }
+  }
+  j.Key("merged_from").BeginObject();
+  j.Field("shards", count);
+  j.Field("assignment", "round-robin over truth-flight groups");
+  j.Key("per_shard").BeginArray();
+  for (const auto& [k, si] : by_index) {
+    const Shard& s = shards[si];
+    j.BeginObject();
+    j.Field("shard", ShardName(k, count));
+    j.Field("dir", fs::absolute(s.dir).lexically_normal().string());
+    j.Field("runs", expected[k]);
+    j.Field("host", s.json["host"].as<std::string>(""));
+    j.Field("threads", s.json["threads"].as<int>(0));
+    j.Field("start_time", s.json["start_time"].as<std::string>(""));
+    j.Field("end_time", s.json["end_time"].IsScalar() ? s.json["end_time"].Scalar() : "");
+    j.Field("wall_s", Child(s.json, "timing", "wall_s").as<double>(0));
+    j.Field("mpi_ranks", Child(s.json, "mpi", "ranks").as<int>(0));
+    j.EndObject();
+  }
+  j.EndArray();
+  j.EndObject();
+  j.EndObject();
+
+  // Written into a temporary directory beside OUT, renamed into place when everything is there.
+  const fs::path target = fs::absolute(out).lexically_normal();
+  const fs::path parent = target.parent_path();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  const fs::path tmp =
+      parent / ("." + target.filename().string() + ".merge-tmp." + std::to_string(::getpid()));
+  fs::remove_all(tmp, ec);
+  if (!fs::create_directory(tmp, ec)) {
+    throw InputError(tmp.string() + ": cannot create the output directory" +
+                     (ec ? ": " + ec.message() : ""));
+  }
+  try {
+    WriteFileAtomically(tmp / "results.csv", results);
+    WriteFileAtomically(tmp / "design.csv", first.design_csv);
+    WriteFileAtomically(tmp / "study.json", j.TakeString());
+    summary.analysis_files = AnalyzeStudy(tmp).files;
+    fs::rename(tmp, target, ec);
+    if (ec) {
+      throw InputError(target.string() + ": cannot move the merged study into place: " +
+                       ec.message());
+    }
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  return summary;
+}
+
+}  // namespace aerosens::sweeps

@@ -1,0 +1,154 @@
+// The cluster routes through the `aerosens` program with the real simulator and estimators (a
+// small study of short flights): `sweep --shard K/3` x 3 + `merge` equals one `sweep`, `report`
+// works on the merged directory, the command-line refusals exit with code 2, and (with MPI)
+// `mpirun -n 2 aerosens sweep` equals one process.
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sweeps/result_store.h"
+#include "tests/sweeps/run_command.h"
+
+namespace aerosens::sweeps {
+namespace {
+
+namespace fs = std::filesystem;
+using aerosens::testing::CommandResult;
+using aerosens::testing::RunCommand;
+const std::string kSrc = AEROSENS_SOURCE_DIR;
+
+const fs::path& Root() {
+  static const fs::path dir = [] {
+    const fs::path d =
+        fs::temp_directory_path() / ("aerosens_cluster_cli_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    std::ofstream(d / "scenario.yaml")
+        << "format_version: 1\nname: steady_short\naircraft: " << kSrc
+        << "/configs/aircraft/study_flying_wing.yaml\nsensors: " << kSrc
+        << "/configs/sensors/low_cost.yaml\nestimator: " << kSrc
+        << "/configs/estimators/default.yaml\n"
+           "sim: {duration_s: 12, dt_s: 0.001, airspeed_m_s: 16.8, altitude_m: 50}\n"
+           "wind:\n  profile: {type: steady, wind_ned_m_s: [5, 5, -1]}\n"
+           "  turbulence: {enabled: true, spec: mil_f_8785c, w20_m_s: 2.4}\n";
+    // 4 points (2 truth variants) x 2 seeds: 4 truth-flight groups.
+    std::ofstream(d / "study.yaml")
+        << "format_version: 1\nname: cluster_cli\nseed: 5\nscenario: scenario.yaml\n"
+           "replications: 2\nsettling_time_s: 4\ndesign: {type: oat}\nfactors:\n"
+           "  - {name: CL0, levels: [-0.1, 0, 0.1]}\n"
+           "  - {name: accel_noise, target: scenario.sensors.ins.accel_noise_m_s2, mode: "
+           "relative, levels: [0, 1]}\n";
+    return d;
+  }();
+  return dir;
+}
+
+CommandResult Aerosens(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<std::string> argv = {AEROSENS_BINARY};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return RunCommand(argv, (Root() / (log + ".log")).string());
+}
+
+std::string Study() { return (Root() / "study.yaml").string(); }
+
+std::string WithoutWallMs(const fs::path& results) {
+  std::ifstream in(results);
+  std::string line, out;
+  std::vector<std::string> fields;
+  std::size_t wall = 0;
+  bool header = true;
+  while (std::getline(in, line)) {
+    EXPECT_TRUE(SplitCsvLine(line, &fields));
+    if (header) {
+      while (wall < fields.size() && fields[wall] != "wall_ms") ++wall;
+      header = false;
+    }
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      if (i != wall) out += fields[i] + "|";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+const fs::path& Single() {
+  static const fs::path dir = [] {
+    const fs::path d = Root() / "single";
+    const CommandResult r = Aerosens({"sweep", Study(), "-o", d.string(), "--threads", "2"}, "single");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return d;
+  }();
+  return dir;
+}
+
+TEST(ClusterCli, ThreeShardsMergedEqualOneSweepAndReport) {
+  std::vector<std::string> merge = {"merge"};
+  for (int k = 1; k <= 3; ++k) {
+    const std::string dir = (Root() / ("shard" + std::to_string(k))).string();
+    const CommandResult r = Aerosens(
+        {"sweep", Study(), "-o", dir, "--threads", "2", "--shard", std::to_string(k) + "/3"},
+        "shard" + std::to_string(k));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("aerosens merge"), std::string::npos) << r.output;
+    merge.push_back(dir);
+  }
+  // A missing shard: exit 2, named, nothing written.
+  const fs::path partial = Root() / "partial";
+  CommandResult r = Aerosens({"merge", merge[1], merge[3], "-o", partial.string()}, "partial");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("shard 2/3 not given"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(partial));
+
+  const fs::path merged = Root() / "merged";
+  merge.push_back("-o");
+  merge.push_back(merged.string());
+  r = Aerosens(merge, "merge");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(WithoutWallMs(merged / "results.csv"), WithoutWallMs(Single() / "results.csv"));
+  // Tables only: the figures are the reports module's business (and need gnuplot).
+  r = Aerosens({"report", merged.string(), "-o", (Root() / "report").string(), "--no-figures"},
+               "report");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(Root() / "report" / "report.md"));
+}
+
+TEST(ClusterCli, BadShardOptionsExitWithCode2) {
+  for (const char* bad : {"4/3", "0/3", "1/0", "two/3", "3"}) {
+    const CommandResult r = Aerosens(
+        {"sweep", Study(), "-o", (Root() / "bad").string(), "--shard", bad}, "bad_shard");
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
+    EXPECT_NE(r.output.find("--shard"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(Root() / "bad"));
+  }
+}
+
+#ifdef AEROSENS_HAVE_MPI
+TEST(ClusterCli, MpirunTwoRanksEqualsOneProcess) {
+  const fs::path dir = Root() / "mpi";
+  std::vector<std::string> argv = aerosens::testing::MpirunPrefix(AEROSENS_MPIEXEC, 2);
+  for (const std::string& a :
+       {std::string(AEROSENS_BINARY), std::string("sweep"), Study(), std::string("-o"),
+        dir.string(), std::string("--threads"), std::string("1")})
+    argv.push_back(a);
+  const CommandResult r = RunCommand(argv, (Root() / "mpi.log").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(WithoutWallMs(dir / "results.csv"), WithoutWallMs(Single() / "results.csv"));
+  const YAML::Node s = YAML::LoadFile((dir / "study.json").string());
+  EXPECT_EQ(s["status"].as<std::string>(), "complete");
+  EXPECT_EQ(s["mpi"]["ranks"].as<int>(), 2);
+  EXPECT_EQ(s["mpi"]["per_rank"][0]["runs"].as<int>() + s["mpi"]["per_rank"][1]["runs"].as<int>(),
+            8);
+  std::ifstream summary_a(dir / "summary.csv"), summary_b(Single() / "summary.csv");
+  std::stringstream a, b;
+  a << summary_a.rdbuf();
+  b << summary_b.rdbuf();
+  EXPECT_EQ(a.str(), b.str());
+}
+#endif
+
+}  // namespace
+}  // namespace aerosens::sweeps
