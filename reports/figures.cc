@@ -248,7 +248,6 @@ GnuplotFigure BuildTornadoFigure(const TornadoFigureData& d, const std::filesyst
   c += "set yrange [-0.6:" + std::to_string(n) + "-0.4]\n";
   c += "set ytics " + TicList(labels) + " noenhanced\n";
   c += "set grid xtics noytics\n";
-  c += "set offsets graph 0.12, graph 0.12, 0, 0\n";
   c += "set key below center horizontal reverse Left samplen 3 height 0.6\n";
   c += "set style fill solid 0.9 border lc rgb '#303030'\n";
   if (std::isfinite(d.baseline)) {
@@ -263,6 +262,19 @@ GnuplotFigure BuildTornadoFigure(const TornadoFigureData& d, const std::filesyst
     any_high_label = any_high_label || !b.level_at_high.empty();
   }
   if (!any_bar) throw std::invalid_argument("tornado figure: no factor with a finite range");
+  // An explicit x range, so that a metric no factor moves (every bar of zero width at one value)
+  // still has an axis instead of gnuplot's "empty x range".
+  double lo = std::isfinite(d.baseline) ? d.baseline : std::numeric_limits<double>::infinity();
+  double hi = std::isfinite(d.baseline) ? d.baseline : -std::numeric_limits<double>::infinity();
+  for (const TornadoBar& b : bars) {
+    for (double v : {b.value_low, b.value_high}) {
+      if (!std::isfinite(v)) continue;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  const double pad = hi > lo ? 0.3 * (hi - lo) : std::max(0.05 * std::abs(lo), 1e-3);
+  c += "set xrange [" + Num(lo - pad) + ":" + Num(hi + pad) + "]\n";
   std::vector<std::string> clauses = {
       file + " using (($3+$4)/2):2:3:4:($2-0.3):($2+0.3) with boxxyerror lc rgb " +
       std::string(kBlue) + " title 'range over the levels'"};

@@ -144,6 +144,22 @@ TEST_F(FiguresTest, TornadoFigure) {
   EXPECT_NE(svg.find("+0.15"), std::string::npos);  // level at the bar's end
 }
 
+// A metric that no factor moves (the direct estimator's RMSE under errors of the EKF's model): every
+// bar has zero width at the baseline. gnuplot would warn "empty x range" (and the runner treats
+// warnings as errors) without the figure's explicit range around the value.
+TEST_F(FiguresTest, TornadoFigureOfAMetricNoFactorMoves) {
+  TornadoFigureData d;
+  d.title = "direct: effect on vertical RMSE";
+  d.metric = "vertical RMSE";
+  d.metric_unit = "m/s";
+  d.baseline = 0.477233;
+  d.bars = {{"CL0", 0.477233, 0.477233, "-0.1", "+0.1"},
+            {"accel_noise", 0.477233, 0.477233, "0", "1"}};
+  const std::string svg =
+      RenderAndCheck(GnuplotRunner(), BuildTornadoFigure(d, dir_ / "tornado_flat"));
+  EXPECT_NE(svg.find("accel_noise"), std::string::npos);
+}
+
 TEST_F(FiguresTest, HeatmapFigure) {
   HeatmapFigureData d;
   d.title = "vertical RMSE over CL0 x CD0 error";
