@@ -12,6 +12,7 @@
 
 #include "core/common/csv.h"
 #include "tests/sweeps/fake_study.h"
+#include "tests/sweeps/scratch_dir.h"
 
 namespace aerosens::sweeps {
 namespace {
@@ -20,10 +21,7 @@ namespace fs = std::filesystem;
 constexpr double kPi = 3.14159265358979323846;
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("aerosens_analysis_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(dir);
-  return dir;
+  return ::aerosens::sweeps::testing::ScratchPath("aerosens_analysis_test_", name);
 }
 
 TEST(Analysis, OatSummaryCountsFailuresPerPoint) {

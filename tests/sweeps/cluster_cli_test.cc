@@ -12,6 +12,7 @@
 
 #include "sweeps/result_store.h"
 #include "tests/sweeps/run_command.h"
+#include "tests/sweeps/scratch_dir.h"
 
 namespace aerosens::sweeps {
 namespace {
@@ -23,8 +24,8 @@ const std::string kSrc = AEROSENS_SOURCE_DIR;
 
 const fs::path& Root() {
   static const fs::path dir = [] {
-    const fs::path d =
-        fs::temp_directory_path() / ("aerosens_cluster_cli_" + std::to_string(::getpid()));
+    static const ::aerosens::sweeps::testing::ScratchRoot root("aerosens_cluster_cli_");
+    const fs::path d = root.path();
     fs::remove_all(d);
     fs::create_directories(d);
     std::ofstream(d / "scenario.yaml")

@@ -14,6 +14,7 @@
 #include "core/common/error.h"
 #include "sweeps/result_store.h"
 #include "tests/sweeps/fake_study.h"
+#include "tests/sweeps/scratch_dir.h"
 
 namespace aerosens::sweeps {
 namespace {
@@ -21,11 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("aerosens_engine_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir.parent_path());
-  return dir;
+  return ::aerosens::sweeps::testing::ScratchPath("aerosens_engine_test_", name);
 }
 
 std::string ReadFile(const fs::path& p) {

@@ -13,6 +13,7 @@
 #include "sweeps/result_store.h"
 #include "tests/sweeps/fake_study.h"
 #include "tests/sweeps/run_command.h"
+#include "tests/sweeps/scratch_dir.h"
 
 namespace aerosens::sweeps {
 namespace {
@@ -22,11 +23,7 @@ using aerosens::testing::MpirunPrefix;
 using aerosens::testing::RunCommand;
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("aerosens_mpi_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir.parent_path());
-  return dir;
+  return ::aerosens::sweeps::testing::ScratchPath("aerosens_mpi_test_", name);
 }
 
 // results.csv without the wall_ms column.

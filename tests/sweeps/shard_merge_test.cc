@@ -18,6 +18,7 @@
 #include "sweeps/result_store.h"
 #include "sweeps/shard.h"
 #include "tests/sweeps/fake_study.h"
+#include "tests/sweeps/scratch_dir.h"
 
 namespace aerosens::sweeps {
 namespace {
@@ -25,11 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("aerosens_shard_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir.parent_path());
-  return dir;
+  return ::aerosens::sweeps::testing::ScratchPath("aerosens_shard_test_", name);
 }
 
 std::string ReadFile(const fs::path& p) {

@@ -17,6 +17,7 @@
 #include "sweeps/engine.h"
 #include "sweeps/result_store.h"
 #include "sweeps/study_model.h"
+#include "tests/sweeps/scratch_dir.h"
 
 namespace aerosens::sweeps {
 namespace {
@@ -25,9 +26,7 @@ namespace fs = std::filesystem;
 const std::string kSrc = AEROSENS_SOURCE_DIR;
 
 fs::path Dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("aerosens_study_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
+  const fs::path d = ::aerosens::sweeps::testing::ScratchPath("aerosens_study_test_", name);
   fs::create_directories(d);
   return d;
 }
