@@ -1,18 +1,46 @@
-// Benchmark of the truth simulation (core/sim/simulator.h): the steady scenario of METHOD.md §5,
+// Benchmarks of the truth simulation (core/sim/simulator.h): the steady scenario of METHOD.md §5,
 // 90 s at 1 kHz with RK4, Dryden turbulence, autopilot and the sensor suite writing the log.
 // "items" are integration steps; minor_faults_per_run counts the pages the run touches for the
 // first time.
+//
+// BM_Simulate90s writes every run into the same FlightLog (SimulateInto), as a caller flying runs
+// one after the other does: it times the simulation. BM_Simulate90sFreshLog returns a new log per
+// run (Simulate): it adds the allocation of the ~3 MB log, the first touch of its pages and, with
+// glibc's default malloc trim threshold, the brk calls that give the freed log back to the kernel.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
 
 #include "bench/bench_data.h"
+#include "core/flight_log/flight_log.h"
 #include "core/sim/simulator.h"
 
 namespace aerosens::bench {
 namespace {
 
+void SetCounters(benchmark::State& state, std::int64_t steps, std::int64_t faults_before) {
+  state.SetItemsProcessed(steps);
+  state.counters["minor_faults_per_run"] = static_cast<double>(MinorPageFaults() - faults_before) /
+                                           static_cast<double>(state.iterations());
+}
+
 void BM_Simulate90s(benchmark::State& state) {
+  const PreparedFlight& p = Prepared();
+  FlightLog log;
+  SimulateInto(p.scenario, 1, &log);  // the log's memory, allocated once
+  std::int64_t steps = 0;
+  const std::int64_t faults_before = MinorPageFaults();
+  for (auto _ : state) {
+    SimulationSummary summary;
+    SimulateInto(p.scenario, 1, &log, &summary);
+    benchmark::DoNotOptimize(log.ins.t.data());
+    steps += summary.num_steps;
+  }
+  SetCounters(state, steps, faults_before);
+}
+BENCHMARK(BM_Simulate90s)->Unit(benchmark::kMillisecond);
+
+void BM_Simulate90sFreshLog(benchmark::State& state) {
   const PreparedFlight& p = Prepared();
   std::int64_t steps = 0;
   const std::int64_t faults_before = MinorPageFaults();
@@ -22,11 +50,9 @@ void BM_Simulate90s(benchmark::State& state) {
     benchmark::DoNotOptimize(log.ins.t.data());
     steps += summary.num_steps;
   }
-  state.SetItemsProcessed(steps);
-  state.counters["minor_faults_per_run"] = static_cast<double>(MinorPageFaults() - faults_before) /
-                                           static_cast<double>(state.iterations());
+  SetCounters(state, steps, faults_before);
 }
-BENCHMARK(BM_Simulate90s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Simulate90sFreshLog)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace aerosens::bench

@@ -80,20 +80,32 @@ T Thrust(const Aircraft& ac, const ModelParameters<T>& c, const T& airspeed, con
   return T(0.5) * rho * T(ac.prop_area_m2 * ac.c_prop) * v_d * (v_d - airspeed);
 }
 
+// Forces and moments from the air data of v_air_body and the wind-to-body rotation R_body_wind(alpha,
+// beta), evaluated by the caller (ComputeAirData and RotationBodyFromWindOfVelocity, or an equivalent
+// evaluation that shares their square roots, as the simulator's truth dynamics does).
 template <typename T>
-ForcesMoments<T> ComputeForcesMoments(const Aircraft& ac, const ModelParameters<T>& c, const Vec3<T>& v_air_body,
-                                      const Vec3<T>& omega, const Controls<T>& u, const T& rho) {
+ForcesMoments<T> ComputeForcesMomentsFromAirData(const Aircraft& ac, const ModelParameters<T>& c,
+                                                 const AirData<T>& air, const Mat3<T>& r_body_wind,
+                                                 const Vec3<T>& omega, const Controls<T>& u, const T& rho) {
   ForcesMoments<T> out;
-  out.air = ComputeAirData(v_air_body);
+  out.air = air;
   out.coef = EvaluateCoefficients(ac, c, out.air, omega, u);
   const T qbar_s = T(0.5) * rho * out.air.airspeed * out.air.airspeed * T(ac.wing_area_m2);
   const Vec3<T> f_wind(-qbar_s * out.coef.CD, qbar_s * out.coef.CC, -qbar_s * out.coef.CL);
   out.thrust = Thrust(ac, c, out.air.airspeed, u.delta_p, rho);
-  out.force_body = RotationBodyFromWindOfVelocity(v_air_body, out.air.airspeed) * f_wind;
+  out.force_body = r_body_wind * f_wind;
   out.force_body(0) += out.thrust;
   out.moment_body = Vec3<T>(qbar_s * T(ac.span_m) * out.coef.Cl, qbar_s * T(ac.chord_m) * out.coef.Cm,
                             qbar_s * T(ac.span_m) * out.coef.Cn);
   return out;
+}
+
+template <typename T>
+ForcesMoments<T> ComputeForcesMoments(const Aircraft& ac, const ModelParameters<T>& c, const Vec3<T>& v_air_body,
+                                      const Vec3<T>& omega, const Controls<T>& u, const T& rho) {
+  const AirData<T> air = ComputeAirData(v_air_body);
+  return ComputeForcesMomentsFromAirData(ac, c, air, RotationBodyFromWindOfVelocity(v_air_body, air.airspeed),
+                                         omega, u, rho);
 }
 
 }  // namespace aerosens

@@ -1,12 +1,20 @@
 // Deterministic, portable random streams.
 //
-// Every random stream in aerosens is a Rng seeded from (seed, stream name or id), never from time or
-// thread id, so that the same config and seed give bit-identical output on any machine and thread
-// count. The generator is xoshiro256++ (Blackman & Vigna, 2019) seeded through SplitMix64; Gaussian
-// samples use the Box-Muller transform, implemented here rather than through std::normal_distribution,
-// whose algorithm differs between standard libraries.
+// Every random stream in aerosens is a Rng seeded from (seed, stream name or id), never from time
+// or thread id, so that the same config and seed give bit-identical output on any machine and
+// thread count. The generator is xoshiro256++ (Blackman & Vigna, 2019) seeded through SplitMix64.
+//
+// Gaussian samples use the ziggurat method of Marsaglia & Tsang ("The Ziggurat Method for
+// Generating Random Variables", J. Stat. Software 5(8), 2000) with 256 layers, implemented here
+// rather than through std::normal_distribution, whose algorithm differs between standard
+// libraries. One 64-bit draw gives the layer (bits 0-7), the sign (bit 8) and a 53-bit uniform
+// (bits 11-63); about 99 % of the samples are accepted from that draw alone, with one multiply and
+// one compare. The rest (the wedges between the layers' rectangles and the curve, and the tail
+// beyond r = 3.654) are exact rejection steps (GaussianTables), so the samples are exactly
+// standard normal up to the 53-bit resolution of the uniform.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string_view>
@@ -21,6 +29,32 @@ constexpr std::uint64_t HashName(std::string_view name) {
     h *= 1099511628211ull;
   }
   return h;
+}
+
+// Ziggurat of the half-normal density f(x) = exp(-x^2 / 2), x >= 0: kLayers layers of equal area
+// v. Layer 0 is the rectangle [0, r] x [0, f(r)] plus the tail x > r; layer i >= 1 is the rectangle
+// [0, x_i] x [f(x_i), f(x_{i+1})] with x_1 = r > x_2 > ... > x_kLayers = 0, each covering the
+// curve above f(x_i). Computed once (MakeGaussianTables), with r found by bisection so that the
+// layers close exactly at the top (f(x_kLayers) = 1).
+struct GaussianTables {
+  static constexpr int kLayers = 256;
+  double r = 0.0;  // start of the tail, x_1
+  double v = 0.0;  // area of each layer
+  // width[i] * 2^-53: the layer's width (x_i; for layer 0 the pseudo-width v / f(r)), scaled so
+  // that a 53-bit integer times it is uniform on [0, width).
+  std::array<double, kLayers> scaled_width{};
+  // inner[i] = x_{i+1}: below it a point of layer i lies under the curve of the layer above.
+  std::array<double, kLayers> inner{};
+  // f_at[i] = f(x_i), i = 1..kLayers (f_at[0] = f(r) too, unused).
+  std::array<double, kLayers + 1> f_at{};
+};
+
+GaussianTables MakeGaussianTables();
+
+// The tables, built on first use (thread-safe static initialisation, immutable afterwards).
+inline const GaussianTables& GetGaussianTables() {
+  static const GaussianTables tables = MakeGaussianTables();
+  return tables;
 }
 
 class Rng {
@@ -46,20 +80,18 @@ class Rng {
   // Uniform in [0, 1) with 53 random bits.
   double Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
 
-  // Standard normal sample.
+  // Standard normal sample (ziggurat; see the file comment).
   double Gaussian() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
+    const GaussianTables& z = GetGaussianTables();
+    for (;;) {
+      const std::uint64_t bits = NextU64();
+      const int layer = static_cast<int>(bits & 0xFF);
+      const double x = static_cast<double>(bits >> 11) * z.scaled_width[layer];
+      const bool negative = (bits & 0x100) != 0;
+      if (x < z.inner[layer]) return negative ? -x : x;
+      double sample = 0.0;
+      if (SampleOutsideRectangles(z, layer, x, &sample)) return negative ? -sample : sample;
     }
-    double u1 = Uniform();
-    while (u1 <= 0.0) u1 = Uniform();
-    const double u2 = Uniform();
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 6.283185307179586476925 * u2;
-    spare_ = r * std::sin(a);
-    has_spare_ = true;
-    return r * std::cos(a);
   }
 
  private:
@@ -71,9 +103,12 @@ class Rng {
     return z ^ (z >> 31);
   }
 
+  // The rare steps of Gaussian: for layer 0 a sample of the tail beyond r (Marsaglia's method,
+  // always accepted), for the other layers the wedge test of x (accepted when a uniform height in
+  // the layer falls under the curve). Returns false when the wedge rejects x.
+  bool SampleOutsideRectangles(const GaussianTables& z, int layer, double x, double* sample);
+
   std::uint64_t s_[4];
-  double spare_ = 0.0;
-  bool has_spare_ = false;
 };
 
 }  // namespace aerosens

@@ -98,7 +98,9 @@ Controls<double> Autopilot::Update(const AutopilotMeasurement& m, const Autopilo
   const double de_raw = trim_controls_.delta_e + elevator_sign_ * nose_up;
 
   // Heading -> roll command -> aileron.
-  const double e_psi = WrapPi(sp.heading_rad - m.psi_rad);
+  // WrapPi returns its argument unchanged on (-pi, pi]: skip its remainder call there.
+  const double e_psi_raw = sp.heading_rad - m.psi_rad;
+  const double e_psi = e_psi_raw > -kPi && e_psi_raw <= kPi ? e_psi_raw : WrapPi(e_psi_raw);
   const double phi_ff = sp.heading_rate_rad_s == 0.0
                             ? 0.0
                             : std::atan(m.airspeed_m_s * sp.heading_rate_rad_s / gravity_m_s2_);

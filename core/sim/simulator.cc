@@ -20,9 +20,44 @@ namespace {
 
 constexpr double kMinAirspeedFraction = 0.3;  // divergence: airspeed below 30 % of the set point
 
+// Empties the metadata and every stream of `log`; the vectors keep their capacity.
+void ClearKeepingCapacity(FlightLog* log) {
+  log->metadata.clear();
+  InsStream& ins = log->ins;
+  for (auto* v : {&ins.t, &ins.p, &ins.q, &ins.r, &ins.psi, &ins.theta, &ins.phi, &ins.ax, &ins.ay,
+                  &ins.az}) {
+    v->clear();
+  }
+  GnssStream& gnss = log->gnss;
+  for (auto* v : {&gnss.t, &gnss.vn, &gnss.ve, &gnss.vd}) v->clear();
+  log->airspeed.t.clear();
+  log->airspeed.v.clear();
+  ControlStream& c = log->controls;
+  for (auto* v : {&c.t, &c.delta_a, &c.delta_e, &c.delta_p}) v->clear();
+  VaneStream& vanes = log->vanes;
+  for (auto* v : {&vanes.t, &vanes.alpha, &vanes.beta}) v->clear();
+  TruthStream& tr = log->truth;
+  for (auto* v : {&tr.t,          &tr.pn,       &tr.pe,    &tr.pd,   &tr.vn,         &tr.ve,
+                  &tr.vd,         &tr.u,        &tr.v,     &tr.w,    &tr.p,          &tr.q,
+                  &tr.r,          &tr.psi,      &tr.theta, &tr.phi,  &tr.ax,         &tr.ay,
+                  &tr.az,         &tr.wn,       &tr.we,    &tr.wd,   &tr.wn_profile, &tr.we_profile,
+                  &tr.wd_profile, &tr.airspeed, &tr.alpha, &tr.beta, &tr.cl,         &tr.cd}) {
+    v->clear();
+  }
+  AutopilotWindStream& apw = log->autopilot_wind;
+  for (auto* v : {&apw.t, &apw.wn, &apw.we, &apw.wd}) v->clear();
+}
+
 }  // namespace
 
 FlightLog Simulate(const Scenario& scenario, std::uint64_t seed, SimulationSummary* summary) {
+  FlightLog log;
+  SimulateInto(scenario, seed, &log, summary);
+  return log;
+}
+
+void SimulateInto(const Scenario& scenario, std::uint64_t seed, FlightLog* log_out,
+                  SimulationSummary* summary) {
   const SimOptions& sim = scenario.sim;
   const std::string context = "scenario '" + scenario.name + "'";
   ValidateSimOptions(sim, context + " sim");
@@ -45,10 +80,12 @@ FlightLog Simulate(const Scenario& scenario, std::uint64_t seed, SimulationSumma
   if (!trim.ok()) throw JobError(context + ": " + trim.message);
 
   const TruthDynamics dynamics(aircraft);
+  TruthDensity density(dynamics.options());
   Autopilot autopilot(scenario.autopilot, aircraft, trim, dt);
   const ManeuverSchedule maneuvers(scenario.maneuvers);
 
-  FlightLog log;
+  ClearKeepingCapacity(log_out);
+  FlightLog& log = *log_out;
   log.metadata["scenario"] = scenario.name;
   log.metadata["seed"] = std::to_string(seed);
   log.metadata["aerosens_version"] = Version();
@@ -115,7 +152,7 @@ FlightLog Simulate(const Scenario& scenario, std::uint64_t seed, SimulationSumma
     sp.heading_rate_rad_s = heading_rate;
     const Controls<double> u = autopilot.Update(meas, sp, maneuvers.Excitation(t));
 
-    const TruthVector k1 = dynamics.Derivative(x, u, wind_ned, &out);
+    const TruthVector k1 = dynamics.DerivativeAtDensity(x, u, wind_ned, density.At(x), &out);
 
     truth.t = t;
     truth.position_ned = TruthPosition(x);
@@ -147,7 +184,7 @@ FlightLog Simulate(const Scenario& scenario, std::uint64_t seed, SimulationSumma
     if (k == num_steps) break;
     Vec3d wind_next, profile_next;
     wind.Step(k + 1, &wind_next, &profile_next);
-    Rk4Step(dynamics, u, wind_ned, wind_next, dt, k1, &x);
+    Rk4Step(dynamics, u, wind_ned, wind_next, dt, k1, &density, &x);
     wind_ned = wind_next;
     profile_ned = profile_next;
   }
@@ -172,7 +209,6 @@ FlightLog Simulate(const Scenario& scenario, std::uint64_t seed, SimulationSumma
     summary->rms_airspeed_dev_m_s = std::sqrt(spd_sq / n);
     summary->max_airspeed_dev_m_s = spd_max;
   }
-  return log;
 }
 
 }  // namespace aerosens

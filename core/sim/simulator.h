@@ -38,4 +38,12 @@ struct SimulationSummary {
 FlightLog Simulate(const Scenario& scenario, std::uint64_t seed,
                    SimulationSummary* summary = nullptr);
 
+// The same simulation written into `log`: its metadata and every stream are cleared first, and the
+// streams keep their capacity, so that a caller flying many runs one after the other (a sweep
+// worker, a benchmark) reuses the ~3 MB of a 90 s log instead of allocating and first-touching it
+// again on every run. The result is identical to Simulate's. On an exception `log` holds a partial
+// run.
+void SimulateInto(const Scenario& scenario, std::uint64_t seed, FlightLog* log,
+                  SimulationSummary* summary = nullptr);
+
 }  // namespace aerosens

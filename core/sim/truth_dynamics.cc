@@ -1,9 +1,48 @@
 #include "core/sim/truth_dynamics.h"
 
+#include <cmath>
+
 #include "core/atmosphere/isa.h"
 #include "core/math/rotations.h"
 
 namespace aerosens {
+namespace {
+
+// Air data of v_air_body (ComputeAirData) and R_body_wind (RotationBodyFromWindOfVelocity) in one
+// pass that shares their square roots and divides once by each (their quotients equal to rounding);
+// alpha = atan(w / u) when u > 0, which equals atan2(w, u) to rounding and costs less (glibc),
+// atan2 otherwise.
+void AirDataAndWindRotation(const Vec3d& v_air_body, AirData<double>* air, Mat3d* r_body_wind) {
+  const double u = v_air_body(0), v = v_air_body(1), w = v_air_body(2);
+  const double uw = std::sqrt(u * u + w * w);
+  air->airspeed = std::sqrt(u * u + v * v + w * w);
+  air->alpha = u > 0.0 ? std::atan(w / u) : std::atan2(w, u);
+  const double inv_airspeed = 1.0 / air->airspeed;
+  const double sb = v * inv_airspeed;
+  air->beta = std::asin(sb);
+  double ca, sa;
+  if (uw > 0.0) {
+    const double inv_uw = 1.0 / uw;
+    ca = u * inv_uw;
+    sa = w * inv_uw;
+  } else {
+    ca = std::cos(air->alpha);
+    sa = std::sin(air->alpha);
+  }
+  const double cb = uw * inv_airspeed;
+  Mat3d& r = *r_body_wind;
+  r(0, 0) = ca * cb;
+  r(0, 1) = -ca * sb;
+  r(0, 2) = -sa;
+  r(1, 0) = sb;
+  r(1, 1) = cb;
+  r(1, 2) = 0.0;
+  r(2, 0) = sa * cb;
+  r(2, 1) = -sa * sb;
+  r(2, 2) = ca;
+}
+
+}  // namespace
 
 TruthVector MakeTruthState(const Vec3d& position_ned, const Vec3d& v_ground_body,
                            const Quatd& q_ned_body, const Vec3d& omega_body) {
@@ -13,10 +52,6 @@ TruthVector MakeTruthState(const Vec3d& position_ned, const Vec3d& v_ground_body
   return x;
 }
 
-Mat3d TruthRotationNedBody(const TruthVector& x) {
-  return TruthAttitude(x).normalized().toRotationMatrix();
-}
-
 Vec3d TruthEuler(const TruthVector& x) {
   return EulerFromRotation<double>(TruthRotationNedBody(x));
 }
@@ -24,36 +59,38 @@ Vec3d TruthEuler(const TruthVector& x) {
 TruthDynamics::TruthDynamics(const Aircraft& aircraft, const TruthForceOptions& options)
     : aircraft_(aircraft), mass_(aircraft.mass_kg, aircraft.Inertia()), options_(options) {}
 
+double TruthDynamics::Density(const TruthVector& x) const {
+  return options_.density_override_kg_m3 > 0.0 ? options_.density_override_kg_m3
+                                               : IsaDensity(-x(kTruthPd));
+}
+
 TruthVector TruthDynamics::Derivative(const TruthVector& x, const Controls<double>& u,
                                       const Vec3d& wind_ned, TruthOutputs* outputs) const {
-  // Rotation of the (not necessarily unit) quaternion: R = I + s [w v]x + s [v]x^2, s = 2 / |q|^2.
+  return DerivativeAtDensity(x, u, wind_ned, Density(x), outputs);
+}
+
+TruthVector TruthDynamics::DerivativeAtDensity(const TruthVector& x, const Controls<double>& u,
+                                               const Vec3d& wind_ned, double rho,
+                                               TruthOutputs* outputs) const {
   const double qw = x(kTruthQw), qx = x(kTruthQx), qy = x(kTruthQy), qz = x(kTruthQz);
-  const double s = 2.0 / (qw * qw + qx * qx + qy * qy + qz * qz);
-  Mat3d r_ned_body;
-  r_ned_body << 1.0 - s * (qy * qy + qz * qz), s * (qx * qy - qw * qz), s * (qx * qz + qw * qy),
-      s * (qx * qy + qw * qz), 1.0 - s * (qx * qx + qz * qz), s * (qy * qz - qw * qx),
-      s * (qx * qz - qw * qy), s * (qy * qz + qw * qx), 1.0 - s * (qx * qx + qy * qy);
+  const Mat3d r_ned_body = TruthRotationNedBody(x);
   const Vec3d v_ground_body(x(kTruthU), x(kTruthV), x(kTruthW));
   const Vec3d omega(x(kTruthP), x(kTruthQ), x(kTruthR));
 
   const Vec3d v_air_body = v_ground_body - r_ned_body.transpose() * wind_ned;
-  const double rho = options_.density_override_kg_m3 > 0.0 ? options_.density_override_kg_m3
-                                                           : IsaDensity(-x(kTruthPd));
 
+  ForcesMoments<double> fm_local;
+  ForcesMoments<double>& fm = outputs != nullptr ? outputs->forces : fm_local;
   Vec3d force_body = Vec3d::Zero();
   Vec3d moment_body = Vec3d::Zero();
   if (options_.aerodynamics) {
-    if (outputs != nullptr) {
-      outputs->forces =
-          ComputeForcesMoments(aircraft_, aircraft_.params, v_air_body, omega, u, rho);
-      force_body = outputs->forces.force_body;
-      moment_body = outputs->forces.moment_body;
-    } else {
-      const ForcesMoments<double> fm =
-          ComputeForcesMoments(aircraft_, aircraft_.params, v_air_body, omega, u, rho);
-      force_body = fm.force_body;
-      moment_body = fm.moment_body;
-    }
+    AirData<double> air;
+    Mat3d r_body_wind;
+    AirDataAndWindRotation(v_air_body, &air, &r_body_wind);
+    fm = ComputeForcesMomentsFromAirData(aircraft_, aircraft_.params, air, r_body_wind, omega, u,
+                                         rho);
+    force_body = fm.force_body;
+    moment_body = fm.moment_body;
   }
   // R_body_ned [0, 0, g] is the third row of R_ned_body times g.
   const Vec3d gravity_body = options_.gravity
@@ -92,19 +129,21 @@ TruthVector TruthDynamics::Derivative(const TruthVector& x, const Controls<doubl
 
 void Rk4Step(const TruthDynamics& dynamics, const Controls<double>& u, const Vec3d& wind_begin_ned,
              const Vec3d& wind_end_ned, double dt_s, TruthVector* x) {
-  const TruthVector k1 = dynamics.Derivative(*x, u, wind_begin_ned);
-  Rk4Step(dynamics, u, wind_begin_ned, wind_end_ned, dt_s, k1, x);
+  TruthDensity density(dynamics.options());
+  const TruthVector k1 = dynamics.DerivativeAtDensity(*x, u, wind_begin_ned, density.At(*x));
+  Rk4Step(dynamics, u, wind_begin_ned, wind_end_ned, dt_s, k1, &density, x);
 }
 
 void Rk4Step(const TruthDynamics& dynamics, const Controls<double>& u, const Vec3d& wind_begin_ned,
-             const Vec3d& wind_end_ned, double dt_s, const TruthVector& k1, TruthVector* x) {
+             const Vec3d& wind_end_ned, double dt_s, const TruthVector& k1, TruthDensity* density,
+             TruthVector* x) {
   const Vec3d wind_mid_ned = 0.5 * (wind_begin_ned + wind_end_ned);
   const TruthVector x2 = *x + (0.5 * dt_s) * k1;
-  const TruthVector k2 = dynamics.Derivative(x2, u, wind_mid_ned);
+  const TruthVector k2 = dynamics.DerivativeAtDensity(x2, u, wind_mid_ned, density->At(x2));
   const TruthVector x3 = *x + (0.5 * dt_s) * k2;
-  const TruthVector k3 = dynamics.Derivative(x3, u, wind_mid_ned);
+  const TruthVector k3 = dynamics.DerivativeAtDensity(x3, u, wind_mid_ned, density->At(x3));
   const TruthVector x4 = *x + dt_s * k3;
-  const TruthVector k4 = dynamics.Derivative(x4, u, wind_end_ned);
+  const TruthVector k4 = dynamics.DerivativeAtDensity(x4, u, wind_end_ned, density->At(x4));
   *x += (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   const double norm = x->segment<4>(kTruthQw).norm();
   x->segment<4>(kTruthQw) /= norm;

@@ -23,9 +23,11 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <limits>
 
 #include "core/aircraft/aero_model.h"
 #include "core/aircraft/aircraft.h"
+#include "core/atmosphere/isa.h"
 #include "core/dynamics/equations_of_motion.h"
 #include "core/math/types.h"
 
@@ -65,8 +67,23 @@ inline Vec3d TruthRates(const TruthVector& x) { return Vec3d(x(kTruthP), x(kTrut
 TruthVector MakeTruthState(const Vec3d& position_ned, const Vec3d& v_ground_body,
                            const Quatd& q_ned_body, const Vec3d& omega_body);
 
-// Rotation body -> NED of a state (its quaternion need not be exactly unit).
-Mat3d TruthRotationNedBody(const TruthVector& x);
+// Rotation body -> NED of a state. Its quaternion need not be exactly unit: R = I + s [w v]x + s
+// [v]x^2 with s = 2 / |q|^2 is the rotation of q / |q|.
+inline Mat3d TruthRotationNedBody(const TruthVector& x) {
+  const double qw = x(kTruthQw), qx = x(kTruthQx), qy = x(kTruthQy), qz = x(kTruthQz);
+  const double s = 2.0 / (qw * qw + qx * qx + qy * qy + qz * qz);
+  Mat3d r;
+  r(0, 0) = 1.0 - s * (qy * qy + qz * qz);
+  r(0, 1) = s * (qx * qy - qw * qz);
+  r(0, 2) = s * (qx * qz + qw * qy);
+  r(1, 0) = s * (qx * qy + qw * qz);
+  r(1, 1) = 1.0 - s * (qx * qx + qz * qz);
+  r(1, 2) = s * (qy * qz - qw * qx);
+  r(2, 0) = s * (qx * qz - qw * qy);
+  r(2, 1) = s * (qy * qz + qw * qx);
+  r(2, 2) = 1.0 - s * (qx * qx + qy * qy);
+  return r;
+}
 
 // Euler angles [psi, theta, phi] (3-2-1) of a state.
 Vec3d TruthEuler(const TruthVector& x);
@@ -95,6 +112,13 @@ class TruthDynamics {
   // State derivative for controls `u` held and the wind `wind_ned` (m/s) at this instant.
   TruthVector Derivative(const TruthVector& x, const Controls<double>& u, const Vec3d& wind_ned,
                          TruthOutputs* outputs = nullptr) const;
+  // The same with the air density given, kg/m^3 (Density(x), or an expansion about a nearby state).
+  TruthVector DerivativeAtDensity(const TruthVector& x, const Controls<double>& u,
+                                  const Vec3d& wind_ned, double rho_kg_m3,
+                                  TruthOutputs* outputs = nullptr) const;
+
+  // Air density at the state, kg/m^3: the override, or ISA at the altitude -pd.
+  double Density(const TruthVector& x) const;
 
   const Aircraft& aircraft() const { return aircraft_; }
   const MassProperties& mass_properties() const { return mass_; }
@@ -106,12 +130,36 @@ class TruthDynamics {
   TruthForceOptions options_;
 };
 
+// Air density along a simulated trajectory, kg/m^3: the override, or ISA through an
+// IsaDensityExpansion about an anchor altitude that moves (one pow call) only when the state leaves
+// the expansion's range (about +-0.44 m), so that an integration step needs no pow call and every
+// value equals TruthDynamics::Density to rounding.
+class TruthDensity {
+ public:
+  explicit TruthDensity(const TruthForceOptions& options)
+      : override_kg_m3_(options.density_override_kg_m3) {}
+
+  double At(const TruthVector& x) {
+    if (override_kg_m3_ > 0.0) return override_kg_m3_;
+    const double altitude_m = -x(kTruthPd);
+    if (!isa_.Covers(altitude_m)) isa_ = IsaDensityExpansion(altitude_m);
+    return isa_.At(altitude_m);
+  }
+
+ private:
+  double override_kg_m3_;
+  // Anchored at NaN until the first call: it covers no altitude.
+  IsaDensityExpansion isa_{std::numeric_limits<double>::quiet_NaN(), 0.0};
+};
+
 // One classical RK4 step of length dt_s with the controls held and the wind varying linearly from
 // `wind_begin_ned` (at t) to `wind_end_ned` (at t + dt); the quaternion is renormalised afterwards.
 void Rk4Step(const TruthDynamics& dynamics, const Controls<double>& u, const Vec3d& wind_begin_ned,
              const Vec3d& wind_end_ned, double dt_s, TruthVector* x);
-// The same step with the first stage k1 = Derivative(*x, u, wind_begin_ned) already evaluated.
+// The same step with the first stage k1 = DerivativeAtDensity(*x, u, wind_begin_ned,
+// density->At(*x)) already evaluated; the later stages take their density from `density` too.
 void Rk4Step(const TruthDynamics& dynamics, const Controls<double>& u, const Vec3d& wind_begin_ned,
-             const Vec3d& wind_end_ned, double dt_s, const TruthVector& k1, TruthVector* x);
+             const Vec3d& wind_end_ned, double dt_s, const TruthVector& k1, TruthDensity* density,
+             TruthVector* x);
 
 }  // namespace aerosens

@@ -1,5 +1,6 @@
 add_subdirectory(aircraft)
 add_subdirectory(config)
+add_subdirectory(math)
 add_subdirectory(wind)
 add_subdirectory(sensors)
 add_subdirectory(sim)

@@ -128,7 +128,9 @@ TEST(SampleResidual, AutodiffJacobianMatchesCentralDifferences) {
 // correlation time; with the Bartlett taper over L lags it is (1/N) sum_{|tau| <= L} (1 - |tau| /
 // (L + 1)) rho^|tau|.
 TEST(ColouredResidualCovariance, MatchesAr1LongRunVariance) {
-  const int n = 20000;
+  // The Bartlett estimate has a relative standard deviation of about sqrt(4 lag / (3 n)): 2 % here,
+  // so the 10 % tolerance is 5 sigma (with n = 20000 it was 1 sigma, and passed only for lucky draws).
+  const int n = 500000;
   const double rho = 0.8;
   const int lag = 200;
   Rng rng(3, "ar1");

@@ -46,6 +46,39 @@ TruthVector Integrate(const TruthDynamics& dyn, TruthVector x, double dt, double
   return x;
 }
 
+// IsaDensity rounds T / T0 (half an ulp) before raising it to n = 4.26, so it carries about n / 2
+// ulp of rounding itself; 1.5e-15 relative (about 7 ulp) bounds that plus the expansion's own.
+constexpr double kDensityRounding = 1.5e-15;
+
+TEST(IsaDensityExpansion, EqualsIsaDensityToRoundingNearItsReference) {
+  for (double h_ref : {0.0, 50.0, 270.0, 3000.0}) {
+    const IsaDensityExpansion isa(h_ref);
+    for (double dh = -0.4; dh <= 0.4; dh += 0.01) {
+      ASSERT_TRUE(isa.Covers(h_ref + dh)) << h_ref << " " << dh;
+      const double exact = IsaDensity(h_ref + dh);
+      EXPECT_NEAR(isa.At(h_ref + dh), exact, kDensityRounding * exact) << h_ref << " " << dh;
+    }
+    // Beyond about 0.44 m the series is not used: At is the pow evaluation itself.
+    EXPECT_FALSE(isa.Covers(h_ref + 0.5));
+    EXPECT_EQ(isa.At(h_ref - 2.0), IsaDensity(h_ref - 2.0));
+  }
+}
+
+TEST(TruthDensity, FollowsAClimbWithinRoundingOfIsa) {
+  TruthDensity density{TruthForceOptions{}};
+  TruthVector x = MakeTruthState(Vec3d(0.0, 0.0, -50.0), Vec3d(16.0, 0.0, 0.0), Quatd::Identity(),
+                                 Vec3d::Zero());
+  for (int k = 0; k <= 20000; ++k) {  // 50 m to 150 m in 5 mm steps
+    x(kTruthPd) = -50.0 - 0.005 * k;
+    const double exact = IsaDensity(-x(kTruthPd));
+    ASSERT_NEAR(density.At(x), exact, kDensityRounding * exact) << k;
+  }
+  TruthForceOptions fixed;
+  fixed.density_override_kg_m3 = 1.1;
+  TruthDensity overridden(fixed);
+  EXPECT_EQ(overridden.At(x), 1.1);
+}
+
 TEST(FreeRigidBody, ConservesAngularMomentumAndEnergy) {
   // Asymmetric inertia with a product of inertia, general initial rate and attitude.
   const TruthDynamics dyn = FreeBody(0.335, 0.140, 0.400, -0.031);

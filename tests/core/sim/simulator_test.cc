@@ -287,6 +287,30 @@ TEST(Simulator, IntegrationLoopDoesNotAllocate) {
   EXPECT_EQ(long_run, short_run);
 }
 
+TEST(Simulator, SimulateIntoReusesTheLogAndMatchesSimulate) {
+  Scenario s = LoadScenario(ScenarioPath("sinusoidal"));
+  ASSERT_TRUE(s.sensors.vanes.enabled);  // every stream of the log is written
+  // A longer run with another seed first, so that stale samples would show.
+  s.sim.duration_s = 6.0;
+  FlightLog reused;
+  SimulateInto(s, 3, &reused);
+  s.sim.duration_s = 3.0;
+  const std::int64_t before_fresh = testing_support::AllocationCount();
+  const FlightLog fresh = Simulate(s, 9);
+  const std::int64_t fresh_allocations = testing_support::AllocationCount() - before_fresh;
+  SimulationSummary summary;
+  const std::int64_t before_reused = testing_support::AllocationCount();
+  SimulateInto(s, 9, &reused, &summary);
+  const std::int64_t reused_allocations = testing_support::AllocationCount() - before_reused;
+  EXPECT_TRUE(SameLog(reused, fresh));
+  EXPECT_EQ(reused.truth.size(), fresh.truth.size());
+  EXPECT_EQ(reused.vanes.size(), fresh.vanes.size());
+  EXPECT_EQ(summary.num_steps, 3000);
+  // A fresh log allocates each of its 50 streams (INS 10, GNSS 4, airspeed 2, controls 4, vanes 3,
+  // truth 30); a reused one none of them.
+  EXPECT_GE(fresh_allocations - reused_allocations, 50);
+}
+
 TEST(Simulator, FailedTrimIsAJobError) {
   Scenario s = LoadScenario(ScenarioPath("steady"));
   s.truth_aircraft.params[kTp] = 1.0;
