@@ -5,11 +5,13 @@
 #include <iostream>
 
 #include "apps/command.h"
+#include "core/common/allocator_tuning.h"
 #include "core/common/error.h"
 #include "core/common/version.h"
 
 int main(int argc, char** argv) {
   using namespace aerosens;
+  TuneAllocatorForRepeatedRuns();
   CLI::App root{
       "aerosens: wind estimation with an aerodynamic-model EKF, model-error sweeps and aerodynamic "
       "identification for small UAVs.\nExit codes: 0 success, 1 failed job, 2 bad usage or bad input."};

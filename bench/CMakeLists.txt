@@ -1,6 +1,7 @@
 # bench: aerosens_bench, the Google Benchmark program of `make bench` (scripts/bench.sh,
 # docs/performance.md). Built with the project (CI builds it) but never registered with CTest.
 add_executable(aerosens_bench
+  bench_main.cc
   bench_data.cc
   estimator_bench.cc
   sim_bench.cc
@@ -9,6 +10,6 @@ add_executable(aerosens_bench
   machine_bench.cc)
 target_link_libraries(aerosens_bench PRIVATE
   aerosens::core aerosens::sweeps aerosens::identification
-  benchmark::benchmark_main benchmark::benchmark
+  benchmark::benchmark
   aerosens_warnings)
 target_compile_definitions(aerosens_bench PRIVATE AEROSENS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

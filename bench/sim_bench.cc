@@ -5,8 +5,9 @@
 //
 // BM_Simulate90s writes every run into the same FlightLog (SimulateInto), as a caller flying runs
 // one after the other does: it times the simulation. BM_Simulate90sFreshLog returns a new log per
-// run (Simulate): it adds the allocation of the ~3 MB log, the first touch of its pages and, with
-// glibc's default malloc trim threshold, the brk calls that give the freed log back to the kernel.
+// run (Simulate): it adds the allocation of the ~3 MB log and, with glibc's default malloc
+// thresholds (AEROSENS_BENCH_DEFAULT_MALLOC=1, bench_main.cc), the first touch of its pages and the
+// calls that give the freed log back to the kernel.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>

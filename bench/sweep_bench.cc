@@ -1,5 +1,5 @@
 // Sweep throughput (sweeps/engine.h): a one-at-a-time study of the CL0 error of the estimator's
-// model in the steady scenario (5 design points x 4 seeds = 20 runs of 90 s) run through the real
+// model in the steady scenario (5 design points x 8 seeds = 40 runs of 90 s) run through the real
 // run functions (sweeps/study_model.h) into a scratch directory, at 1, 2, ... threads (up to the
 // hardware threads), with and without common random numbers (CRN: one simulated flight per seed
 // shared by the design points; without: one flight per run). "items" are runs, so items_per_second
@@ -34,7 +34,7 @@ std::string StudyYaml() {
          "scenario: " +
          SteadyScenarioPath() +
          "\n"
-         "replications: 4\n"
+         "replications: 8\n"
          "design:\n"
          "  type: oat\n"
          "factors:\n"
