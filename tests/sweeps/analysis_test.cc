@@ -12,7 +12,7 @@
 
 #include "core/common/csv.h"
 #include "tests/sweeps/fake_study.h"
-#include "tests/sweeps/scratch_dir.h"
+#include "tests/sweeps/test_files.h"
 
 namespace aerosens::sweeps {
 namespace {

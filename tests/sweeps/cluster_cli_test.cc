@@ -12,12 +12,13 @@
 
 #include "sweeps/result_store.h"
 #include "tests/sweeps/run_command.h"
-#include "tests/sweeps/scratch_dir.h"
+#include "tests/sweeps/test_files.h"
 
 namespace aerosens::sweeps {
 namespace {
 
 namespace fs = std::filesystem;
+using ::aerosens::sweeps::testing::WithoutWallMs;
 using aerosens::testing::CommandResult;
 using aerosens::testing::RunCommand;
 const std::string kSrc = AEROSENS_SOURCE_DIR;
@@ -55,26 +56,6 @@ CommandResult Aerosens(const std::vector<std::string>& args, const std::string& 
 }
 
 std::string Study() { return (Root() / "study.yaml").string(); }
-
-std::string WithoutWallMs(const fs::path& results) {
-  std::ifstream in(results);
-  std::string line, out;
-  std::vector<std::string> fields;
-  std::size_t wall = 0;
-  bool header = true;
-  while (std::getline(in, line)) {
-    EXPECT_TRUE(SplitCsvLine(line, &fields));
-    if (header) {
-      while (wall < fields.size() && fields[wall] != "wall_ms") ++wall;
-      header = false;
-    }
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      if (i != wall) out += fields[i] + "|";
-    }
-    out += "\n";
-  }
-  return out;
-}
 
 const fs::path& Single() {
   static const fs::path dir = [] {

@@ -14,46 +14,17 @@
 #include "core/common/error.h"
 #include "sweeps/result_store.h"
 #include "tests/sweeps/fake_study.h"
-#include "tests/sweeps/scratch_dir.h"
+#include "tests/sweeps/test_files.h"
 
 namespace aerosens::sweeps {
 namespace {
 
 namespace fs = std::filesystem;
+using ::aerosens::sweeps::testing::ReadFile;
+using ::aerosens::sweeps::testing::WithoutWallMs;
 
 fs::path TempDir(const std::string& name) {
   return ::aerosens::sweeps::testing::ScratchPath("aerosens_engine_test_", name);
-}
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// results.csv without the wall_ms column (the only column that depends on timing).
-std::string WithoutWallMs(const fs::path& results) {
-  std::istringstream in(ReadFile(results));
-  std::string line, out;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  SplitCsvLine(line, &header);
-  std::size_t wall = 0;
-  for (; wall < header.size() && header[wall] != "wall_ms"; ++wall) {
-  }
-  EXPECT_LT(wall, header.size());
-  in.clear();
-  in.str(ReadFile(results));
-  std::vector<std::string> fields;
-  while (std::getline(in, line)) {
-    EXPECT_TRUE(SplitCsvLine(line, &fields));
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      if (i != wall) out += fields[i] + "|";
-    }
-    out += "\n";
-  }
-  return out;
 }
 
 SweepSummary RunFake(const StudyPlan& plan, const fs::path& dir, int threads, bool crn = true,

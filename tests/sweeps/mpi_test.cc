@@ -13,32 +13,18 @@
 #include "sweeps/result_store.h"
 #include "tests/sweeps/fake_study.h"
 #include "tests/sweeps/run_command.h"
-#include "tests/sweeps/scratch_dir.h"
+#include "tests/sweeps/test_files.h"
 
 namespace aerosens::sweeps {
 namespace {
 
 namespace fs = std::filesystem;
+using ::aerosens::sweeps::testing::WithoutWallMs;
 using aerosens::testing::MpirunPrefix;
 using aerosens::testing::RunCommand;
 
 fs::path TempDir(const std::string& name) {
   return ::aerosens::sweeps::testing::ScratchPath("aerosens_mpi_test_", name);
-}
-
-// results.csv without the wall_ms column.
-std::string WithoutWallMs(const fs::path& results) {
-  std::ifstream in(results);
-  std::string line, out;
-  std::vector<std::string> fields;
-  while (std::getline(in, line)) {
-    EXPECT_TRUE(SplitCsvLine(line, &fields));
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      if (i != 11) out += fields[i] + "|";  // wall_ms: column 12 of the fake study
-    }
-    out += "\n";
-  }
-  return out;
 }
 
 const StudyPlan& Plan() {

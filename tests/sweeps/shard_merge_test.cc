@@ -18,36 +18,17 @@
 #include "sweeps/result_store.h"
 #include "sweeps/shard.h"
 #include "tests/sweeps/fake_study.h"
-#include "tests/sweeps/scratch_dir.h"
+#include "tests/sweeps/test_files.h"
 
 namespace aerosens::sweeps {
 namespace {
 
 namespace fs = std::filesystem;
+using ::aerosens::sweeps::testing::ReadFile;
+using ::aerosens::sweeps::testing::WithoutWallMs;
 
 fs::path TempDir(const std::string& name) {
   return ::aerosens::sweeps::testing::ScratchPath("aerosens_shard_test_", name);
-}
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string WithoutWallMs(const fs::path& results) {
-  std::istringstream in(ReadFile(results));
-  std::string line, out;
-  std::vector<std::string> fields;
-  while (std::getline(in, line)) {
-    EXPECT_TRUE(SplitCsvLine(line, &fields));
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      if (i != 11) out += fields[i] + "|";  // wall_ms
-    }
-    out += "\n";
-  }
-  return out;
 }
 
 void RunFakeSweep(const StudyPlan& plan, const fs::path& dir, ShardSpec shard = {}, bool resume = false) {

@@ -17,7 +17,7 @@
 #include "sweeps/engine.h"
 #include "sweeps/result_store.h"
 #include "sweeps/study_model.h"
-#include "tests/sweeps/scratch_dir.h"
+#include "tests/sweeps/test_files.h"
 
 namespace aerosens::sweeps {
 namespace {
