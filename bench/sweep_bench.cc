@@ -65,6 +65,27 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
+// Runs `sweep(dir)` once per iteration into a fresh directory of a scratch directory (removed
+// outside the timed region); items are the runs executed; a failed run marks the benchmark.
+template <typename Sweep>
+void TimeSweeps(benchmark::State& state, const Sweep& sweep) {
+  ScratchDir scratch;
+  std::uint64_t runs = 0, failed = 0;
+  int n = 0;
+  for (auto _ : state) {
+    const std::filesystem::path dir = scratch.path() / ("sweep_" + std::to_string(n++));
+    const sweeps::SweepSummary s = sweep(dir);
+    runs += s.runs_executed;
+    failed += s.runs_failed;
+    state.PauseTiming();
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+    state.ResumeTiming();
+  }
+  if (failed > 0) state.SkipWithError("some sweep runs failed");
+  state.SetItemsProcessed(static_cast<std::int64_t>(runs));
+}
+
 void BM_SweepThroughput(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const bool crn = state.range(1) != 0;
@@ -76,21 +97,9 @@ void BM_SweepThroughput(benchmark::State& state) {
   sweeps::EngineOptions options;
   options.threads = threads;
   options.common_random_numbers = crn;
-  ScratchDir scratch;
-  std::uint64_t runs = 0, failed = 0;
-  int n = 0;
-  for (auto _ : state) {
-    const std::filesystem::path dir = scratch.path() / ("sweep_" + std::to_string(n++));
-    const sweeps::SweepSummary s = sweeps::RunSweep(plan, functions, provenance, options, dir);
-    runs += s.runs_executed;
-    failed += s.runs_failed;
-    state.PauseTiming();
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
-    state.ResumeTiming();
-  }
-  if (failed > 0) state.SkipWithError("some sweep runs failed");
-  state.SetItemsProcessed(static_cast<std::int64_t>(runs));
+  TimeSweeps(state, [&](const std::filesystem::path& dir) {
+    return sweeps::RunSweep(plan, functions, provenance, options, dir);
+  });
   state.counters["runs_per_sweep"] = static_cast<double>(plan.num_runs());
 }
 
@@ -118,22 +127,10 @@ BENCHMARK(BM_SweepThroughput)
 void BM_StudySweep(benchmark::State& state) {
   sweeps::EngineOptions options;
   options.threads = static_cast<int>(state.range(0));
-  ScratchDir scratch;
-  std::uint64_t runs = 0, failed = 0;
-  int n = 0;
-  for (auto _ : state) {
-    const std::filesystem::path dir = scratch.path() / ("study_" + std::to_string(n++));
-    const sweeps::SweepSummary s = sweeps::RunStudy(
-        std::string(AEROSENS_SOURCE_DIR) + "/configs/sweeps/study.yaml", dir, options);
-    runs += s.runs_executed;
-    failed += s.runs_failed;
-    state.PauseTiming();
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
-    state.ResumeTiming();
-  }
-  if (failed > 0) state.SkipWithError("some study runs failed");
-  state.SetItemsProcessed(static_cast<std::int64_t>(runs));
+  TimeSweeps(state, [&](const std::filesystem::path& dir) {
+    return sweeps::RunStudy(std::string(AEROSENS_SOURCE_DIR) + "/configs/sweeps/study.yaml", dir,
+                            options);
+  });
 }
 BENCHMARK(BM_StudySweep)
     ->ArgName("threads")
