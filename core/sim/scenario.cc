@@ -2,8 +2,10 @@
 
 #include <cmath>
 
+#include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
+#include "core/sensors/sensors.h"
 
 namespace aerosens {
 namespace {
@@ -77,6 +79,18 @@ Scenario ParseScenario(const ConfigNode& node) {
     sim->CheckNoUnknownKeys();
     if (s.sim.duration_s / s.sim.dt_s > 1e9)
       sim->Fail("duration_s", "more than 1e9 integration steps");
+  }
+
+  // Sensor rates must divide the simulation rate. Checked here, where the scenario's file and line
+  // are known; SensorSuite checks again for configurations changed after parsing (sweep factors).
+  try {
+    SensorDivisor(s.sensors.ins.rate_hz, s.sim.dt_s, "sensors.ins.rate_hz");
+    SensorDivisor(s.sensors.gnss.rate_hz, s.sim.dt_s, "sensors.gnss.rate_hz");
+    SensorDivisor(s.sensors.airspeed.rate_hz, s.sim.dt_s, "sensors.airspeed.rate_hz");
+    if (s.sensors.vanes.enabled)
+      SensorDivisor(s.sensors.vanes.rate_hz, s.sim.dt_s, "sensors.vanes.rate_hz");
+  } catch (const InputError& e) {
+    node.Fail("sensors", std::string(e.what()) + " (sim.dt_s = " + FormatDouble(s.sim.dt_s) + " s)");
   }
 
   const ConfigNode wind = node.Child("wind");

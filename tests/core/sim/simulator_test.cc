@@ -419,6 +419,14 @@ TEST_F(ScenarioParsing, RejectsBadScenariosWithFileAndLine) {
       "maneuvers");
   expect_error("name: t\nsensors: x.yaml\nwind:\n  profile: {type: steady}\n", "aircraft");
   expect_error(Base() + "format_version: 2\n", "format_version");
+  // A sensor rate that does not divide the simulation rate names the scenario's line of `sensors`.
+  const std::string cfg = std::string(AEROSENS_SOURCE_DIR) + "/configs/";
+  expect_error("name: t\naircraft: " + cfg +
+                   "aircraft/study_flying_wing.yaml\nsensors: {gnss: {rate_hz: 7}}\nwind:\n"
+                   "  profile: {type: steady}\n",
+               "scenario.yaml:3: key 'sensors': key 'sensors.gnss.rate_hz': rate 7 Hz is not an "
+               "integer divisor");
+  expect_error(Base() + "sim: {dt_s: 0.003}\n", "key 'sensors': key 'sensors.ins.rate_hz'");
   // A bad key inside the referenced aircraft file names that file instead.
   EXPECT_THROW(
       LoadScenario(Write(
