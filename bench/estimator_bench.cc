@@ -56,11 +56,11 @@ void BM_EkfPredict(benchmark::State& state) {
 }
 BENCHMARK(BM_EkfPredict);
 
-// BeginUpdate, rates, attitude, airspeed, accelerometer (10 rows), EndStep.
-void BM_EkfUpdateNoGnss(benchmark::State& state) {
+// BeginUpdate, rates, attitude, airspeed, accelerometer (10 rows), [GNSS (3 rows),] EndStep.
+void TimeUpdates(benchmark::State& state, bool gnss) {
   StepCursor c(Prepared());
   for (auto _ : state) {
-    if (!EkfUpdate(c.input(), false, c.ekf())) {
+    if (!EkfUpdate(c.input(), gnss, c.ekf())) {
       state.SkipWithError("the filter diverged");
       break;
     }
@@ -68,20 +68,11 @@ void BM_EkfUpdateNoGnss(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
+
+void BM_EkfUpdateNoGnss(benchmark::State& state) { TimeUpdates(state, false); }
 BENCHMARK(BM_EkfUpdateNoGnss);
 
-// The same with the three GNSS rows (13 rows).
-void BM_EkfUpdateGnss(benchmark::State& state) {
-  StepCursor c(Prepared());
-  for (auto _ : state) {
-    if (!EkfUpdate(c.input(), true, c.ekf())) {
-      state.SkipWithError("the filter diverged");
-      break;
-    }
-    c.Advance(kRestoreInterval);
-  }
-  state.SetItemsProcessed(state.iterations());
-}
+void BM_EkfUpdateGnss(benchmark::State& state) { TimeUpdates(state, true); }
 BENCHMARK(BM_EkfUpdateGnss);
 
 // Predict + update in the log's own sequence: GNSS rows on every tenth step (10 Hz of 100 Hz).

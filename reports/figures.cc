@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 #include "core/common/csv.h"
 #include "reports/table.h"
@@ -27,6 +28,18 @@ constexpr const char* kCommonStyle =
     "set grid lc rgb '#dddddd' lt 1 lw 1\n";
 
 // A value as gnuplot data: shortest exact text, "nan" for anything not finite.
+GnuplotFigure MakeFigure(const std::filesystem::path& stem, const std::string& title,
+                         std::string commands, GnuplotData data, int width_px, int height_px) {
+  GnuplotFigure figure;
+  figure.stem = stem;
+  figure.title = title;
+  figure.commands = std::move(commands);
+  figure.data.push_back(std::move(data));
+  figure.width_px = width_px;
+  figure.height_px = height_px;
+  return figure;
+}
+
 std::string Num(double v) { return std::isfinite(v) ? FormatDouble(v) : std::string("nan"); }
 
 // Text as one tab-separated data field in double quotes (gnuplot strips them).
@@ -202,14 +215,7 @@ GnuplotFigure BuildOatFigure(const OatFigureData& d, const std::filesystem::path
   }
   c += Plot(clauses, "OAT");
 
-  GnuplotFigure figure;
-  figure.stem = stem;
-  figure.title = d.title;
-  figure.commands = std::move(c);
-  figure.data.push_back(std::move(data));
-  figure.width_px = width_px;
-  figure.height_px = 560;
-  return figure;
+  return MakeFigure(stem, d.title, std::move(c), std::move(data), width_px, 560);
 }
 
 std::vector<TornadoBar> RankTornadoBars(const TornadoFigureData& d) {
@@ -292,14 +298,8 @@ GnuplotFigure BuildTornadoFigure(const TornadoFigureData& d, const std::filesyst
   }
   c += Plot(clauses, "tornado");
 
-  GnuplotFigure figure;
-  figure.stem = stem;
-  figure.title = d.title;
-  figure.commands = std::move(c);
-  figure.data.push_back(std::move(data));
-  figure.width_px = 900;
-  figure.height_px = static_cast<int>(std::max<std::size_t>(380, 170 + 46 * n));
-  return figure;
+  return MakeFigure(stem, d.title, std::move(c), std::move(data), 900,
+                    static_cast<int>(std::max<std::size_t>(380, 170 + 46 * n)));
 }
 
 GnuplotFigure BuildHeatmapFigure(const HeatmapFigureData& d, const std::filesystem::path& stem) {
@@ -370,14 +370,10 @@ GnuplotFigure BuildHeatmapFigure(const HeatmapFigureData& d, const std::filesyst
   }
   c += Plot(clauses, "heatmap");
 
-  GnuplotFigure figure;
-  figure.stem = stem;
-  figure.title = d.title;
-  figure.commands = std::move(c);
-  figure.data.push_back(std::move(data));
+  GnuplotFigure figure =
+      MakeFigure(stem, d.title, std::move(c), std::move(data), width_px,
+                 static_cast<int>(std::clamp<std::size_t>(180 + 50 * ny, 520, 1000)));
   if (any_missing) figure.data.push_back(std::move(missing));
-  figure.width_px = width_px;
-  figure.height_px = static_cast<int>(std::clamp<std::size_t>(180 + 50 * ny, 520, 1000));
   return figure;
 }
 
@@ -447,14 +443,7 @@ GnuplotFigure BuildSobolFigure(const SobolFigureData& d, const std::filesystem::
     clauses.push_back(file + " using ($2+0.19):7:(0):($8-$7)" + vectors + ci_title);
   c += Plot(clauses, "Sobol");
 
-  GnuplotFigure figure;
-  figure.stem = stem;
-  figure.title = d.title;
-  figure.commands = std::move(c);
-  figure.data.push_back(std::move(data));
-  figure.width_px = width_px;
-  figure.height_px = 540;
-  return figure;
+  return MakeFigure(stem, d.title, std::move(c), std::move(data), width_px, 540);
 }
 
 namespace {
@@ -609,14 +598,7 @@ GnuplotFigure BuildMorrisFigure(const MorrisFigureData& d, const std::filesystem
   c += "     " + file + " using 2:3 with points pt 7 ps 1.3 lc rgb " + std::string(kBlue) +
        " notitle\n";
 
-  GnuplotFigure figure;
-  figure.stem = stem;
-  figure.title = d.title;
-  figure.commands = std::move(c);
-  figure.data.push_back(std::move(data));
-  figure.width_px = width;
-  figure.height_px = height;
-  return figure;
+  return MakeFigure(stem, d.title, std::move(c), std::move(data), width, height);
 }
 
 GnuplotFigure BuildWindFigure(const WindFigureData& d, const std::filesystem::path& stem) {
@@ -686,14 +668,7 @@ GnuplotFigure BuildWindFigure(const WindFigureData& d, const std::filesystem::pa
   }
   c += "unset multiplot\n";
 
-  GnuplotFigure figure;
-  figure.stem = stem;
-  figure.title = d.title;
-  figure.commands = std::move(c);
-  figure.data.push_back(std::move(data));
-  figure.width_px = 900;
-  figure.height_px = 780;
-  return figure;
+  return MakeFigure(stem, d.title, std::move(c), std::move(data), 900, 780);
 }
 
 }  // namespace aerosens::reports

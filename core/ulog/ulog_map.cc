@@ -72,14 +72,21 @@ std::vector<UlogSource> ParseSources(const ConfigNode& node, Shape shape, bool e
   return out;
 }
 
+// The one-field source of a control channel: topic, multi_id, field, time_field.
+UlogSource ParseChannelSource(const ConfigNode& node) {
+  UlogSource source;
+  source.where = Where(node);
+  source.topic = node.RequireString("topic");
+  node.ReadInRange("multi_id", &source.multi_id, 0, 255);
+  source.fields.push_back(node.RequireString("field"));
+  node.Read("time_field", &source.time_field);
+  return source;
+}
+
 UlogSurfaceChannel ParseSurface(const ConfigNode& node) {
   if (!node.IsMap()) node.Fail("", "expected a channel mapping");
   UlogSurfaceChannel c;
-  c.source.where = Where(node);
-  c.source.topic = node.RequireString("topic");
-  node.ReadInRange("multi_id", &c.source.multi_id, 0, 255);
-  c.source.fields.push_back(node.RequireString("field"));
-  node.Read("time_field", &c.source.time_field);
+  c.source = ParseChannelSource(node);
   node.Read("center", &c.center);
   node.ReadPositive("half_range", &c.half_range);
   if (!node.Has("max_deflection_deg"))
@@ -95,11 +102,7 @@ UlogSurfaceChannel ParseSurface(const ConfigNode& node) {
 UlogThrottleChannel ParseThrottle(const ConfigNode& node) {
   if (!node.IsMap()) node.Fail("", "expected a channel mapping");
   UlogThrottleChannel c;
-  c.source.where = Where(node);
-  c.source.topic = node.RequireString("topic");
-  node.ReadInRange("multi_id", &c.source.multi_id, 0, 255);
-  c.source.fields.push_back(node.RequireString("field"));
-  node.Read("time_field", &c.source.time_field);
+  c.source = ParseChannelSource(node);
   node.Read("min", &c.min);
   node.Read("max", &c.max);
   if (!(c.max != c.min) || !std::isfinite(c.max - c.min)) node.Fail("max", "must differ from min");
