@@ -4,34 +4,11 @@
 // docs/ulog.md.
 #include <cstddef>
 #include <cstdint>
-#include <string>
 #include <vector>
 
-#include "core/common/error.h"
-#include "core/ulog/ulog_reader.h"
+#include "tests/core/ulog/parse_and_decode.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  try {
-    const aerosens::UlogFile f =
-        aerosens::UlogFile::Parse(std::vector<std::uint8_t>(data, data + size), "fuzz");
-    for (const aerosens::UlogTopic& t : f.topics()) {
-      for (const std::string& path : f.FieldPaths(t)) {
-        const aerosens::UlogFieldRef ref = f.ResolveField(t, path);
-        for (std::size_t i = 0; i < t.size(); ++i) {
-          if (ref.string_size > 0) {
-            f.StringValue(t, i, ref);
-          } else {
-            f.Value(t, i, ref);
-          }
-        }
-      }
-    }
-    for (const auto& [key, value] : f.info()) value.ToString();
-    for (const auto& [key, values] : f.multi_info()) {
-      for (const aerosens::UlogValue& v : values) v.ToString();
-    }
-    for (const auto& [key, value] : f.parameters()) value.AsNumber();
-  } catch (const aerosens::InputError&) {
-  }
+  aerosens::testing_support::ParseAndDecodeEverything(std::vector<std::uint8_t>(data, data + size));
   return 0;
 }

@@ -13,6 +13,7 @@
 #include "core/common/error.h"
 #include "core/math/random.h"
 #include "tests/core/ulog/ulog_test_writer.h"
+#include "tests/core/ulog/parse_and_decode.h"
 
 namespace aerosens {
 namespace {
@@ -459,31 +460,9 @@ TEST(UlogReader, FieldErrorsNameTheTopicAndTheField) {
 }
 
 // Every prefix and many bit-flipped copies either parse or raise InputError, and every field of
-// what parsed can be decoded. Run under AddressSanitizer (the asan preset) this checks that the
-// reader never reads outside its buffer.
-void ParseAndDecodeEverything(const std::vector<std::uint8_t>& bytes) {
-  try {
-    const UlogFile f = ParseBytes(bytes);
-    for (const UlogTopic& t : f.topics()) {
-      for (const std::string& path : f.FieldPaths(t)) {
-        const UlogFieldRef ref = f.ResolveField(t, path);
-        for (std::size_t i = 0; i < t.size(); ++i) {
-          if (ref.string_size > 0) {
-            f.StringValue(t, i, ref);
-          } else {
-            f.Value(t, i, ref);
-          }
-        }
-      }
-    }
-    for (const auto& [key, value] : f.info()) value.ToString();
-    for (const auto& [key, values] : f.multi_info()) {
-      for (const UlogValue& v : values) v.ToString();
-    }
-    for (const auto& [key, value] : f.parameters()) value.AsNumber();
-  } catch (const InputError&) {
-  }
-}
+// what parsed can be decoded (ParseAndDecodeEverything, shared with the fuzz target). Run under
+// AddressSanitizer (the asan preset) this checks that the reader never reads outside its buffer.
+using testing_support::ParseAndDecodeEverything;
 
 TEST(UlogReader, NeverCrashesOnTruncatedOrBitFlippedCopies) {
   UlogWriter appended(1, 0);
