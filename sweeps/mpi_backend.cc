@@ -27,7 +27,8 @@ using Clock = std::chrono::steady_clock;
 enum Tag : int {
   kTagReport = 1,  // worker -> 0: finished rows, finished groups, capacity for more
   kTagAssign = 2,  // 0 -> worker: work groups
-  kTagStop = 3,    // 0 -> worker: every run is recorded (or the sweep failed); finish
+  kTagStop = 3,    // 0 -> worker: every run is recorded (or the sweep failed); finish. Carries
+                   // 1 when a rank was lost (no MPI_Finalize then), else 0
   kTagFinal = 4,   // worker -> 0: the worker's counts, its last message
   kTagAlive = 5,   // 0 -> a waiting worker: rank 0 is alive
 };
@@ -217,7 +218,14 @@ struct WorkerState {
   std::map<std::uint64_t, WorkGroup> outstanding;  // assigned, not reported done
 };
 
-SweepSummary Coordinate(const Session& session, const StudyPlan& plan,
+// The stop message: whether a rank was lost.
+std::string StopMessage(bool peer_lost) {
+  Writer w;
+  w.U64(peer_lost ? 1 : 0);
+  return w.Take();
+}
+
+SweepSummary Coordinate(Session& session, const StudyPlan& plan,
                         const RunFunctions& functions, const EngineOptions& options,
                         const MpiOptions& mpi_options, SweepSession& sweep,
                         std::vector<RankRecord> ranks) {
@@ -316,6 +324,7 @@ SweepSummary Coordinate(const Session& session, const StudyPlan& plan,
         continue;
       w.alive = false;
       w.lost = true;
+      session.MarkPeerLost();
       outbox.Abandon(rank);
       std::uint64_t requeued = 0;
       {
@@ -373,7 +382,7 @@ SweepSummary Coordinate(const Session& session, const StudyPlan& plan,
       for (int rank = 1; rank < size; ++rank) {
         const WorkerState& w = workers[static_cast<std::size_t>(rank)];
         if (w.final) continue;
-        outbox.Send("", rank, kTagStop);
+        outbox.Send(StopMessage(session.peer_lost()), rank, kTagStop);
         if (w.lost) outbox.Abandon(rank);  // it may still be alive, but nothing waits for it
       }
       stop_sent = true;
@@ -389,7 +398,8 @@ SweepSummary Coordinate(const Session& session, const StudyPlan& plan,
   }
   if (!stop_sent) {  // a local failure: tell the others and stop
     for (int rank = 1; rank < size; ++rank) {
-      if (workers[static_cast<std::size_t>(rank)].alive) outbox.Send("", rank, kTagStop);
+      if (workers[static_cast<std::size_t>(rank)].alive)
+        outbox.Send(StopMessage(session.peer_lost()), rank, kTagStop);
     }
     queue.Close();
   }
@@ -425,7 +435,7 @@ SweepSummary Coordinate(const Session& session, const StudyPlan& plan,
 // ------------------------------------------------------------------------------------------------
 // The other ranks.
 
-SweepSummary Work(const Session& session, const StudyPlan& plan, const RunFunctions& functions,
+SweepSummary Work(Session& session, const StudyPlan& plan, const RunFunctions& functions,
                   const EngineOptions& options, const MpiOptions& mpi_options) {
   const int threads = ResolveThreads(options.threads);
   GroupRunner runner(plan, functions, options.common_random_numbers);
@@ -476,6 +486,8 @@ SweepSummary Work(const Session& session, const StudyPlan& plan, const RunFuncti
         requested -= std::min(requested, n);
         queue.cv.notify_all();
       } else if (m.tag == kTagStop) {
+        Reader r(m.data);
+        if (r.U64() != 0) session.MarkPeerLost();
         stop = true;
       }
     }
@@ -518,6 +530,7 @@ SweepSummary Work(const Session& session, const StudyPlan& plan, const RunFuncti
     }
     if (outbox.OldestTo(0) > mpi_options.rank_timeout_s ||
         (requested > 0 && Since(last_heard) > mpi_options.rank_timeout_s)) {
+      session.MarkPeerLost();
       error = "MPI rank " + std::to_string(session.rank()) + ": rank 0 silent for " +
               std::to_string(static_cast<int>(mpi_options.rank_timeout_s)) + " s; giving up";
       break;
@@ -538,8 +551,10 @@ SweepSummary Work(const Session& session, const StudyPlan& plan, const RunFuncti
   outbox.Send(fin.Take(), 0, kTagFinal);
   const auto t0 = Clock::now();
   while (!outbox.Empty()) {
-    if (Since(t0) > mpi_options.rank_timeout_s)
+    if (Since(t0) > mpi_options.rank_timeout_s) {
+      session.MarkPeerLost();
       throw JobError("MPI rank " + std::to_string(session.rank()) + ": rank 0 silent; giving up");
+    }
     outbox.Poll();
     Sleep(mpi_options.poll_s);
   }
@@ -606,7 +621,9 @@ Session::Session(int* argc, char*** argv) {
   if (rank_ != 0) pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
 }
 
-Session::~Session() { MPI_Finalize(); }
+Session::~Session() {
+  if (!peer_lost_) MPI_Finalize();
+}
 
 int AgreeOnCode(int code) {
   int all = code;
@@ -619,7 +636,7 @@ int BroadcastFromRoot(int value) {
   return value;
 }
 
-SweepSummary RunSweepMpi(const Session& session, const StudyPlan& plan,
+SweepSummary RunSweepMpi(Session& session, const StudyPlan& plan,
                          const RunFunctions& functions, const StudyProvenance& provenance,
                          const EngineOptions& options, const MpiOptions& mpi_options,
                          const std::filesystem::path& dir) {

@@ -30,6 +30,11 @@ namespace aerosens::sweeps::mpi {
 
 // MPI for the lifetime of the object: MPI_Init_thread and MPI_Finalize. Blocks SIGTERM and SIGINT
 // before MPI starts its threads (rank 0 handles them in RunSweepMpi; the other ranks unblock them).
+//
+// After a peer was lost (RunSweepMpi calls MarkPeerLost) the destructor does not call
+// MPI_Finalize: in Open MPI 4.1 it is a fence over every process of the job, which can wait
+// forever for the dead one even under `mpirun --enable-recovery`. The survivors then simply exit;
+// mpirun --enable-recovery still returns their exit code. Every file is complete by then.
 class Session {
  public:
   Session(int* argc, char*** argv);
@@ -38,10 +43,13 @@ class Session {
   Session& operator=(const Session&) = delete;
   int rank() const { return rank_; }
   int size() const { return size_; }
+  void MarkPeerLost() { peer_lost_ = true; }
+  bool peer_lost() const { return peer_lost_; }
 
  private:
   int rank_ = 0;
   int size_ = 1;
+  bool peer_lost_ = false;
 };
 
 // Collective: the largest `code` of all ranks (0 when every rank passed 0), so that all ranks stop
@@ -66,8 +74,8 @@ class PeerFailed : public std::runtime_error {
 
 // Collective over MPI_COMM_WORLD. Returns on rank 0 the summary of the study (as RunSweep), on
 // the other ranks their own counts. InputError / JobError on rank 0 as RunSweep; PeerFailed on the
-// others when rank 0 failed.
-SweepSummary RunSweepMpi(const Session& session, const StudyPlan& plan,
+// others when rank 0 failed. Marks `session` when a rank was lost (rank 0 tells the others).
+SweepSummary RunSweepMpi(Session& session, const StudyPlan& plan,
                          const RunFunctions& functions, const StudyProvenance& provenance,
                          const EngineOptions& options, const MpiOptions& mpi_options,
                          const std::filesystem::path& dir);

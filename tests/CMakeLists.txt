@@ -1,11 +1,15 @@
 include(GoogleTest)
-# aerosens_add_test(NAME SOURCES ... [LIBS ...]): one GoogleTest executable registered with CTest.
+# aerosens_add_test(NAME SOURCES ... [LIBS ...] [TIMEOUT S]): one GoogleTest executable registered
+# with CTest; each test case fails after TIMEOUT seconds (default 600).
 function(aerosens_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 600)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE aerosens::core ${ARG_LIBS} GTest::gtest GTest::gtest_main aerosens_warnings)
   target_compile_definitions(${name} PRIVATE AEROSENS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
 add_subdirectory(core)

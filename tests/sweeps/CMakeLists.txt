@@ -23,7 +23,8 @@ if(AEROSENS_MPI)
   # Helper program of sweeps_mpi_test: the fake study through the MPI backend, run under mpirun.
   add_executable(sweeps_mpi_child mpi_child.cc)
   target_link_libraries(sweeps_mpi_child PRIVATE aerosens::sweeps aerosens_warnings)
-  aerosens_add_test(sweeps_mpi_test SOURCES mpi_test.cc LIBS aerosens::sweeps)
+  # A few seconds each; a hang (a rank stuck in MPI) fails in 2 minutes instead of 10.
+  aerosens_add_test(sweeps_mpi_test SOURCES mpi_test.cc LIBS aerosens::sweeps TIMEOUT 120)
   add_dependencies(sweeps_mpi_test sweeps_mpi_child)
   target_compile_definitions(sweeps_mpi_test PRIVATE AEROSENS_MPI_CHILD="$<TARGET_FILE:sweeps_mpi_child>"
                              AEROSENS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
