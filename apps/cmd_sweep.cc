@@ -98,12 +98,9 @@ int RunMpiSweep(const SweepArgs& args) {
     options = MakeOptions(args);
     model = std::make_unique<sweeps::StudyModel>(sweeps::LoadStudySpec(args.study));
     plan = model->BuildPlan();
-  } catch (const InputError&) {
-    code = kExitBadInput;
-    error = std::current_exception();
   } catch (...) {
-    code = kExitJobFailed;
     error = std::current_exception();
+    code = ExitCodeOf(error);
   }
   const int all = sweeps::mpi::AgreeOnCode(code);
   const int root_code = sweeps::mpi::BroadcastFromRoot(code);

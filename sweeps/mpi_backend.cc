@@ -225,10 +225,9 @@ std::string StopMessage(bool peer_lost) {
   return w.Take();
 }
 
-SweepSummary Coordinate(Session& session, const StudyPlan& plan,
-                        const RunFunctions& functions, const EngineOptions& options,
-                        const MpiOptions& mpi_options, SweepSession& sweep,
-                        std::vector<RankRecord> ranks) {
+SweepSummary Coordinate(Session& session, const StudyPlan& plan, const RunFunctions& functions,
+                        const EngineOptions& options, const MpiOptions& mpi_options,
+                        SweepSession& sweep, std::vector<RankRecord> ranks) {
   const int size = session.size();
   GroupRunner runner(plan, functions, options.common_random_numbers);
   GroupQueue queue;
@@ -636,10 +635,9 @@ int BroadcastFromRoot(int value) {
   return value;
 }
 
-SweepSummary RunSweepMpi(Session& session, const StudyPlan& plan,
-                         const RunFunctions& functions, const StudyProvenance& provenance,
-                         const EngineOptions& options, const MpiOptions& mpi_options,
-                         const std::filesystem::path& dir) {
+SweepSummary RunSweepMpi(Session& session, const StudyPlan& plan, const RunFunctions& functions,
+                         const StudyProvenance& provenance, const EngineOptions& options,
+                         const MpiOptions& mpi_options, const std::filesystem::path& dir) {
   const int size = session.size();
   // Every rank must have built the same plan.
   char hello[kHelloBytes] = {};
@@ -683,12 +681,9 @@ SweepSummary RunSweepMpi(Session& session, const StudyPlan& plan,
     try {
       sweep = std::make_unique<SweepSession>(plan, provenance, options, dir);
       sweep->SetRanks(ranks);
-    } catch (const InputError&) {
-      code = kExitBadInput;
-      error = std::current_exception();
     } catch (...) {
-      code = kExitJobFailed;
       error = std::current_exception();
+      code = ExitCodeOf(error);
     }
   }
   MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);

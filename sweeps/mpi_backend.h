@@ -75,9 +75,8 @@ class PeerFailed : public std::runtime_error {
 // Collective over MPI_COMM_WORLD. Returns on rank 0 the summary of the study (as RunSweep), on
 // the other ranks their own counts. InputError / JobError on rank 0 as RunSweep; PeerFailed on the
 // others when rank 0 failed. Marks `session` when a rank was lost (rank 0 tells the others).
-SweepSummary RunSweepMpi(Session& session, const StudyPlan& plan,
-                         const RunFunctions& functions, const StudyProvenance& provenance,
-                         const EngineOptions& options, const MpiOptions& mpi_options,
-                         const std::filesystem::path& dir);
+SweepSummary RunSweepMpi(Session& session, const StudyPlan& plan, const RunFunctions& functions,
+                         const StudyProvenance& provenance, const EngineOptions& options,
+                         const MpiOptions& mpi_options, const std::filesystem::path& dir);
 
 }  // namespace aerosens::sweeps::mpi

@@ -4,6 +4,7 @@
 // (exit code 1). Inside per-step loops nothing throws: estimators report a status instead.
 #pragma once
 
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -25,5 +26,17 @@ class JobError : public std::runtime_error {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitJobFailed = 1;
 inline constexpr int kExitBadInput = 2;
+
+// The exit code for a caught exception: kExitBadInput for an InputError, else kExitJobFailed
+// (for code that must pass the code on before rethrowing, e.g. to the other MPI ranks).
+inline int ExitCodeOf(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const InputError&) {
+    return kExitBadInput;
+  } catch (...) {
+    return kExitJobFailed;
+  }
+}
 
 }  // namespace aerosens

@@ -1,3 +1,4 @@
+add_subdirectory(common)
 add_subdirectory(aircraft)
 add_subdirectory(config)
 add_subdirectory(math)
