@@ -12,18 +12,12 @@
 
 #include "core/common/error.h"
 #include "core/math/random.h"
+#include "tests/testing/error_of.h"
 
 namespace aerosens {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no InputError";
-}
+using ::aerosens::testing::ErrorOf;
 
 TEST(FormatDoubleTest, ShortestTextOfKnownValues) {
   EXPECT_EQ(FormatDouble(0.1), "0.1");

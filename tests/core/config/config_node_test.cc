@@ -7,21 +7,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 
 #include "core/common/error.h"
+#include "tests/testing/error_of.h"
 
 namespace aerosens {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no InputError";
-}
+using ::aerosens::testing::ErrorOf;
 
 const char kYaml[] =
     "name: test\n"             // 1
@@ -154,7 +147,7 @@ TEST(ConfigNodeTest, FileErrors) {
   EXPECT_EQ(ErrorOf([] { ConfigNode::LoadFile("/nonexistent/a.yaml"); }),
             "/nonexistent/a.yaml: file not found");
   const std::filesystem::path path =
-      std::filesystem::path(testing::TempDir()) / "aerosens_config_node_test.yaml";
+      std::filesystem::path(::testing::TempDir()) / "aerosens_config_node_test.yaml";
   {
     std::ofstream out(path);
     out << "a: 1\nb: [1, 2\nc: 3\n";

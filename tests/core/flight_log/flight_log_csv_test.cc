@@ -9,24 +9,17 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <functional>
 #include <limits>
 #include <sstream>
 
 #include "core/common/error.h"
 #include "core/math/random.h"
+#include "tests/testing/error_of.h"
 
 namespace aerosens {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no InputError";
-}
+using ::aerosens::testing::ErrorOf;
 
 FlightLog Read(const std::string& text) {
   std::istringstream in(text);
@@ -242,7 +235,7 @@ TEST(FlightLogCsvTest, RoundTripOfExtremeValuesAndEmptyStreams) {
 TEST(FlightLogCsvTest, RoundTripThroughAFile) {
   const FlightLog log = RandomLog(4, true, true, 50);
   const std::filesystem::path path =
-      std::filesystem::path(testing::TempDir()) / "aerosens_flight_log_csv_test.csv";
+      std::filesystem::path(::testing::TempDir()) / "aerosens_flight_log_csv_test.csv";
   WriteFlightLogCsv(log, path);
   ExpectSameLog(log, ReadFlightLogCsv(path));
   std::filesystem::remove(path);

@@ -14,20 +14,14 @@
 #include "core/common/error.h"
 #include "core/config/config_node.h"
 #include "core/math/rotations.h"
+#include "tests/testing/error_of.h"
 
 namespace aerosens {
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;  // independent of kDegToRad
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no InputError";
-}
+using ::aerosens::testing::ErrorOf;
 
 SensorOptions Parse(const std::string& yaml) {
   return ParseSensorOptions(ConfigNode::LoadString(yaml, "sensors.yaml"));
