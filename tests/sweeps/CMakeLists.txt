@@ -28,4 +28,8 @@ if(AEROSENS_MPI)
   add_dependencies(sweeps_mpi_test sweeps_mpi_child)
   target_compile_definitions(sweeps_mpi_test PRIVATE AEROSENS_MPI_CHILD="$<TARGET_FILE:sweeps_mpi_child>"
                              AEROSENS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  if(AEROSENS_SANITIZE)
+    target_compile_definitions(sweeps_cluster_cli_test PRIVATE AEROSENS_SANITIZED_BUILD=1)
+    target_compile_definitions(sweeps_mpi_test PRIVATE AEROSENS_SANITIZED_BUILD=1)
+  endif()
 endif()

@@ -40,10 +40,15 @@ inline CommandResult RunCommand(const std::vector<std::string>& argv, const std:
 }
 
 // mpirun with the flags a CI container needs: run as root when root, more ranks than cores, no
-// single-copy shared memory (ptrace is often forbidden in containers).
+// single-copy shared memory (ptrace is often forbidden in containers). In a sanitizer build
+// (AEROSENS_SANITIZE) LeakSanitizer is off in the ranks: Open MPI 4.1 leaves its own allocations
+// (its MCA components, ompi_op_base_op_select, opal_argv) at MPI_Finalize.
 inline std::vector<std::string> MpirunPrefix(const std::string& mpirun, int ranks) {
   std::vector<std::string> argv = {mpirun};
   if (::geteuid() == 0) argv.push_back("--allow-run-as-root");
+#ifdef AEROSENS_SANITIZED_BUILD
+  for (const char* a : {"-x", "ASAN_OPTIONS=detect_leaks=0"}) argv.push_back(a);
+#endif
   for (const char* a : {"--oversubscribe", "--mca", "btl_vader_single_copy_mechanism", "none",
                         "-n"})
     argv.push_back(a);
