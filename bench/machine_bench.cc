@@ -9,12 +9,15 @@
 // chains to cover the latency the loop is bound by the number of floating-point multiply and add
 // pipes: the peak scalar rate. The items are FLOPs, so items_per_second is FLOP/s. BM_CoreClock
 // gives the clock the rates are divided by (FLOPs per cycle), BM_PageFault the cost of touching
-// fresh memory.
+// fresh memory, BM_PointerChase the load latency of each level of the memory hierarchy.
 #include <benchmark/benchmark.h>
 #include <sys/mman.h>
 
 #include <cstddef>
 #include <cstdint>
+#include <random>
+#include <utility>
+#include <vector>
 
 namespace aerosens::bench {
 namespace {
@@ -130,6 +133,42 @@ void BM_PageFault(benchmark::State& state) {
                           static_cast<std::int64_t>(kMappingBytes / kPageBytes));
 }
 BENCHMARK(BM_PageFault)->ArgName("huge_pages")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Load latency over a working set of state.range(0) kB: one random cycle through all its 8-byte
+// slots (Sattolo's shuffle, fixed seed), followed load after load, so that every load waits for
+// the previous one and no prefetcher can guess the next. Sizes in L1, L2, the last-level cache and
+// DRAM; the counter per_load is the latency (seconds per load). docs/performance.md uses it to
+// compare the two vCPUs (taskset -c 0 / -c 1).
+constexpr std::int64_t kChaseLoads = 1 << 22;
+
+void BM_PointerChase(benchmark::State& state) {
+  const std::size_t n = static_cast<std::size_t>(state.range(0)) * 1024 / sizeof(std::size_t);
+  std::vector<std::size_t> next(n);
+  for (std::size_t i = 0; i < n; ++i) next[i] = i;
+  std::mt19937_64 rng(12345);
+  for (std::size_t i = n - 1; i > 0; --i) {
+    std::uniform_int_distribution<std::size_t> pick(0, i - 1);
+    std::swap(next[i], next[pick(rng)]);
+  }
+  std::size_t p = 0;
+  for (auto _ : state) {
+    for (std::int64_t k = 0; k < kChaseLoads; ++k) p = next[p];
+    benchmark::DoNotOptimize(p);
+  }
+  state.SetItemsProcessed(state.iterations() * kChaseLoads);
+  state.counters["per_load"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * kChaseLoads),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PointerChase)
+    ->ArgName("kB")
+    ->Arg(16)
+    ->Arg(256)
+    ->Arg(2048)
+    ->Arg(8192)
+    ->Arg(16384)
+    ->Arg(65536)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace aerosens::bench

@@ -12,6 +12,7 @@
 #include "core/common/error.h"
 #include "core/config/config_node.h"
 #include "core/estimation/estimator_options.h"
+#include "core/estimation/run_estimators.h"
 #include "core/evaluation/evaluate.h"
 #include "core/metrics/metrics.h"
 #include "core/sim/scenario.h"
@@ -416,7 +417,11 @@ RunFunctions StudyModel::Functions() const {
       const FactorSpec& fs = spec->factors[f];
       aircraft.Set(fs.path, Applied(fs.mode, aircraft.Get(fs.path), x[f]));
     }
-    const RunResult result = EvaluateLog(truth, aircraft, config->options, m->metrics_options);
+    // One set of estimator buffers per thread, reused run after run: no allocation per run, and
+    // the buffers stay in cache (docs/performance.md, "Sweep throughput").
+    thread_local Estimates scratch;
+    const RunResult result =
+        EvaluateLog(truth, aircraft, config->options, m->metrics_options, &scratch);
     RunOutput out;
     for (const auto& [name, metrics] : result.estimators) {
       EstimatorOutcome o;

@@ -14,15 +14,25 @@ constexpr double kTimeTolerance_s = 1e-9;
 
 EstimateSeries RunDirect(const FlightLog& log, const Aircraft& ac, const DirectOptions& options) {
   EstimateSeries out;
+  RunDirectInto(log, ac, options, &out);
+  return out;
+}
+
+void RunDirectInto(const FlightLog& log, const Aircraft& ac, const DirectOptions& options,
+                   EstimateSeries* out_series) {
+  EstimateSeries& out = *out_series;
+  out.Clear();
+  out.status = "ok";
+  out.reason.clear();
   if (!options.enabled) {
     out.status = "unavailable";
     out.reason = "direct calculation disabled in the estimator config";
-    return out;
+    return;
   }
   if (!log.has_vanes()) {
     out.status = "unavailable";
     out.reason = "the log has no vane stream (alpha, beta); the direct calculation needs vanes";
-    return out;
+    return;
   }
   const InsStream& ins = log.ins;
   const GnssStream& gnss = log.gnss;
@@ -82,7 +92,6 @@ EstimateSeries RunDirect(const FlightLog& log, const Aircraft& ac, const DirectO
     out.status = "unavailable";
     out.reason = "no INS time has airspeed, vane and GNSS samples at or before it";
   }
-  return out;
 }
 
 }  // namespace aerosens

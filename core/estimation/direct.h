@@ -21,5 +21,8 @@ namespace aerosens {
 // Status "unavailable" (with a reason) when the log has no vanes.
 EstimateSeries RunDirect(const FlightLog& log, const Aircraft& estimator_aircraft,
                          const DirectOptions& options);
+// The same into *out, reusing its buffers (repeated runs, e.g. in a sweep, then do not allocate).
+void RunDirectInto(const FlightLog& log, const Aircraft& estimator_aircraft,
+                   const DirectOptions& options, EstimateSeries* out);
 
 }  // namespace aerosens

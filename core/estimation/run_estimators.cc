@@ -104,6 +104,20 @@ void EstimateSeries::Clear() {
   for (auto* v : {&t, &wn, &we, &wd, &airspeed, &alpha, &beta, &cl, &cd}) v->clear();
 }
 
+void EkfDiagnostics::Reset() {
+  for (auto* v : {&u, &v, &w, &p, &q, &r, &psi, &theta, &phi, &sigma_wn, &sigma_we, &sigma_wd})
+    v->clear();
+  for (auto& n : nis) n.clear();
+  mean_nis.fill(0.0);
+  fusions.fill(0);
+  skipped_rows.fill(0);
+  skipped_ins_samples = 0;
+  held_controls = 0;
+  steps = 0;
+  rho_kg_m3 = 0.0;
+  rho_source.clear();
+}
+
 double EstimatorAirDensity(const FlightLog& log, const EkfOptions& options, std::string* source) {
   const auto it = log.metadata.find("density_kg_m3");
   if (it != log.metadata.end()) {
@@ -160,7 +174,7 @@ void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& op
   CheckEstimatorInputs(log);
   const std::string invalid = ValidateEstimatorOptions(EstimatorOptions{options, {}, {}});
   if (!invalid.empty()) throw InputError("estimator options: " + invalid);
-  *diag = EkfDiagnostics{};
+  diag->Reset();
   const double rho = EstimatorAirDensity(log, options, &diag->rho_source);
   diag->rho_kg_m3 = rho;
   const EkfModelConstants constants(aircraft, rho);
@@ -316,41 +330,51 @@ void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& op
 
 EstimateSeries RunAmae(const EstimateSeries& ekf, const AmaeOptions& options) {
   EstimateSeries out;
-  out.status = ekf.status;
-  out.reason = ekf.reason;
+  RunAmaeInto(ekf, options, &out);
+  return out;
+}
+
+void RunAmaeInto(const EstimateSeries& ekf, const AmaeOptions& options, EstimateSeries* out) {
+  out->Clear();
+  out->status = ekf.status;
+  out->reason = ekf.reason;
   if (!options.enabled) {
-    out.status = "unavailable";
-    out.reason = "AMAE disabled in the estimator config";
-    return out;
+    out->status = "unavailable";
+    out->reason = "AMAE disabled in the estimator config";
+    return;
   }
-  out.t = ekf.t;
-  out.airspeed = ekf.airspeed;
-  out.alpha = ekf.alpha;
-  out.beta = ekf.beta;
-  out.cl = ekf.cl;
-  out.cd = ekf.cd;
-  out.wn.reserve(ekf.size());
-  out.we.reserve(ekf.size());
-  out.wd.reserve(ekf.size());
+  out->t = ekf.t;  // copy-assignment reuses the capacity
+  out->airspeed = ekf.airspeed;
+  out->alpha = ekf.alpha;
+  out->beta = ekf.beta;
+  out->cl = ekf.cl;
+  out->cd = ekf.cd;
+  out->wn.reserve(ekf.size());
+  out->we.reserve(ekf.size());
+  out->wd.reserve(ekf.size());
   AmaeWind amae(options, MedianInterval(ekf.t));
   for (std::size_t i = 0; i < ekf.size(); ++i) {
     const Vec3d w = amae.Step(Vec3d(ekf.wn[i], ekf.we[i], ekf.wd[i]));
-    out.wn.push_back(w(0));
-    out.we.push_back(w(1));
-    out.wd.push_back(w(2));
+    out->wn.push_back(w(0));
+    out->we.push_back(w(1));
+    out->wd.push_back(w(2));
   }
-  return out;
 }
 
 Estimates RunEstimators(const FlightLog& log, const Aircraft& estimator_aircraft,
                         const EstimatorOptions& options) {
+  Estimates e;
+  RunEstimatorsInto(log, estimator_aircraft, options, &e);
+  return e;
+}
+
+void RunEstimatorsInto(const FlightLog& log, const Aircraft& estimator_aircraft,
+                       const EstimatorOptions& options, Estimates* out) {
   const std::string invalid = ValidateEstimatorOptions(options);
   if (!invalid.empty()) throw InputError("estimator options: " + invalid);
-  Estimates e;
-  RunEkf(log, estimator_aircraft, options.ekf, &e.ekf, &e.ekf_diagnostics);
-  e.ekf_amae = RunAmae(e.ekf, options.amae);
-  e.direct = RunDirect(log, estimator_aircraft, options.direct);
-  return e;
+  RunEkf(log, estimator_aircraft, options.ekf, &out->ekf, &out->ekf_diagnostics);
+  RunAmaeInto(out->ekf, options.amae, &out->ekf_amae);
+  RunDirectInto(log, estimator_aircraft, options.direct, &out->direct);
 }
 
 }  // namespace aerosens

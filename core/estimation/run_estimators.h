@@ -67,6 +67,9 @@ struct EkfDiagnostics {
   std::int64_t steps = 0;                // filter steps run (after initialisation)
   double rho_kg_m3 = 0.0;                // air density used
   std::string rho_source;  // "log metadata density_kg_m3" or "ISA at altitude_m = ..."
+
+  // Back to the default state, keeping the vectors' capacity.
+  void Reset();
 };
 
 struct Estimates {
@@ -85,15 +88,21 @@ double EstimatorAirDensity(const FlightLog& log, const EkfOptions& options,
 // airspeed, controls), or when the log is too short.
 void CheckEstimatorInputs(const FlightLog& log);
 
-// The EKF (and, in `amae` when given, the AMAE output).
+// The EKF into *ekf and *diagnostics (their previous content is replaced; their buffers are
+// reused).
 void RunEkf(const FlightLog& log, const Aircraft& estimator_aircraft, const EkfOptions& options,
             EstimateSeries* ekf, EkfDiagnostics* diagnostics);
 // AMAE applied to an EKF series (same times; the sample period is the median INS interval).
 EstimateSeries RunAmae(const EstimateSeries& ekf, const AmaeOptions& options);
+void RunAmaeInto(const EstimateSeries& ekf, const AmaeOptions& options, EstimateSeries* out);
 
 // All estimators. The direct calculation is "unavailable" when the log has no vanes or when
-// disabled.
+// disabled. RunEstimatorsInto reuses the buffers of *out: a caller that runs many logs (a sweep
+// thread) keeps one Estimates and, once its vectors are large enough, allocates nothing per run
+// and keeps the output buffers in cache.
 Estimates RunEstimators(const FlightLog& log, const Aircraft& estimator_aircraft,
                         const EstimatorOptions& options);
+void RunEstimatorsInto(const FlightLog& log, const Aircraft& estimator_aircraft,
+                       const EstimatorOptions& options, Estimates* out);
 
 }  // namespace aerosens

@@ -51,7 +51,7 @@ RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft,
   }
   Estimates local;
   Estimates& e = estimates_out ? *estimates_out : local;
-  e = RunEstimators(log, estimator_aircraft, options);
+  RunEstimatorsInto(log, estimator_aircraft, options, &e);
   const double t0 = log.ins.t.front();
   RunResult r;
   r.estimators["direct"] = ComputeWindMetrics(e.direct, log.truth, t0, metrics_options);

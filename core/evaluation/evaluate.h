@@ -31,7 +31,8 @@ struct RunResult {
 };
 
 // Runs the estimators and computes their metrics. The log must have truth (InputError otherwise).
-// `estimates` (optional) receives the estimator time series.
+// `estimates` (optional) receives the estimator time series; its buffers are reused, so a caller
+// evaluating many logs (a sweep thread) should pass the same object each time.
 RunResult EvaluateLog(const FlightLog& log_with_truth, const Aircraft& estimator_aircraft,
                       const EstimatorOptions& estimator_options,
                       const MetricsOptions& metrics_options, Estimates* estimates = nullptr);

@@ -238,5 +238,34 @@ TEST(EkfAllocations, RunEkfAllocationsDoNotGrowWithLogLength) {
   EXPECT_EQ(counts[0], counts[1]);
 }
 
+// A sweep thread reuses one Estimates (RunEstimatorsInto): after the first run, a run on a log of
+// any length allocates only a handful of small objects (the filter's and the smoother's working
+// memory, the density note, option copies; 10 here), not its ~40 output vectors again.
+TEST(EkfAllocations, RunEstimatorsIntoReusesItsBuffers) {
+  Scenario s = LoadScenario(std::string(AEROSENS_SOURCE_DIR) + "/configs/scenarios/steady.yaml");
+  s.sim.duration_s = 30.0;
+  const FlightLog long_log = Simulate(s, 1);
+  s.sim.duration_s = 10.0;
+  const FlightLog short_log = Simulate(s, 2);
+  const EstimatorOptions options;
+  Estimates e;
+  std::int64_t before = AllocationCount();
+  RunEstimatorsInto(long_log, s.truth_aircraft, options, &e);
+  const std::int64_t first = AllocationCount() - before;
+  ASSERT_EQ(e.ekf.status, "ok");
+  ASSERT_EQ(e.direct.status, "ok");
+  std::int64_t again[2];
+  int i = 0;
+  for (const FlightLog* log : {&short_log, &long_log}) {
+    before = AllocationCount();
+    RunEstimatorsInto(*log, s.truth_aircraft, options, &e);
+    again[i++] = AllocationCount() - before;
+    ASSERT_EQ(e.ekf.size(), log->ins.size());
+  }
+  EXPECT_GE(first, 40) << "the first run allocates the output vectors";
+  EXPECT_EQ(again[0], again[1]) << "independent of the log's length";
+  EXPECT_LE(again[1], 16) << "first run: " << first;
+}
+
 }  // namespace
 }  // namespace aerosens

@@ -14,6 +14,7 @@
 #include "core/metrics/metrics.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulator.h"
+#include "tests/testing/error_of.h"
 
 namespace aerosens {
 namespace {
@@ -39,14 +40,20 @@ void MakeNoiseless(Scenario* s) {
   o.vanes.noise_rad = 0.0;
 }
 
-template <typename F>
-std::string InputErrorMessage(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
+using ::aerosens::testing::ErrorOf;
+
+void ExpectSameSeries(const EstimateSeries& a, const EstimateSeries& b, const std::string& name) {
+  EXPECT_EQ(a.status, b.status) << name;
+  EXPECT_EQ(a.reason, b.reason) << name;
+  EXPECT_EQ(a.t, b.t) << name;
+  EXPECT_EQ(a.wn, b.wn) << name;
+  EXPECT_EQ(a.we, b.we) << name;
+  EXPECT_EQ(a.wd, b.wd) << name;
+  EXPECT_EQ(a.airspeed, b.airspeed) << name;
+  EXPECT_EQ(a.alpha, b.alpha) << name;
+  EXPECT_EQ(a.beta, b.beta) << name;
+  EXPECT_EQ(a.cl, b.cl) << name;
+  EXPECT_EQ(a.cd, b.cd) << name;
 }
 
 TEST(RunEstimators, NoiselessLogConvergesToTheTrueWind) {
@@ -76,6 +83,45 @@ TEST(RunEstimators, NoiselessLogConvergesToTheTrueWind) {
   const WindMetrics d =
       ComputeWindMetrics(e.direct, log.truth, log.ins.t.front(), MetricsOptions{});
   EXPECT_LT(d.rmse_hspeed, 0.02);
+}
+
+// Estimates reused for a second, shorter log with other samples (as a sweep thread reuses them)
+// equal those of a fresh run on that log: nothing of the first run survives.
+TEST(RunEstimators, ReusedEstimatesEqualAFreshRun) {
+  Scenario s = ShortSteady(30.0);
+  const FlightLog first = Simulate(s, 1);
+  s.sim.duration_s = 12.0;
+  FlightLog second = Simulate(s, 2);
+  second.ins.ax[40] = std::numeric_limits<double>::quiet_NaN();  // a skipped accelerometer row
+  Estimates reused;
+  RunEstimatorsInto(first, s.truth_aircraft, EstimatorOptions{}, &reused);
+  ASSERT_GT(reused.ekf.size(), second.ins.size());
+  RunEstimatorsInto(second, s.truth_aircraft, EstimatorOptions{}, &reused);
+  const Estimates fresh = RunEstimators(second, s.truth_aircraft, EstimatorOptions{});
+  ExpectSameSeries(reused.ekf, fresh.ekf, "ekf");
+  ExpectSameSeries(reused.ekf_amae, fresh.ekf_amae, "ekf_amae");
+  ExpectSameSeries(reused.direct, fresh.direct, "direct");
+  const EkfDiagnostics& a = reused.ekf_diagnostics;
+  const EkfDiagnostics& b = fresh.ekf_diagnostics;
+  EXPECT_EQ(a.u, b.u);
+  EXPECT_EQ(a.theta, b.theta);
+  EXPECT_EQ(a.sigma_wd, b.sigma_wd);
+  for (int k = 0; k < kNumEkfSensors; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    EXPECT_EQ(a.nis[i].size(), b.nis[i].size()) << k;
+    // NIS is NaN where a sensor was not fused: NaN counts as equal to NaN here.
+    for (std::size_t j = 0; j < std::min(a.nis[i].size(), b.nis[i].size()); ++j)
+      EXPECT_EQ(std::isnan(a.nis[i][j]) ? 0.0 : a.nis[i][j],
+                std::isnan(b.nis[i][j]) ? 0.0 : b.nis[i][j]);
+    EXPECT_EQ(a.fusions[i], b.fusions[i]) << k;
+    EXPECT_EQ(a.skipped_rows[i], b.skipped_rows[i]) << k;
+  }
+  EXPECT_EQ(a.skipped_rows[static_cast<std::size_t>(EkfSensor::kAccel)], 1);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.skipped_ins_samples, b.skipped_ins_samples);
+  EXPECT_EQ(a.held_controls, b.held_controls);
+  EXPECT_EQ(a.rho_kg_m3, b.rho_kg_m3);
+  EXPECT_EQ(a.rho_source, b.rho_source);
 }
 
 TEST(RunEstimators, IrregularGnssWithDropoutsAtFiveHertz) {
@@ -165,26 +211,25 @@ TEST(RunEstimators, MissingStreamsAndColumnsAreNamed) {
   {
     FlightLog log = good;
     log.gnss = GnssStream{};
-    EXPECT_NE(InputErrorMessage([&] { RunEstimators(log, ac, EstimatorOptions{}); }).find("'gnss'"),
+    EXPECT_NE(ErrorOf([&] { RunEstimators(log, ac, EstimatorOptions{}); }).find("'gnss'"),
               std::string::npos);
   }
   {
     FlightLog log = good;
     log.controls = ControlStream{};
-    EXPECT_NE(
-        InputErrorMessage([&] { RunEstimators(log, ac, EstimatorOptions{}); }).find("'controls'"),
-        std::string::npos);
+    EXPECT_NE(ErrorOf([&] { RunEstimators(log, ac, EstimatorOptions{}); }).find("'controls'"),
+              std::string::npos);
   }
   {
     FlightLog log = good;
     log.airspeed.v.clear();
-    const std::string msg = InputErrorMessage([&] { RunEstimators(log, ac, EstimatorOptions{}); });
+    const std::string msg = ErrorOf([&] { RunEstimators(log, ac, EstimatorOptions{}); });
     EXPECT_NE(msg.find("'airspeed' column 'v'"), std::string::npos) << msg;
   }
   {
     FlightLog log = good;
     log.ins.theta.pop_back();
-    const std::string msg = InputErrorMessage([&] { RunEstimators(log, ac, EstimatorOptions{}); });
+    const std::string msg = ErrorOf([&] { RunEstimators(log, ac, EstimatorOptions{}); });
     EXPECT_NE(msg.find("column 'theta'"), std::string::npos) << msg;
   }
 }
@@ -193,7 +238,7 @@ TEST(RunEstimators, TooShortLogIsAnError) {
   Scenario s = ShortSteady(0.05);  // 5 INS samples at 100 Hz
   const FlightLog log = Simulate(s, 6);
   const std::string msg =
-      InputErrorMessage([&] { RunEstimators(log, s.truth_aircraft, EstimatorOptions{}); });
+      ErrorOf([&] { RunEstimators(log, s.truth_aircraft, EstimatorOptions{}); });
   EXPECT_NE(msg.find("too short"), std::string::npos) << msg;
 }
 
@@ -202,7 +247,7 @@ TEST(RunEstimators, NoUsableGnssBeforeTheEndIsAnError) {
   FlightLog log = Simulate(s, 7);
   for (double& v : log.gnss.vn) v = std::numeric_limits<double>::quiet_NaN();
   const std::string msg =
-      InputErrorMessage([&] { RunEstimators(log, s.truth_aircraft, EstimatorOptions{}); });
+      ErrorOf([&] { RunEstimators(log, s.truth_aircraft, EstimatorOptions{}); });
   EXPECT_NE(msg.find("cannot initialise"), std::string::npos) << msg;
 }
 
