@@ -218,20 +218,29 @@ TEST(EkfAllocations, FilterStepsDoNotAllocate) {
   EXPECT_EQ(AllocationCount() - before, 0);
 }
 
+// The steady scenario flown for 10 s and for 30 s, for the tests of whole runs.
+struct ShortAndLongLogs {
+  Scenario scenario =
+      LoadScenario(std::string(AEROSENS_SOURCE_DIR) + "/configs/scenarios/steady.yaml");
+  FlightLog short_log, long_log;
+  ShortAndLongLogs() {
+    scenario.sim.duration_s = 10.0;
+    short_log = Simulate(scenario, 1);
+    scenario.sim.duration_s = 30.0;
+    long_log = Simulate(scenario, 2);
+  }
+};
+
 // RunEkf reserves its buffers once: the same number of allocations for a 10 s and a 30 s log.
 TEST(EkfAllocations, RunEkfAllocationsDoNotGrowWithLogLength) {
-  Scenario s = LoadScenario(std::string(AEROSENS_SOURCE_DIR) + "/configs/scenarios/steady.yaml");
-  s.sim.duration_s = 10.0;
-  const FlightLog short_log = Simulate(s, 1);
-  s.sim.duration_s = 30.0;
-  const FlightLog long_log = Simulate(s, 1);
+  const ShortAndLongLogs logs;
   std::int64_t counts[2];
   int i = 0;
-  for (const FlightLog* log : {&short_log, &long_log}) {
+  for (const FlightLog* log : {&logs.short_log, &logs.long_log}) {
     EstimateSeries series;
     EkfDiagnostics diag;
     const std::int64_t before = AllocationCount();
-    RunEkf(*log, s.truth_aircraft, EkfOptions{}, &series, &diag);
+    RunEkf(*log, logs.scenario.truth_aircraft, EkfOptions{}, &series, &diag);
     counts[i++] = AllocationCount() - before;
     ASSERT_EQ(series.status, "ok");
   }
@@ -242,23 +251,20 @@ TEST(EkfAllocations, RunEkfAllocationsDoNotGrowWithLogLength) {
 // any length allocates only a handful of small objects (the filter's and the smoother's working
 // memory, the density note, option copies; 10 here), not its ~40 output vectors again.
 TEST(EkfAllocations, RunEstimatorsIntoReusesItsBuffers) {
-  Scenario s = LoadScenario(std::string(AEROSENS_SOURCE_DIR) + "/configs/scenarios/steady.yaml");
-  s.sim.duration_s = 30.0;
-  const FlightLog long_log = Simulate(s, 1);
-  s.sim.duration_s = 10.0;
-  const FlightLog short_log = Simulate(s, 2);
+  const ShortAndLongLogs logs;
+  const Aircraft& aircraft = logs.scenario.truth_aircraft;
   const EstimatorOptions options;
   Estimates e;
   std::int64_t before = AllocationCount();
-  RunEstimatorsInto(long_log, s.truth_aircraft, options, &e);
+  RunEstimatorsInto(logs.long_log, aircraft, options, &e);
   const std::int64_t first = AllocationCount() - before;
   ASSERT_EQ(e.ekf.status, "ok");
   ASSERT_EQ(e.direct.status, "ok");
   std::int64_t again[2];
   int i = 0;
-  for (const FlightLog* log : {&short_log, &long_log}) {
+  for (const FlightLog* log : {&logs.short_log, &logs.long_log}) {
     before = AllocationCount();
-    RunEstimatorsInto(*log, s.truth_aircraft, options, &e);
+    RunEstimatorsInto(*log, aircraft, options, &e);
     again[i++] = AllocationCount() - before;
     ASSERT_EQ(e.ekf.size(), log->ins.size());
   }
