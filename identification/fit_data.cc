@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <sstream>
+#include <vector>
 
 #include "core/aircraft/parameters.h"
 #include "core/atmosphere/isa.h"
@@ -31,7 +33,7 @@ std::string GroupColumns(FlightLogGroup group) {
   return list;
 }
 
-void CheckLengths(const std::vector<const std::vector<double>*>& cols, std::size_t n,
+void CheckLengths(std::span<std::vector<double>* const> cols, std::size_t n,
                   FlightLogGroup group) {
   for (const auto* c : cols) {
     if (c->size() != n) {
@@ -52,7 +54,7 @@ void RequireNonEmpty(std::size_t n, FlightLogGroup group, const std::string& why
 }
 
 // Keeps the rows whose every value is finite; returns the number dropped.
-std::size_t KeepFinite(std::vector<std::vector<double>*> cols) {
+std::size_t KeepFinite(std::span<std::vector<double>* const> cols) {
   const std::size_t n = cols.front()->size();
   std::vector<bool> keep(n, true);
   for (std::size_t i = 0; i < n; ++i) {
@@ -161,12 +163,11 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
   AirspeedStream air = log.airspeed;
   ControlStream ctl = log.controls;
   VaneStream vanes = log.vanes;
-  CheckLengths({&ins.p, &ins.q, &ins.r, &ins.psi, &ins.theta, &ins.phi, &ins.ax, &ins.ay, &ins.az},
-               ins.size(), FlightLogGroup::kIns);
-  CheckLengths({&gnss.vn, &gnss.ve, &gnss.vd}, gnss.size(), FlightLogGroup::kGnss);
-  CheckLengths({&air.v}, air.size(), FlightLogGroup::kAirspeed);
-  CheckLengths({&ctl.delta_a, &ctl.delta_e, &ctl.delta_p}, ctl.size(), FlightLogGroup::kControls);
-  CheckLengths({&vanes.alpha, &vanes.beta}, vanes.size(), FlightLogGroup::kVanes);
+  CheckLengths(ins.Columns(), ins.size(), FlightLogGroup::kIns);
+  CheckLengths(gnss.Columns(), gnss.size(), FlightLogGroup::kGnss);
+  CheckLengths(air.Columns(), air.size(), FlightLogGroup::kAirspeed);
+  CheckLengths(ctl.Columns(), ctl.size(), FlightLogGroup::kControls);
+  CheckLengths(vanes.Columns(), vanes.size(), FlightLogGroup::kVanes);
   RequireNonEmpty(ins.size(), FlightLogGroup::kIns,
                   "the fit needs rates, attitude and specific force");
   RequireNonEmpty(gnss.size(), FlightLogGroup::kGnss, "the fit needs the ground velocity");
@@ -177,12 +178,11 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
   }
   rep.ins_rows = ins.size();
 
-  rep.skipped_ins_rows = KeepFinite(
-      {&ins.t, &ins.p, &ins.q, &ins.r, &ins.psi, &ins.theta, &ins.phi, &ins.ax, &ins.ay, &ins.az});
-  rep.skipped_gnss_rows = KeepFinite({&gnss.t, &gnss.vn, &gnss.ve, &gnss.vd});
-  if (air.size() > 0) rep.skipped_airspeed_rows = KeepFinite({&air.t, &air.v});
-  rep.skipped_control_rows = KeepFinite({&ctl.t, &ctl.delta_a, &ctl.delta_e, &ctl.delta_p});
-  if (vanes.size() > 0) rep.skipped_vane_rows = KeepFinite({&vanes.t, &vanes.alpha, &vanes.beta});
+  rep.skipped_ins_rows = KeepFinite(ins.Columns());
+  rep.skipped_gnss_rows = KeepFinite(gnss.Columns());
+  if (air.size() > 0) rep.skipped_airspeed_rows = KeepFinite(air.Columns());
+  rep.skipped_control_rows = KeepFinite(ctl.Columns());
+  if (vanes.size() > 0) rep.skipped_vane_rows = KeepFinite(vanes.Columns());
   const auto note_skipped = [&](std::size_t n, const char* what) {
     if (n > 0)
       rep.warnings.push_back("skipped " + std::to_string(n) + " " + what +

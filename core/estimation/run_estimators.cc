@@ -97,16 +97,15 @@ void FillAero(const ForcesMoments<double>& fm, std::size_t i, EstimateSeries* s)
 }  // namespace
 
 void EstimateSeries::Reserve(std::size_t n) {
-  for (auto* v : {&t, &wn, &we, &wd, &airspeed, &alpha, &beta, &cl, &cd}) v->reserve(n);
+  for (auto* v : Columns()) v->reserve(n);
 }
 
 void EstimateSeries::Clear() {
-  for (auto* v : {&t, &wn, &we, &wd, &airspeed, &alpha, &beta, &cl, &cd}) v->clear();
+  for (auto* v : Columns()) v->clear();
 }
 
 void EkfDiagnostics::Reset() {
-  for (auto* v : {&u, &v, &w, &p, &q, &r, &psi, &theta, &phi, &sigma_wn, &sigma_we, &sigma_wd})
-    v->clear();
+  for (auto* v : StateSeries()) v->clear();
   for (auto& n : nis) n.clear();
   mean_nis.fill(0.0);
   fusions.fill(0);
@@ -188,10 +187,7 @@ void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& op
   out->reason.clear();
   out->Clear();
   out->Reserve(n);
-  for (auto* v : {&diag->u, &diag->v, &diag->w, &diag->p, &diag->q, &diag->r, &diag->psi,
-                  &diag->theta, &diag->phi, &diag->sigma_wn, &diag->sigma_we, &diag->sigma_wd}) {
-    v->reserve(n);
-  }
+  for (auto* v : diag->StateSeries()) v->reserve(n);
   for (auto& v : diag->nis) v.reserve(n);
 
   ControlHold controls(log.controls);

@@ -44,6 +44,7 @@ struct EstimateSeries {
   std::vector<double> cl, cd;       // -, from the estimator's aerodynamic model
 
   std::size_t size() const { return t.size(); }
+  auto Columns() { return std::array{&t, &wn, &we, &wd, &airspeed, &alpha, &beta, &cl, &cd}; }
   void Reserve(std::size_t n);
   void Clear();
 };
@@ -68,6 +69,10 @@ struct EkfDiagnostics {
   double rho_kg_m3 = 0.0;                // air density used
   std::string rho_source;  // "log metadata density_kg_m3" or "ISA at altitude_m = ..."
 
+  // The per-step vectors except nis.
+  auto StateSeries() {
+    return std::array{&u, &v, &w, &p, &q, &r, &psi, &theta, &phi, &sigma_wn, &sigma_we, &sigma_wd};
+  }
   // Back to the default state, keeping the vectors' capacity.
   void Reset();
 };

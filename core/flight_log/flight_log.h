@@ -1,12 +1,14 @@
 // FlightLog: the one currency between the simulator, the estimators and identification (DESIGN.md).
 //
 // A struct of arrays: every sensor stream keeps its own timestamps (seconds from the start of the log)
-// and rate. Truth and the wind profile are optional (absent in a real flight); vanes are optional
-// (logged by the simulator for the direct-calculation baseline; the EKF never reads them). GNSS may be
-// irregular or have dropouts. All angles in radians, velocities in m/s, specific force in m/s^2,
+// and rate; each stream's Columns() lists all its vectors, timestamps first, for code that treats
+// them alike (clear, reserve, drop rows). Truth and the wind profile are optional (absent in a real
+// flight); vanes are optional (logged by the simulator for the direct-calculation baseline; the EKF
+// never reads them). GNSS may be irregular or have dropouts. All angles in radians, velocities in m/s, specific force in m/s^2,
 // frames as in METHOD.md §1. The CSV form is documented in docs/file-formats.md.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <map>
 #include <string>
@@ -23,6 +25,7 @@ struct InsStream {
   std::vector<double> psi, theta, phi;    // rad
   std::vector<double> ax, ay, az;         // m/s^2, non-gravitational acceleration
   std::size_t size() const { return t.size(); }
+  auto Columns() { return std::array{&t, &p, &q, &r, &psi, &theta, &phi, &ax, &ay, &az}; }
 };
 
 // GNSS ground velocity in NED.
@@ -30,6 +33,7 @@ struct GnssStream {
   std::vector<double> t;
   std::vector<double> vn, ve, vd;  // m/s
   std::size_t size() const { return t.size(); }
+  auto Columns() { return std::array{&t, &vn, &ve, &vd}; }
 };
 
 // Air data system: scalar true airspeed.
@@ -37,6 +41,7 @@ struct AirspeedStream {
   std::vector<double> t;
   std::vector<double> v;  // m/s
   std::size_t size() const { return t.size(); }
+  auto Columns() { return std::array{&t, &v}; }
 };
 
 // Flow-angle vanes (optional; baseline only).
@@ -44,6 +49,7 @@ struct VaneStream {
   std::vector<double> t;
   std::vector<double> alpha, beta;  // rad
   std::size_t size() const { return t.size(); }
+  auto Columns() { return std::array{&t, &alpha, &beta}; }
 };
 
 // Commanded controls after mixing: virtual aileron and elevator (rad) and throttle (0..1).
@@ -51,6 +57,7 @@ struct ControlStream {
   std::vector<double> t;
   std::vector<double> delta_a, delta_e, delta_p;
   std::size_t size() const { return t.size(); }
+  auto Columns() { return std::array{&t, &delta_a, &delta_e, &delta_p}; }
 };
 
 // Simulator truth (optional).
@@ -67,6 +74,7 @@ struct TruthStream {
   std::vector<double> airspeed, alpha, beta;  // m/s, rad, rad
   std::vector<double> cl, cd;               // lift and drag coefficients of the truth model
   std::size_t size() const { return t.size(); }
+  auto Columns() { return std::array{&t, &pn, &pe, &pd, &vn, &ve, &vd, &u, &v, &w, &p, &q, &r, &psi, &theta, &phi, &ax, &ay, &az, &wn, &we, &wd, &wn_profile, &we_profile, &wd_profile, &airspeed, &alpha, &beta, &cl, &cd}; }
 };
 
 // The autopilot's own wind estimate from a real log (optional; for comparison only, never an
@@ -75,6 +83,7 @@ struct AutopilotWindStream {
   std::vector<double> t;
   std::vector<double> wn, we, wd;  // m/s, NED
   std::size_t size() const { return t.size(); }
+  auto Columns() { return std::array{&t, &wn, &we, &wd}; }
 };
 
 struct FlightLog {

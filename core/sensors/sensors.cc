@@ -192,29 +192,14 @@ void SensorSuite::Reserve(std::int64_t num_steps, FlightLog* log) const {
   const auto n = [num_steps](std::int64_t divisor) {
     return static_cast<std::size_t>(num_steps / divisor + 1);
   };
-  auto& ins = log->ins;
-  for (auto* v : {&ins.t, &ins.p, &ins.q, &ins.r, &ins.psi, &ins.theta, &ins.phi, &ins.ax, &ins.ay,
-                  &ins.az}) {
-    v->reserve(n(ins_divisor_));
-  }
-  auto& gnss = log->gnss;
-  for (auto* v : {&gnss.t, &gnss.vn, &gnss.ve, &gnss.vd}) v->reserve(n(gnss_divisor_));
-  log->airspeed.t.reserve(n(airspeed_divisor_));
-  log->airspeed.v.reserve(n(airspeed_divisor_));
-  auto& c = log->controls;
-  for (auto* v : {&c.t, &c.delta_a, &c.delta_e, &c.delta_p}) v->reserve(n(ins_divisor_));
+  for (auto* v : log->ins.Columns()) v->reserve(n(ins_divisor_));
+  for (auto* v : log->gnss.Columns()) v->reserve(n(gnss_divisor_));
+  for (auto* v : log->airspeed.Columns()) v->reserve(n(airspeed_divisor_));
+  for (auto* v : log->controls.Columns()) v->reserve(n(ins_divisor_));
   if (options_.vanes.enabled) {
-    for (auto* v : {&log->vanes.t, &log->vanes.alpha, &log->vanes.beta})
-      v->reserve(n(vane_divisor_));
+    for (auto* v : log->vanes.Columns()) v->reserve(n(vane_divisor_));
   }
-  auto& tr = log->truth;
-  for (auto* v : {&tr.t,          &tr.pn,       &tr.pe,    &tr.pd,   &tr.vn,         &tr.ve,
-                  &tr.vd,         &tr.u,        &tr.v,     &tr.w,    &tr.p,          &tr.q,
-                  &tr.r,          &tr.psi,      &tr.theta, &tr.phi,  &tr.ax,         &tr.ay,
-                  &tr.az,         &tr.wn,       &tr.we,    &tr.wd,   &tr.wn_profile, &tr.we_profile,
-                  &tr.wd_profile, &tr.airspeed, &tr.alpha, &tr.beta, &tr.cl,         &tr.cd}) {
-    v->reserve(n(ins_divisor_));
-  }
+  for (auto* v : log->truth.Columns()) v->reserve(n(ins_divisor_));
 }
 
 void SensorSuite::Sample(std::int64_t step, const TruthSample& truth, FlightLog* log) {

@@ -23,29 +23,13 @@ constexpr double kMinAirspeedFraction = 0.3;  // divergence: airspeed below 30 %
 // Empties the metadata and every stream of `log`; the vectors keep their capacity.
 void ClearKeepingCapacity(FlightLog* log) {
   log->metadata.clear();
-  InsStream& ins = log->ins;
-  for (auto* v : {&ins.t, &ins.p, &ins.q, &ins.r, &ins.psi, &ins.theta, &ins.phi, &ins.ax, &ins.ay,
-                  &ins.az}) {
-    v->clear();
-  }
-  GnssStream& gnss = log->gnss;
-  for (auto* v : {&gnss.t, &gnss.vn, &gnss.ve, &gnss.vd}) v->clear();
-  log->airspeed.t.clear();
-  log->airspeed.v.clear();
-  ControlStream& c = log->controls;
-  for (auto* v : {&c.t, &c.delta_a, &c.delta_e, &c.delta_p}) v->clear();
-  VaneStream& vanes = log->vanes;
-  for (auto* v : {&vanes.t, &vanes.alpha, &vanes.beta}) v->clear();
-  TruthStream& tr = log->truth;
-  for (auto* v : {&tr.t,          &tr.pn,       &tr.pe,    &tr.pd,   &tr.vn,         &tr.ve,
-                  &tr.vd,         &tr.u,        &tr.v,     &tr.w,    &tr.p,          &tr.q,
-                  &tr.r,          &tr.psi,      &tr.theta, &tr.phi,  &tr.ax,         &tr.ay,
-                  &tr.az,         &tr.wn,       &tr.we,    &tr.wd,   &tr.wn_profile, &tr.we_profile,
-                  &tr.wd_profile, &tr.airspeed, &tr.alpha, &tr.beta, &tr.cl,         &tr.cd}) {
-    v->clear();
-  }
-  AutopilotWindStream& apw = log->autopilot_wind;
-  for (auto* v : {&apw.t, &apw.wn, &apw.we, &apw.wd}) v->clear();
+  for (auto* v : log->ins.Columns()) v->clear();
+  for (auto* v : log->gnss.Columns()) v->clear();
+  for (auto* v : log->airspeed.Columns()) v->clear();
+  for (auto* v : log->controls.Columns()) v->clear();
+  for (auto* v : log->vanes.Columns()) v->clear();
+  for (auto* v : log->truth.Columns()) v->clear();
+  for (auto* v : log->autopilot_wind.Columns()) v->clear();
 }
 
 }  // namespace
@@ -114,8 +98,9 @@ void SimulateInto(const Scenario& scenario, std::uint64_t seed, FlightLog* log_o
     const Mat3d r_ned_body = TruthRotationNedBody(x);
     const Vec3d euler = EulerFromRotation<double>(r_ned_body);
     const Vec3d omega = TruthRates(x);
-    const Vec3d v_ground_ned = r_ned_body * TruthGroundVelocityBody(x);
-    const Vec3d v_air_body = TruthGroundVelocityBody(x) - r_ned_body.transpose() * wind_ned;
+    const Vec3d v_ground_body = TruthGroundVelocityBody(x);
+    const Vec3d v_ground_ned = r_ned_body * v_ground_body;
+    const Vec3d v_air_body = v_ground_body - r_ned_body.transpose() * wind_ned;
     const double airspeed = v_air_body.norm();
     const double altitude = -x(kTruthPd);
 

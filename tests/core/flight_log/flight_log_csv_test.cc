@@ -405,5 +405,28 @@ TEST(FlightLogCsvTest, ColumnSchemaIsStable) {
       "true_alpha_rad true_beta_rad true_cl true_cd ap_wn_m_s ap_we_m_s ap_wd_m_s ");
 }
 
+// Columns() of every stream lists each of its vectors once (a member added without it would be
+// left out of clearing, reserving and row dropping).
+template <typename Stream>
+void ExpectColumnsCoverTheStream(const char* name) {
+  Stream s;
+  const auto cols = s.Columns();
+  EXPECT_EQ(cols.size() * sizeof(std::vector<double>), sizeof(Stream)) << name;
+  EXPECT_EQ(cols.front(), &s.t) << name;
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    for (std::size_t j = i + 1; j < cols.size(); ++j) EXPECT_NE(cols[i], cols[j]) << name;
+  }
+}
+
+TEST(FlightLog, ColumnsListEveryVectorOfEachStream) {
+  ExpectColumnsCoverTheStream<InsStream>("ins");
+  ExpectColumnsCoverTheStream<GnssStream>("gnss");
+  ExpectColumnsCoverTheStream<AirspeedStream>("airspeed");
+  ExpectColumnsCoverTheStream<VaneStream>("vanes");
+  ExpectColumnsCoverTheStream<ControlStream>("controls");
+  ExpectColumnsCoverTheStream<TruthStream>("truth");
+  ExpectColumnsCoverTheStream<AutopilotWindStream>("autopilot_wind");
+}
+
 }  // namespace
 }  // namespace aerosens
