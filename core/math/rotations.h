@@ -43,17 +43,22 @@ Vec3<T> EulerRates(const T& theta, const T& phi, const Vec3<T>& omega) {
   return d;
 }
 
-// Wind-to-body rotation for angle of attack alpha and sideslip beta.
+// Wind-to-body rotation from the cosines and sines of alpha and beta.
 template <typename T>
-Mat3<T> RotationBodyFromWind(const T& alpha, const T& beta) {
-  using std::cos;
-  using std::sin;
-  const T ca = cos(alpha), sa = sin(alpha), cb = cos(beta), sb = sin(beta);
+Mat3<T> RotationBodyFromWindCosSin(const T& ca, const T& sa, const T& cb, const T& sb) {
   Mat3<T> r;
   r << ca * cb, -ca * sb, -sa,
        sb, cb, T(0),
        sa * cb, -sa * sb, ca;
   return r;
+}
+
+// Wind-to-body rotation for angle of attack alpha and sideslip beta.
+template <typename T>
+Mat3<T> RotationBodyFromWind(const T& alpha, const T& beta) {
+  using std::cos;
+  using std::sin;
+  return RotationBodyFromWindCosSin<T>(cos(alpha), sin(alpha), cos(beta), sin(beta));
 }
 
 // The same rotation from the air-relative body velocity [u, v, w] and its norm V > 0, without
@@ -79,11 +84,7 @@ Mat3<T> RotationBodyFromWindOfVelocity(const Vec3<T>& v_air_body, const T& airsp
     sa = sin(alpha);
   }
   const T cb = uw / airspeed, sb = v_air_body(1) / airspeed;
-  Mat3<T> r;
-  r << ca * cb, -ca * sb, -sa,
-       sb, cb, T(0),
-       sa * cb, -sa * sb, ca;
-  return r;
+  return RotationBodyFromWindCosSin(ca, sa, cb, sb);
 }
 
 // Euler angles [psi, theta, phi] of a rotation matrix R_ned_body (3-2-1 sequence).

@@ -29,17 +29,7 @@ void AirDataAndWindRotation(const Vec3d& v_air_body, AirData<double>* air, Mat3d
     ca = std::cos(air->alpha);
     sa = std::sin(air->alpha);
   }
-  const double cb = uw * inv_airspeed;
-  Mat3d& r = *r_body_wind;
-  r(0, 0) = ca * cb;
-  r(0, 1) = -ca * sb;
-  r(0, 2) = -sa;
-  r(1, 0) = sb;
-  r(1, 1) = cb;
-  r(1, 2) = 0.0;
-  r(2, 0) = sa * cb;
-  r(2, 1) = -sa * sb;
-  r(2, 2) = ca;
+  *r_body_wind = RotationBodyFromWindCosSin(ca, sa, uw * inv_airspeed, sb);
 }
 
 }  // namespace
