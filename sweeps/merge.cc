@@ -13,6 +13,7 @@
 #include "core/common/atomic_file.h"
 #include "core/common/csv.h"
 #include "core/common/error.h"
+#include "core/common/read_file.h"
 #include "core/common/json.h"
 #include "sweeps/analysis.h"
 #include "sweeps/result_store.h"
@@ -22,14 +23,6 @@ namespace aerosens::sweeps {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot read file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::string Scalar(const YAML::Node& node) {
   return node && node.IsScalar() ? node.Scalar() : std::string("(absent)");
@@ -133,8 +126,8 @@ Shard ReadShard(const fs::path& dir) {
   if (!fs::exists(design)) throw InputError(dir.string() + ": no design.csv: not a shard directory");
   if (!fs::exists(results))
     throw InputError(dir.string() + ": no results.csv: not a shard directory");
-  s.design_csv = ReadText(design);
-  std::istringstream in(ReadText(results));
+  s.design_csv = ReadFileText(design);
+  std::istringstream in(ReadFileText(results));
   std::string line;
   std::getline(in, s.header);
   while (std::getline(in, line)) s.lines.push_back(line);

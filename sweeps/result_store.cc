@@ -15,6 +15,7 @@
 #include "core/common/atomic_file.h"
 #include "core/common/csv.h"
 #include "core/common/error.h"
+#include "core/common/read_file.h"
 
 namespace aerosens::sweeps {
 namespace {
@@ -36,14 +37,6 @@ bool WriteAll(int fd, const char* data, std::size_t size) {
     size -= static_cast<std::size_t>(n);
   }
   return true;
-}
-
-std::string ReadWhole(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot read file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 std::vector<std::string> SplitLines(const std::string& text, bool* torn_tail) {
@@ -160,7 +153,7 @@ RecoveredResults RecoverResults(const std::filesystem::path& path, const std::st
                                 std::size_t rows_per_run) {
   RecoveredResults out;
   if (!std::filesystem::exists(path)) return out;
-  const std::string text = ReadWhole(path);
+  const std::string text = ReadFileText(path);
   bool torn = false;
   std::vector<std::string> lines = SplitLines(text, &torn);
   if (lines.empty()) {
@@ -211,7 +204,7 @@ RecoveredResults RecoverResults(const std::filesystem::path& path, const std::st
 }
 
 void SortResultsByRunId(const std::filesystem::path& path) {
-  const std::string text = ReadWhole(path);
+  const std::string text = ReadFileText(path);
   bool torn = false;
   std::vector<std::string> lines = SplitLines(text, &torn);
   if (torn) throw JobError(path.string() + ": torn last line at the end of a sweep");
