@@ -33,3 +33,6 @@ if(AEROSENS_MPI)
     target_compile_definitions(sweeps_mpi_test PRIVATE AEROSENS_SANITIZED_BUILD=1)
   endif()
 endif()
+
+# The golden study: results.csv compared value for value with tests/data/golden/results.golden.csv.
+aerosens_add_test(sweeps_golden_study_test SOURCES golden_study_test.cc LIBS aerosens::sweeps)

@@ -1,0 +1,106 @@
+// The golden study (tests/data/golden/study.yaml): a small fixed-seed study through the real
+// simulator, estimators, metrics and sweep engine, whose results.csv without its wall_ms column is
+// checked in as tests/data/golden/results.golden.csv and compared here value for value (numbers bit
+// for bit, NaN equal to NaN; text exactly). A refactoring must leave it unchanged. A deliberate change
+// of results regenerates the file in the same commit, with the reason in the commit message:
+//   AEROSENS_UPDATE_GOLDEN=1 ctest --test-dir build/release -R GoldenStudy
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/common/csv.h"
+#include "sweeps/engine.h"
+#include "sweeps/study_model.h"
+#include "tests/sweeps/test_files.h"
+
+namespace aerosens::sweeps {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kGoldenDir = fs::path(AEROSENS_SOURCE_DIR) / "tests" / "data" / "golden";
+
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+};
+
+// A CSV file's header and records, the wall_ms column (the only one that depends on timing) left out.
+Table ReadWithoutWallMs(const fs::path& path) {
+  auto reader = CsvReader::Open(path);
+  const std::optional<std::size_t> wall = reader->FindColumn("wall_ms");
+  Table t;
+  for (std::size_t c = 0; c < reader->columns().size(); ++c) {
+    if (c != wall) t.columns.push_back(reader->columns()[c]);
+  }
+  while (reader->Next()) {
+    std::vector<std::string>& row = t.rows.emplace_back();
+    for (std::size_t c = 0; c < reader->columns().size(); ++c) {
+      if (c != wall) row.push_back(reader->Cell(c));
+    }
+  }
+  return t;
+}
+
+void WriteTable(const Table& t, const fs::path& path) {
+  std::ofstream out(path, std::ios::binary);
+  CsvWriter w(&out);
+  w.Row(t.columns);
+  for (const auto& row : t.rows) w.Row(row);
+}
+
+// Two cells agree when both are numbers with the same bits (NaN equal to NaN) or the same text.
+bool SameCell(const std::string& a, const std::string& b) {
+  const std::optional<double> x = ParseDouble(a), y = ParseDouble(b);
+  if (x && y) {
+    if (std::isnan(*x) && std::isnan(*y)) return true;
+    return std::memcmp(&*x, &*y, sizeof(double)) == 0;
+  }
+  return a == b;
+}
+
+TEST(GoldenStudy, ResultsEqualTheCheckedInFile) {
+  const fs::path dir = testing::ScratchPath("aerosens_golden_test_", "run");
+  StudyModel model(LoadStudySpec(kGoldenDir / "study.yaml"));
+  const StudyPlan plan = model.BuildPlan();
+  ASSERT_EQ(plan.num_points(), 6u);
+  EngineOptions options;
+  options.threads = 2;
+  const SweepSummary summary =
+      RunSweep(plan, model.Functions(), model.Provenance(), options, dir);
+  EXPECT_EQ(summary.runs_failed, 0u);
+  const Table actual = ReadWithoutWallMs(dir / "results.csv");
+
+  const fs::path golden_path = kGoldenDir / "results.golden.csv";
+  if (const char* update = std::getenv("AEROSENS_UPDATE_GOLDEN"); update && *update == '1') {
+    WriteTable(actual, golden_path);
+    GTEST_SKIP() << "rewrote " << golden_path << ": review the diff and commit it with the reason";
+  }
+  ASSERT_TRUE(fs::exists(golden_path)) << golden_path;
+  const Table golden = ReadWithoutWallMs(golden_path);
+
+  ASSERT_EQ(actual.columns, golden.columns) << "the results schema changed";
+  ASSERT_EQ(actual.rows.size(), golden.rows.size());
+  int mismatches = 0;
+  for (std::size_t r = 0; r < golden.rows.size(); ++r) {
+    ASSERT_EQ(actual.rows[r].size(), golden.columns.size()) << "record " << r + 1;
+    for (std::size_t c = 0; c < golden.columns.size(); ++c) {
+      if (SameCell(actual.rows[r][c], golden.rows[r][c])) continue;
+      if (++mismatches <= 20) {
+        ADD_FAILURE() << "record " << r + 1 << " (point " << golden.rows[r][0] << "), column "
+                      << golden.columns[c] << ": " << actual.rows[r][c] << " != golden "
+                      << golden.rows[r][c];
+      }
+    }
+  }
+  EXPECT_EQ(mismatches, 0) << "cells differ from " << golden_path;
+}
+
+}  // namespace
+}  // namespace aerosens::sweeps
