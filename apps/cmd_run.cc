@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "apps/command.h"
@@ -23,9 +24,11 @@
 #include "core/common/error.h"
 #include "core/estimation/default_configs.h"
 #include "core/estimation/estimates_csv.h"
+#include "core/estimation/estimator_table.h"
 #include "core/evaluation/evaluate.h"
 #include "core/evaluation/model_error.h"
 #include "core/flight_log/flight_log_csv.h"
+#include "core/metrics/metric_table.h"
 #include "core/sim/scenario.h"
 
 namespace aerosens::cli {
@@ -49,29 +52,51 @@ std::string Num(double v, int digits) {
   return buf;
 }
 
+// The table's metric columns; a column of several metrics shows them separated by " / " (an
+// estimate beside its truth, the three biases). Labels, units and digits: the metric table.
+const std::vector<std::vector<std::string_view>> kRunTableColumns = {
+    {"rmse_hspeed"},
+    {"rmse_hdir_deg"},
+    {"rmse_vertical"},
+    {"rmse_profile_hspeed"},
+    {"rmse_profile_hdir_deg"},
+    {"rmse_profile_vertical"},
+    {"mean_alpha_deg", "true_mean_alpha_deg"},
+    {"mean_CL", "true_mean_CL"},
+    {"mean_CD", "true_mean_CD"},
+    {"bias_wn", "bias_we", "bias_wd"},
+};
+
 void PrintMarkdown(const RunResult& r, const std::string& model_note, double settling_s) {
   std::printf(
       "Scenario `%s`, seed %llu; estimator model: %s. RMSE after %.4g s of settling, against the\n"
       "total true wind (profile + turbulence) and against the profile alone.\n\n",
       r.scenario.c_str(), static_cast<unsigned long long>(r.seed), model_note.c_str(), settling_s);
-  std::printf(
-      "| estimator | status | hspeed RMSE (m/s) | direction RMSE (deg) | vertical RMSE (m/s) | "
-      "profile hspeed (m/s) | profile direction (deg) | profile vertical (m/s) | mean alpha (deg) "
-      "est / true | mean CL est / true | mean CD est / true | bias n, e, d (m/s) |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (const char* name : kEstimatorNames) {
-    const auto it = r.estimators.find(name);
+  std::string header = "| estimator | status |", rule = "|---|---|";
+  for (const auto& column : kRunTableColumns) {
+    std::string title;
+    for (const std::string_view name : column)
+      title += (title.empty() ? "" : " / ") + std::string(FindMetric(name)->label);
+    const std::string_view unit = FindMetric(column.front())->unit;
+    if (!unit.empty()) title += " (" + std::string(unit) + ")";
+    header += " " + title + " |";
+    rule += "---:|";
+  }
+  std::printf("%s\n%s\n", header.c_str(), rule.c_str());
+  for (const EstimatorInfo& estimator : kEstimators) {
+    const auto it = r.estimators.find(std::string(estimator.name));
     if (it == r.estimators.end()) continue;
     const WindMetrics& m = it->second;
-    std::printf(
-        "| %s | %s | %s | %s | %s | %s | %s | %s | %s / %s | %s / %s | %s / %s | %s, %s, %s |\n",
-        name, m.status.c_str(), Num(m.rmse_hspeed, 3).c_str(), Num(m.rmse_hdir_deg, 2).c_str(),
-        Num(m.rmse_vertical, 3).c_str(), Num(m.rmse_profile_hspeed, 3).c_str(),
-        Num(m.rmse_profile_hdir_deg, 2).c_str(), Num(m.rmse_profile_vertical, 3).c_str(),
-        Num(m.mean_alpha_deg, 3).c_str(), Num(m.true_mean_alpha_deg, 3).c_str(),
-        Num(m.mean_CL, 4).c_str(), Num(m.true_mean_CL, 4).c_str(), Num(m.mean_CD, 4).c_str(),
-        Num(m.true_mean_CD, 4).c_str(), Num(m.bias_wn, 3).c_str(), Num(m.bias_we, 3).c_str(),
-        Num(m.bias_wd, 3).c_str());
+    std::string line = "| " + std::string(estimator.name) + " | " + m.status + " |";
+    for (const auto& column : kRunTableColumns) {
+      std::string cell;
+      for (const std::string_view name : column) {
+        const MetricInfo& info = *FindMetric(name);
+        cell += (cell.empty() ? "" : " / ") + Num(m.*info.field, info.digits);
+      }
+      line += " " + cell + " |";
+    }
+    std::printf("%s\n", line.c_str());
   }
   bool any_reason = false;
   for (const auto& [name, m] : r.estimators) {

@@ -21,6 +21,8 @@
 #include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/common/version.h"
+#include "core/estimation/estimator_table.h"
+#include "core/metrics/metric_table.h"
 #include "reports/figures.h"
 #include "reports/table.h"
 
@@ -40,12 +42,8 @@ bool Contains(const std::vector<std::string>& list, const std::string& value) {
 
 // Table number formats by metric unit: m/s to the mm/s, degrees to 0.01 deg, C_D to 1e-4.
 NumberFormat MetricFormat(const std::string& metric) {
-  if (metric.find("CD") != std::string::npos) return NumberFormat::Fixed(4);
-  if (metric.find("CL") != std::string::npos) return NumberFormat::Fixed(3);
-  const std::string unit = DescribeMetric(metric).unit;
-  if (unit == "m/s") return NumberFormat::Fixed(3);
-  if (unit == "deg") return NumberFormat::Fixed(2);
-  return NumberFormat::General(4);
+  const MetricInfo* info = FindMetric(metric);
+  return info ? NumberFormat::Fixed(info->digits) : NumberFormat::General(4);
 }
 
 // Levels with the rounding residue of start + i * step set to zero (see LevelLabels).
@@ -922,37 +920,15 @@ void Publish(const std::filesystem::path& tmp, const std::filesystem::path& targ
 }  // namespace
 
 MetricDescription DescribeMetric(const std::string& metric) {
-  static const std::map<std::string, MetricDescription> kKnown = {
-      {"rmse_hspeed", {"horizontal speed RMSE", "m/s"}},
-      {"rmse_hdir_deg", {"direction RMSE", "deg"}},
-      {"rmse_vertical", {"vertical RMSE", "m/s"}},
-      {"rmse_profile_hspeed", {"horizontal speed RMSE vs profile", "m/s"}},
-      {"rmse_profile_hdir_deg", {"direction RMSE vs profile", "deg"}},
-      {"rmse_profile_vertical", {"vertical RMSE vs profile", "m/s"}},
-      {"mean_alpha_deg", {"mean alpha", "deg"}},
-      {"mean_CL", {"mean C_L", ""}},
-      {"mean_CD", {"mean C_D", ""}},
-      {"true_mean_alpha_deg", {"true mean alpha", "deg"}},
-      {"true_mean_CL", {"true mean C_L", ""}},
-      {"true_mean_CD", {"true mean C_D", ""}},
-      {"bias_wn", {"north wind bias", "m/s"}},
-      {"bias_we", {"east wind bias", "m/s"}},
-      {"bias_wd", {"down wind bias", "m/s"}},
-  };
-  if (const auto it = kKnown.find(metric); it != kKnown.end()) return it->second;
-  if (EndsWith(metric, "_all")) {
-    const std::string base = metric.substr(0, metric.size() - 4);
-    if (const auto it = kKnown.find(base); it != kKnown.end()) {
-      return {it->second.label + " (whole run)", it->second.unit};
-    }
+  if (const MetricInfo* info = FindMetric(metric)) {
+    return {std::string(info->label), std::string(info->unit)};
   }
   return {metric, EndsWith(metric, "_deg") ? "deg" : ""};
 }
 
 std::string EstimatorLabel(const std::string& estimator) {
-  if (estimator == "ekf") return "EKF";
-  if (estimator == "ekf_amae") return "EKF+AMAE";
-  return estimator;
+  const EstimatorInfo* info = FindEstimator(estimator);
+  return info ? std::string(info->label) : estimator;
 }
 
 std::string FactorUnit(const StudyFactorInfo& factor) {

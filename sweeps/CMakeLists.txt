@@ -10,7 +10,6 @@ add_library(aerosens_sweeps
   mpi_launch.cc
   progress.cc
   result_store.cc
-  run_output.cc
   sensitivity.cc
   shard.cc
   sobol_sequence.cc

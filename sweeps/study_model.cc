@@ -14,6 +14,7 @@
 #include "core/estimation/estimator_options.h"
 #include "core/estimation/run_estimators.h"
 #include "core/evaluation/evaluate.h"
+#include "core/metrics/metric_table.h"
 #include "core/metrics/metrics.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulator.h"
@@ -38,27 +39,9 @@ double Applied(FactorMode mode, double config_value, double v) {
 }
 
 std::array<double, kNumMetrics> MetricValues(const WindMetrics& m) {
-  return {m.rmse_hspeed,
-          m.rmse_hdir_deg,
-          m.rmse_vertical,
-          m.rmse_profile_hspeed,
-          m.rmse_profile_hdir_deg,
-          m.rmse_profile_vertical,
-          m.rmse_hspeed_all,
-          m.rmse_hdir_deg_all,
-          m.rmse_vertical_all,
-          m.rmse_profile_hspeed_all,
-          m.rmse_profile_hdir_deg_all,
-          m.rmse_profile_vertical_all,
-          m.mean_alpha_deg,
-          m.mean_CL,
-          m.mean_CD,
-          m.true_mean_alpha_deg,
-          m.true_mean_CL,
-          m.true_mean_CD,
-          m.bias_wn,
-          m.bias_we,
-          m.bias_wd};
+  std::array<double, kNumMetrics> values;
+  for (std::size_t i = 0; i < kNumMetrics; ++i) values[i] = m.*kMetrics[i].field;
+  return values;
 }
 
 ConfigNode NodeOf(const YAML::Node& tree, const std::string& origin) {

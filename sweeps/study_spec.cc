@@ -9,6 +9,8 @@
 #include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
+#include "core/estimation/estimator_table.h"
+#include "core/metrics/metric_table.h"
 #include "sweeps/run_output.h"
 
 namespace aerosens::sweeps {
@@ -360,8 +362,10 @@ StudySpec ParseStudySpec(const ConfigNode& root) {
     if (s.explicit_seeds.empty()) list.Fail("", "empty list of seeds");
     s.replications = static_cast<int>(s.explicit_seeds.size());
   }
-  std::vector<std::string> all_estimators(kSweepEstimatorNames.begin(), kSweepEstimatorNames.end());
-  std::vector<std::string> all_metrics(kMetricNames.begin(), kMetricNames.end());
+  std::vector<std::string> all_estimators;
+  for (const EstimatorInfo& e : kEstimators) all_estimators.emplace_back(e.name);
+  std::vector<std::string> all_metrics;
+  for (const MetricInfo& m : kMetrics) all_metrics.emplace_back(m.name);
   s.estimators = ReadSubset(root, "estimators", all_estimators);
   s.metrics = ReadSubset(root, "metrics", all_metrics);
   root.ReadInRange("settling_time_s", &s.settling_time_s, 0.0, 1e6);

@@ -87,7 +87,7 @@ struct StudySpec {
   int replications = 1;                      // seeds per design point
   std::vector<std::uint64_t> explicit_seeds;  // `seeds:` (replaces the derived seeds when given)
   std::vector<std::string> estimators;        // subset of direct, ekf, ekf_amae, in that order
-  std::vector<std::string> metrics;           // subset of kMetricNames, in that order
+  std::vector<std::string> metrics;           // subset of kMetrics (core/metrics/metric_table.h), in that order
   double settling_time_s = 10.0;              // s, metrics exclude samples before it
   std::vector<FactorSpec> factors;
   DesignSpec design;

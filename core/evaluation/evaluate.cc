@@ -5,33 +5,15 @@
 #include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/common/json.h"
+#include "core/estimation/estimator_table.h"
+#include "core/metrics/metric_table.h"
 
 namespace aerosens {
 namespace {
 
 void WriteMetrics(const WindMetrics& m, JsonWriter* j) {
   j->BeginObject();
-  j->Field("rmse_hspeed", m.rmse_hspeed);
-  j->Field("rmse_hdir_deg", m.rmse_hdir_deg);
-  j->Field("rmse_vertical", m.rmse_vertical);
-  j->Field("rmse_profile_hspeed", m.rmse_profile_hspeed);
-  j->Field("rmse_profile_hdir_deg", m.rmse_profile_hdir_deg);
-  j->Field("rmse_profile_vertical", m.rmse_profile_vertical);
-  j->Field("rmse_hspeed_all", m.rmse_hspeed_all);
-  j->Field("rmse_hdir_deg_all", m.rmse_hdir_deg_all);
-  j->Field("rmse_vertical_all", m.rmse_vertical_all);
-  j->Field("rmse_profile_hspeed_all", m.rmse_profile_hspeed_all);
-  j->Field("rmse_profile_hdir_deg_all", m.rmse_profile_hdir_deg_all);
-  j->Field("rmse_profile_vertical_all", m.rmse_profile_vertical_all);
-  j->Field("mean_alpha_deg", m.mean_alpha_deg);
-  j->Field("mean_CL", m.mean_CL);
-  j->Field("mean_CD", m.mean_CD);
-  j->Field("true_mean_alpha_deg", m.true_mean_alpha_deg);
-  j->Field("true_mean_CL", m.true_mean_CL);
-  j->Field("true_mean_CD", m.true_mean_CD);
-  j->Field("bias_wn", m.bias_wn);
-  j->Field("bias_we", m.bias_we);
-  j->Field("bias_wd", m.bias_wd);
+  for (const MetricInfo& info : kMetrics) j->Field(info.name, m.*info.field);
   j->Field("samples", m.samples);
   j->Field("samples_all", m.samples_all);
   j->Field("status", m.status);
@@ -76,10 +58,10 @@ std::string RunResultToJson(const RunResult& result) {
   j.Field("seed", result.seed);
   j.Key("estimators");
   j.BeginObject();
-  for (const char* name : kEstimatorNames) {
-    const auto it = result.estimators.find(name);
+  for (const EstimatorInfo& estimator : kEstimators) {
+    const auto it = result.estimators.find(std::string(estimator.name));
     if (it == result.estimators.end()) continue;
-    j.Key(name);
+    j.Key(estimator.name);
     WriteMetrics(it->second, &j);
   }
   j.EndObject();

@@ -23,7 +23,7 @@ struct Scenario;
 inline constexpr int kRunResultFormatVersion = 1;
 
 struct RunResult {
-  std::map<std::string, WindMetrics> estimators;  // "direct", "ekf", "ekf_amae"
+  std::map<std::string, WindMetrics> estimators;  // by name (core/estimation/estimator_table.h)
   // EKF health: mean NIS per sensor (keys "gnss", "airspeed", "rates", "attitude", "accel").
   std::map<std::string, double> ekf_mean_nis;
   std::string scenario;    // log metadata "scenario" when present
@@ -45,10 +45,8 @@ RunResult RunScenario(const Scenario& scenario, const Aircraft& estimator_aircra
                       Estimates* estimates = nullptr);
 
 // {"format_version": 1, "scenario": ..., "seed": ..., "estimators": {"direct": M, "ekf": M,
-//  "ekf_amae": M}, "ekf_mean_nis": {...}} with M the fields of WindMetrics (docs/file-formats.md).
+//  "ekf_amae": M}, "ekf_mean_nis": {...}} with M the metrics of core/metrics/metric_table.h, then
+// samples, samples_all, status and reason (docs/file-formats.md).
 std::string RunResultToJson(const RunResult& result);
-
-// The estimator names in reporting order.
-inline constexpr const char* kEstimatorNames[] = {"direct", "ekf", "ekf_amae"};
 
 }  // namespace aerosens

@@ -1,2 +1,2 @@
 # core/metrics: wind-estimation accuracy metrics of one run.
-target_sources(aerosens_core PRIVATE metrics.cc)
+target_sources(aerosens_core PRIVATE metric_table.cc metrics.cc)

@@ -6,6 +6,7 @@
 #include "core/common/error.h"
 #include "core/config/config_node.h"
 #include "core/math/types.h"
+#include "core/metrics/metric_table.h"
 
 namespace aerosens {
 namespace {
@@ -40,29 +41,7 @@ struct WindErrors {
 };
 
 void SetAllNaN(WindMetrics* m) {
-  for (double* v : {&m->rmse_hspeed,
-                    &m->rmse_hdir_deg,
-                    &m->rmse_vertical,
-                    &m->rmse_profile_hspeed,
-                    &m->rmse_profile_hdir_deg,
-                    &m->rmse_profile_vertical,
-                    &m->rmse_hspeed_all,
-                    &m->rmse_hdir_deg_all,
-                    &m->rmse_vertical_all,
-                    &m->rmse_profile_hspeed_all,
-                    &m->rmse_profile_hdir_deg_all,
-                    &m->rmse_profile_vertical_all,
-                    &m->mean_alpha_deg,
-                    &m->mean_CL,
-                    &m->mean_CD,
-                    &m->true_mean_alpha_deg,
-                    &m->true_mean_CL,
-                    &m->true_mean_CD,
-                    &m->bias_wn,
-                    &m->bias_we,
-                    &m->bias_wd}) {
-    *v = kNaN;
-  }
+  for (const MetricInfo& info : kMetrics) m->*info.field = kNaN;
 }
 
 }  // namespace

@@ -93,7 +93,7 @@ TEST(GoldenStudy, ResultsEqualTheCheckedInFile) {
     for (std::size_t c = 0; c < golden.columns.size(); ++c) {
       if (SameCell(actual.rows[r][c], golden.rows[r][c])) continue;
       if (++mismatches <= 20) {
-        ADD_FAILURE() << "record " << r + 1 << " (point " << golden.rows[r][0] << "), column "
+        ADD_FAILURE() << "record " << r + 1 << " (run_id " << golden.rows[r][0] << "), column "
                       << golden.columns[c] << ": " << actual.rows[r][c] << " != golden "
                       << golden.rows[r][c];
       }
