@@ -121,15 +121,10 @@ namespace {
 
 std::string ParamName(int p) { return std::string(kParamNames[static_cast<std::size_t>(p)]); }
 
+// The parameter's unit for the fit's tables, "-" when dimensionless.
 std::string ParamUnit(int p) {
-  if (p == kTp) return "N";
-  if (p == kCLalpha || p == kCDalpha || p == kCYbeta || p == kClbeta || p == kCmalpha ||
-      p == kCnbeta || p == kCDbeta)
-    return "1/rad";
-  if (p == kCDalpha2 || p == kCDbeta2 || p == kCDde2) return "1/rad^2";
-  if (p == kCLde || p == kCDde || p == kCYda || p == kClda || p == kCmde || p == kCnda)
-    return "1/rad";
-  return "-";
+  const std::string_view unit = kParamUnits[static_cast<std::size_t>(p)];
+  return unit.empty() ? "-" : std::string(unit);
 }
 
 void CheckSolve(const ceres::Solver::Summary& summary, const std::string& what) {

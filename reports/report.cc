@@ -17,6 +17,7 @@
 #include <system_error>
 #include <tuple>
 
+#include "core/aircraft/parameters.h"
 #include "core/common/atomic_file.h"
 #include "core/common/csv.h"
 #include "core/common/error.h"
@@ -940,16 +941,15 @@ std::string FactorUnit(const StudyFactorInfo& factor) {
   static const std::vector<std::pair<std::string, std::string>> kSuffixes = {
       {"_m_s2", "m/s^2"}, {"_rad_s", "rad/s"}, {"_deg_s", "deg/s"}, {"_kg_m2", "kg m^2"},
       {"_m_s", "m/s"},    {"_deg", "deg"},     {"_rad", "rad"},     {"_m2", "m^2"},
-      {"_kg", "kg"},      {"_hz", "Hz"},       {"_m", "m"},         {"_s", "s"}};
+      {"_kgm2", "kg m^2"}, {"_kg", "kg"},      {"_hz", "Hz"},       {"_m", "m"},         {"_s", "s"}};
   for (const auto& [suffix, unit] : kSuffixes) {
     if (EndsWith(last, suffix)) return unit;
   }
-  // A coefficient (a bare name or truth.NAME): a derivative with respect to an angle is per radian.
+  // A coefficient (a bare name, truth.NAME or model.NAME): the parameter table's unit.
   const bool coefficient = key.find('.') == std::string::npos || key.rfind("truth.", 0) == 0 ||
                            key.rfind("model.", 0) == 0;
-  if (coefficient && last.size() > 1 && last[0] == 'C' &&
-      (last.find("alpha") != std::string::npos || last.find("beta") != std::string::npos)) {
-    return "1/rad";
+  if (const std::optional<int> p = ParamFromName(last); coefficient && p) {
+    return std::string(kParamUnits[static_cast<std::size_t>(*p)]);
   }
   return "";
 }

@@ -46,6 +46,20 @@ inline constexpr std::array<std::string_view, kNumParams> kParamNames = {
     "Cn0", "Cnbeta", "Cnp", "Cnr", "Cnda",
     "T_p"};
 
+// Unit of each parameter, beside its name: per radian for a derivative with respect to an angle or
+// a deflection, per radian squared for the quadratic terms, "" for the dimensionless ones (the
+// constant terms and the derivatives with respect to the nondimensional rates), N for T_p.
+// clang-format off
+inline constexpr std::array<std::string_view, kNumParams> kParamUnits = {
+    "", "1/rad", "", "1/rad",
+    "", "1/rad", "1/rad^2", "1/rad", "1/rad", "1/rad^2", "1/rad^2",
+    "", "1/rad", "", "", "1/rad",
+    "", "1/rad", "", "", "1/rad",
+    "", "1/rad", "", "1/rad",
+    "", "1/rad", "", "", "1/rad",
+    "N"};
+// clang-format on
+
 // The two forms of the aerodynamic model (X8_REFERENCE.md): `linear` is METHOD.md §2 (with the optional
 // CDalpha2 term); `quadratic` adds CDbeta, CDbeta2 and CDde2 as in the Skywalker X8 code.
 enum class ModelForm { kLinear, kQuadratic };

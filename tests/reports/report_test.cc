@@ -618,6 +618,12 @@ TEST_F(ReportTest, MetricAndFactorNames) {
   EXPECT_EQ(FactorUnit({"CLalpha", "CLalpha", "absolute", "", 0.0}), "1/rad");
   EXPECT_EQ(FactorUnit({"CL0", "CL0", "absolute", "", 0.0}), "");
   EXPECT_EQ(FactorUnit({"CLalpha", "CLalpha", "relative", "", 0.0}), "");
+  // From the parameter unit table: every deflection and angle derivative, the quadratic terms, T_p.
+  EXPECT_EQ(FactorUnit({"CLde", "CLde", "absolute", "", 0.0}), "1/rad");
+  EXPECT_EQ(FactorUnit({"CDalpha2", "truth.CDalpha2", "absolute", "", 0.0}), "1/rad^2");
+  EXPECT_EQ(FactorUnit({"Cmq", "Cmq", "absolute", "", 0.0}), "");
+  EXPECT_EQ(FactorUnit({"T_p", "T_p", "absolute", "", 0.0}), "N");
+  EXPECT_EQ(FactorUnit({"Jx", "scenario.aircraft.inertia.Jx_kgm2", "value", "", 0.0}), "kg m^2");
   EXPECT_EQ(FactorUnit({"w20", "scenario.wind.turbulence.w20_m_s", "value", "", 0.0}), "m/s");
   EXPECT_EQ(FactorUnit({"q", "estimator.ekf.q_wind_m_s2[2]", "value", "", 0.0}), "m/s^2");
   EXPECT_EQ(FactorUnit({"a", "scenario.wind.alpha_deg", "value", "", 0.0}), "deg");
