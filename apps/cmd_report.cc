@@ -74,7 +74,7 @@ void AddReportCommand(CLI::App& root, Commands& commands) {
   app->add_option(
       "--metric", args->metrics,
       "Metric to analyse in the tornado/grid/Morris/Sobol sections (repeatable; default: "
-      "rmse_vertical, rmse_hspeed, rmse_hdir_deg)");
+      "rmse_vertical, rmse_hspeed, rmse_hdir_deg, rmse_wind_vector)");
   app->add_option("--gnuplot", args->gnuplot, "gnuplot program")->capture_default_str();
   commands.push_back({app, [args] { return RunReport(*args); }});
 }

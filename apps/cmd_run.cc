@@ -58,6 +58,7 @@ const std::vector<std::vector<std::string_view>> kRunTableColumns = {
     {"rmse_hspeed"},
     {"rmse_hdir_deg"},
     {"rmse_vertical"},
+    {"rmse_wind_vector"},
     {"rmse_profile_hspeed"},
     {"rmse_profile_hdir_deg"},
     {"rmse_profile_vertical"},

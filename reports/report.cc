@@ -421,7 +421,8 @@ void ReportBuilder::Oat() {
   }
   const std::vector<std::string> estimated = {"mean_alpha_deg", "mean_CL", "mean_CD"};
   const std::vector<std::string> truths = {"true_mean_alpha_deg", "true_mean_CL", "true_mean_CD"};
-  const std::vector<std::string> errors = {"rmse_hspeed", "rmse_hdir_deg", "rmse_vertical"};
+  const std::vector<std::string> errors = {"rmse_hspeed", "rmse_hdir_deg", "rmse_vertical",
+                                           "rmse_wind_vector"};
   for (const auto& factor : factors) {
     const StudyFactorInfo* info = FindFactor(s_.info, factor);
     const std::map<std::string, std::string> numeric_labels = OatLevelLabels(factor);

@@ -24,7 +24,8 @@ namespace aerosens::reports {
 struct ReportOptions {
   // Metrics that get tables and figures in the tornado, grid, Morris and Sobol sections (those the
   // study kept); every metric stays in the per-point statistics CSV.
-  std::vector<std::string> headline_metrics = {"rmse_vertical", "rmse_hspeed", "rmse_hdir_deg"};
+  std::vector<std::string> headline_metrics = {"rmse_vertical", "rmse_hspeed", "rmse_hdir_deg",
+                                               "rmse_wind_vector"};
   bool figures = true;               // false: tables only (no gnuplot needed)
   std::size_t max_inline_rows = 60;  // longer tables are linked from report.md, not shown inline
   GnuplotOptions gnuplot;

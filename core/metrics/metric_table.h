@@ -23,7 +23,7 @@ struct MetricInfo {
 };
 
 // In the order of results.csv and the run JSON (docs/file-formats.md).
-inline constexpr std::array<MetricInfo, 21> kMetrics = {{
+inline constexpr std::array<MetricInfo, 28> kMetrics = {{
     {"rmse_hspeed", "m/s", "horizontal speed RMSE", 3, &WindMetrics::rmse_hspeed},
     {"rmse_hdir_deg", "deg", "direction RMSE", 2, &WindMetrics::rmse_hdir_deg},
     {"rmse_vertical", "m/s", "vertical RMSE", 3, &WindMetrics::rmse_vertical},
@@ -52,6 +52,16 @@ inline constexpr std::array<MetricInfo, 21> kMetrics = {{
     {"bias_wn", "m/s", "north wind bias", 3, &WindMetrics::bias_wn},
     {"bias_we", "m/s", "east wind bias", 3, &WindMetrics::bias_we},
     {"bias_wd", "m/s", "down wind bias", 3, &WindMetrics::bias_wd},
+    {"rmse_wind_vector", "m/s", "wind vector RMSE", 3, &WindMetrics::rmse_wind_vector},
+    {"rmse_profile_wind_vector", "m/s", "wind vector RMSE vs profile", 3,
+     &WindMetrics::rmse_profile_wind_vector},
+    {"rmse_wind_vector_all", "m/s", "wind vector RMSE (whole run)", 3,
+     &WindMetrics::rmse_wind_vector_all},
+    {"rmse_profile_wind_vector_all", "m/s", "wind vector RMSE vs profile (whole run)", 3,
+     &WindMetrics::rmse_profile_wind_vector_all},
+    {"rmse_wn", "m/s", "north wind RMSE", 3, &WindMetrics::rmse_wn},
+    {"rmse_we", "m/s", "east wind RMSE", 3, &WindMetrics::rmse_we},
+    {"rmse_wd", "m/s", "down wind RMSE", 3, &WindMetrics::rmse_wd},
 }};
 inline constexpr std::size_t kNumMetrics = kMetrics.size();
 

@@ -28,7 +28,7 @@ struct Accumulator {
 
 // Errors of one estimate against one reference (total wind or profile).
 struct WindErrors {
-  Accumulator hspeed, hdir_deg, vertical, wn, we, wd;
+  Accumulator hspeed, hdir_deg, vertical, wn, we, wd, vector;
   void Add(double wn_est, double we_est, double wd_est, double wn_ref, double we_ref,
            double wd_ref) {
     hspeed.Add(std::hypot(wn_est, we_est) - std::hypot(wn_ref, we_ref));
@@ -37,6 +37,8 @@ struct WindErrors {
     wn.Add(wn_est - wn_ref);
     we.Add(we_est - we_ref);
     wd.Add(wd_est - wd_ref);
+    vector.Add(std::sqrt((wn_est - wn_ref) * (wn_est - wn_ref) + (we_est - we_ref) * (we_est - we_ref) +
+                         (wd_est - wd_ref) * (wd_est - wd_ref)));
   }
 };
 
@@ -140,6 +142,13 @@ WindMetrics ComputeWindMetrics(const EstimateSeries& est, const TruthStream& tru
   m.bias_wn = total.wn.Mean();
   m.bias_we = total.we.Mean();
   m.bias_wd = total.wd.Mean();
+  m.rmse_wind_vector = total.vector.Rms();
+  m.rmse_profile_wind_vector = profile.vector.Rms();
+  m.rmse_wind_vector_all = total_all.vector.Rms();
+  m.rmse_profile_wind_vector_all = profile_all.vector.Rms();
+  m.rmse_wn = total.wn.Rms();
+  m.rmse_we = total.we.Rms();
+  m.rmse_wd = total.wd.Rms();
   return m;
 }
 

@@ -7,6 +7,9 @@
 //   direction error         wrap(atan2(we, wn)_est - atan2(we, wn)_true) to (-180, 180] deg
 //   vertical error          wd_est - wd_true
 //   bias_wn/we/wd           mean of each component's error (tells a model error from noise)
+//   wind vector error       |W_est - W_true| (all three components: a small speed error with a
+//                           large direction error shows here, not in the speed RMSE)
+//   rmse_wn/we/wd           RMSE of each component's error
 // RMSE = sqrt(mean of squared error). "true" is the total wind (profile + turbulence); the
 // *_profile_* fields use the deterministic profile alone. Plain fields are over t >= t0 +
 // settling_time_s (t0 = the first INS time of the log); *_all fields over the whole estimate.
@@ -60,6 +63,16 @@ struct WindMetrics {
   double bias_wn = 0.0;
   double bias_we = 0.0;
   double bias_wd = 0.0;
+  // RMS of |W_est - W_true| (m/s): against the total wind and the profile, after settling and over
+  // the whole run.
+  double rmse_wind_vector = 0.0;
+  double rmse_profile_wind_vector = 0.0;
+  double rmse_wind_vector_all = 0.0;
+  double rmse_profile_wind_vector_all = 0.0;
+  // RMSE of each component against the total wind, after settling, m/s.
+  double rmse_wn = 0.0;
+  double rmse_we = 0.0;
+  double rmse_wd = 0.0;
   std::int64_t samples = 0;      // settled samples used
   std::int64_t samples_all = 0;  // samples used over the whole run
   std::string status = "ok";

@@ -57,6 +57,11 @@ TEST(Metrics, ConstantOffsetsGiveClosedFormErrors) {
   EXPECT_NEAR(m.bias_wn, 0.1, 1e-12);
   EXPECT_NEAR(m.bias_we, 0.0, 1e-12);
   EXPECT_NEAR(m.bias_wd, 0.2, 1e-12);
+  EXPECT_NEAR(m.rmse_wn, 0.1, 1e-12);
+  EXPECT_NEAR(m.rmse_we, 0.0, 1e-12);
+  EXPECT_NEAR(m.rmse_wd, 0.2, 1e-12);
+  EXPECT_NEAR(m.rmse_wind_vector, std::hypot(0.1, 0.2), 1e-12);
+  EXPECT_NEAR(m.rmse_wind_vector_all, std::hypot(0.1, 0.2), 1e-12);
   EXPECT_NEAR(m.mean_alpha_deg, 2.5, 1e-12);
   EXPECT_NEAR(m.true_mean_alpha_deg, 2.0, 1e-12);
   EXPECT_NEAR(m.mean_CL, 0.31, 1e-12);
@@ -73,6 +78,23 @@ TEST(Metrics, ProfileAndTotalWindAreSeparate) {
   EXPECT_NEAR(m.rmse_vertical, 0.0, 1e-12);
   EXPECT_NEAR(m.rmse_profile_hspeed, std::hypot(3.5, 4.0) - 5.0, 1e-12);
   EXPECT_NEAR(m.rmse_profile_vertical, 0.0, 1e-12);
+  EXPECT_NEAR(m.rmse_wind_vector, 0.0, 1e-12);
+  EXPECT_NEAR(m.rmse_profile_wind_vector, 0.5, 1e-12);
+  EXPECT_NEAR(m.rmse_profile_wind_vector_all, 0.5, 1e-12);
+}
+
+TEST(Metrics, WindVectorErrorSeesADirectionErrorThatTheSpeedHides) {
+  // The estimate has the true speed (5 m/s) but points 100 degrees off: the speed RMSE is zero, the
+  // vector error is the chord 2 * 5 * sin(50 deg), and each component's RMSE is its own offset.
+  const double dir = std::atan2(4.0, 3.0) + 100.0 * kDegToRad;
+  const double wn = 5.0 * std::cos(dir), we = 5.0 * std::sin(dir);
+  const WindMetrics m = ComputeWindMetrics(Constant(wn, we, -1.0), Truth(), 0.0, MetricsOptions{});
+  EXPECT_NEAR(m.rmse_hspeed, 0.0, 1e-12);
+  EXPECT_NEAR(m.rmse_hdir_deg, 100.0, 1e-9);
+  EXPECT_NEAR(m.rmse_wind_vector, 10.0 * std::sin(50.0 * kDegToRad), 1e-12);
+  EXPECT_NEAR(m.rmse_wn, std::abs(wn - 3.0), 1e-12);
+  EXPECT_NEAR(m.rmse_we, std::abs(we - 4.0), 1e-12);
+  EXPECT_NEAR(m.rmse_wd, 0.0, 1e-12);
 }
 
 TEST(Metrics, DirectionErrorIsWrapped) {
