@@ -421,8 +421,10 @@ void ReportBuilder::Oat() {
   }
   const std::vector<std::string> estimated = {"mean_alpha_deg", "mean_CL", "mean_CD"};
   const std::vector<std::string> truths = {"true_mean_alpha_deg", "true_mean_CL", "true_mean_CD"};
+  // The errors, then the share of runs whose filter flagged its innovations as inconsistent (the
+  // detection rate of a model error at that level).
   const std::vector<std::string> errors = {"rmse_hspeed", "rmse_hdir_deg", "rmse_vertical",
-                                           "rmse_wind_vector"};
+                                           "rmse_wind_vector", "nis_inconsistent"};
   for (const auto& factor : factors) {
     const StudyFactorInfo* info = FindFactor(s_.info, factor);
     const std::map<std::string, std::string> numeric_labels = OatLevelLabels(factor);

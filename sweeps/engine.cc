@@ -294,7 +294,7 @@ std::string CheckSameStudy(const std::map<std::string, std::string>& expected,
 }  // namespace
 
 std::string ResultsHeader(const StudyPlan& plan) {
-  std::string h = "run_id,point_id,seed,scenario,estimator,status";
+  std::string h = "run_id,point_id,seed,scenario,estimator,status,consistency";
   for (std::size_t f = 0; f < plan.factor_names.size(); ++f) {
     if (plan.factor_is_column[f]) h += "," + CsvQuote(plan.factor_names[f]);
   }
@@ -350,7 +350,8 @@ RunRows GroupRunner::Evaluate(const RunSpec& run, const FlightLog* truth,
     std::string& text = rows.text;
     text += std::to_string(run.run_id) + "," + std::to_string(run.point_id) + "," +
             std::to_string(run.seed) + "," + CsvQuote(plan_.point_scenario[run.point_id]) + "," +
-            est + "," + CsvQuote(OneLine(outcome.status));
+            est + "," + CsvQuote(OneLine(outcome.status)) + "," +
+            CsvQuote(OneLine(outcome.consistency));
     for (std::size_t f = 0; f < plan_.factor_names.size(); ++f) {
       if (!plan_.factor_is_column[f]) continue;
       text += ",";

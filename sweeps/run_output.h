@@ -16,6 +16,9 @@ struct EstimatorOutcome {
   std::string status =
       "ok";            // "ok", or the estimator's failure status ("diverged", ...), or "error"
   std::string reason;  // empty when ok
+  // The filter's innovation-consistency verdict ("ok", "inconsistent: <groups>"), empty for an
+  // estimator without a filter (core/estimation/nis_consistency.h).
+  std::string consistency;
   std::array<double, kNumMetrics> metrics;
   EstimatorOutcome() { metrics.fill(std::numeric_limits<double>::quiet_NaN()); }
 };

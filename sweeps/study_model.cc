@@ -410,6 +410,7 @@ RunFunctions StudyModel::Functions() const {
       EstimatorOutcome o;
       o.status = metrics.status;
       o.reason = metrics.reason;
+      o.consistency = metrics.consistency;
       o.metrics = MetricValues(metrics);
       out.estimators[name] = o;
     }

@@ -118,7 +118,8 @@ Distribution ReadDistribution(const ConfigNode& factor) {
 
 bool IsReservedColumn(const std::string& name) {
   static const std::set<std::string> kFixed = {"run_id",    "point_id", "seed",    "scenario",
-                                               "estimator", "status",   "wall_ms", "reason"};
+                                               "estimator", "status",   "wall_ms", "reason",
+                                               "consistency"};
   return kFixed.count(name) > 0 || MetricIndex(name).has_value();
 }
 

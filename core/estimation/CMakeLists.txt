@@ -6,6 +6,7 @@ target_sources(aerosens_core PRIVATE
   amae.cc
   direct.cc
   run_estimators.cc
+  nis_consistency.cc
   estimates_csv.cc
   default_configs.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_estimator_configs.cc)

@@ -18,6 +18,7 @@ void WriteMetrics(const WindMetrics& m, JsonWriter* j) {
   j->Field("samples_all", m.samples_all);
   j->Field("status", m.status);
   j->Field("reason", m.reason);
+  j->Field("consistency", m.consistency);
   j->EndObject();
 }
 
@@ -39,6 +40,12 @@ RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft,
   r.estimators["direct"] = ComputeWindMetrics(e.direct, log.truth, t0, metrics_options);
   r.estimators["ekf"] = ComputeWindMetrics(e.ekf, log.truth, t0, metrics_options);
   r.estimators["ekf_amae"] = ComputeWindMetrics(e.ekf_amae, log.truth, t0, metrics_options);
+  // The verdict belongs to the filter: ekf and its AMAE-smoothed output share it.
+  const NisConsistency consistency =
+      AssessNisConsistency(e.ekf.t, e.ekf_diagnostics.nis, t0 + metrics_options.settling_time_s,
+                           metrics_options.consistency);
+  SetNisConsistency(consistency, &r.estimators["ekf"]);
+  SetNisConsistency(consistency, &r.estimators["ekf_amae"]);
   for (int s = 0; s < kNumEkfSensors; ++s) {
     r.ekf_mean_nis[EkfSensorName(static_cast<EkfSensor>(s))] =
         e.ekf_diagnostics.mean_nis[static_cast<std::size_t>(s)];

@@ -23,7 +23,7 @@ struct MetricInfo {
 };
 
 // In the order of results.csv and the run JSON (docs/file-formats.md).
-inline constexpr std::array<MetricInfo, 28> kMetrics = {{
+inline constexpr std::array<MetricInfo, 34> kMetrics = {{
     {"rmse_hspeed", "m/s", "horizontal speed RMSE", 3, &WindMetrics::rmse_hspeed},
     {"rmse_hdir_deg", "deg", "direction RMSE", 2, &WindMetrics::rmse_hdir_deg},
     {"rmse_vertical", "m/s", "vertical RMSE", 3, &WindMetrics::rmse_vertical},
@@ -62,6 +62,13 @@ inline constexpr std::array<MetricInfo, 28> kMetrics = {{
     {"rmse_wn", "m/s", "north wind RMSE", 3, &WindMetrics::rmse_wn},
     {"rmse_we", "m/s", "east wind RMSE", 3, &WindMetrics::rmse_we},
     {"rmse_wd", "m/s", "down wind RMSE", 3, &WindMetrics::rmse_wd},
+    {"nis_ratio_gnss", "", "GNSS NIS ratio", 3, &WindMetrics::nis_ratio_gnss},
+    {"nis_ratio_airspeed", "", "airspeed NIS ratio", 3, &WindMetrics::nis_ratio_airspeed},
+    {"nis_ratio_rates", "", "rates NIS ratio", 3, &WindMetrics::nis_ratio_rates},
+    {"nis_ratio_attitude", "", "attitude NIS ratio", 3, &WindMetrics::nis_ratio_attitude},
+    {"nis_ratio_accel", "", "accelerometer NIS ratio", 3, &WindMetrics::nis_ratio_accel},
+    {"nis_inconsistent", "", "share flagged inconsistent", 2,
+     &WindMetrics::nis_inconsistent},
 }};
 inline constexpr std::size_t kNumMetrics = kMetrics.size();
 

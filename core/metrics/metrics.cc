@@ -55,6 +55,18 @@ MetricsOptions ParseMetricsOptions(const ConfigNode& node) {
   return o;
 }
 
+void SetNisConsistency(const NisConsistency& c, WindMetrics* m) {
+  if (m->status != "ok" && m->status != "no_data") return;
+  m->nis_ratio_gnss = c.ratio[static_cast<std::size_t>(EkfSensor::kGnss)];
+  m->nis_ratio_airspeed = c.ratio[static_cast<std::size_t>(EkfSensor::kAirspeed)];
+  m->nis_ratio_rates = c.ratio[static_cast<std::size_t>(EkfSensor::kRates)];
+  m->nis_ratio_attitude = c.ratio[static_cast<std::size_t>(EkfSensor::kAttitude)];
+  m->nis_ratio_accel = c.ratio[static_cast<std::size_t>(EkfSensor::kAccel)];
+  m->consistency = c.verdict;
+  if (c.verdict == "no_data") return;
+  m->nis_inconsistent = c.verdict == "ok" ? 0.0 : 1.0;
+}
+
 double WrapDeg180(double a) {
   a = std::remainder(a, 360.0);
   if (a <= -180.0) a += 360.0;

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/estimation/nis_consistency.h"
 #include "core/estimation/run_estimators.h"
 #include "core/flight_log/flight_log.h"
 
@@ -31,6 +32,9 @@ class ConfigNode;
 
 struct MetricsOptions {
   double settling_time_s = 10.0;  // s, >= 0; samples before t0 + settling are excluded
+  // The innovation-consistency verdict of the EKFs (core/estimation/nis_consistency.h), over the
+  // same settled steps.
+  NisConsistencyOptions consistency;
 };
 
 // Reads {settling_time_s}; unknown keys are InputErrors.
@@ -73,15 +77,31 @@ struct WindMetrics {
   double rmse_wn = 0.0;
   double rmse_we = 0.0;
   double rmse_wd = 0.0;
+  // Innovation consistency of the estimator's filter (NaN for an estimator without one): mean NIS
+  // over its expected value per sensor group after settling, and 1 when the verdict is
+  // inconsistent, 0 when ok (its mean over seeds is the detection rate).
+  double nis_ratio_gnss = 0.0;
+  double nis_ratio_airspeed = 0.0;
+  double nis_ratio_rates = 0.0;
+  double nis_ratio_attitude = 0.0;
+  double nis_ratio_accel = 0.0;
+  double nis_inconsistent = 0.0;
   std::int64_t samples = 0;      // settled samples used
   std::int64_t samples_all = 0;  // samples used over the whole run
   std::string status = "ok";
   std::string reason;
+  // "ok", "inconsistent: <groups>" (core/estimation/nis_consistency.h), or "" without a filter.
+  std::string consistency;
 };
 
-// Metrics of `estimate` against `truth`. InputError when the truth stream is empty.
+// Metrics of `estimate` against `truth`. InputError when the truth stream is empty. The NIS fields
+// are NaN and consistency empty: SetNisConsistency fills them for a filter's estimate.
 WindMetrics ComputeWindMetrics(const EstimateSeries& estimate, const TruthStream& truth,
                                double t0_s, const MetricsOptions& options);
+
+// The NIS fields and the consistency verdict of *m from a filter's verdict (nothing when the
+// estimate's status is not ok).
+void SetNisConsistency(const NisConsistency& consistency, WindMetrics* m);
 
 // Small statistics helpers (exposed for tests and reports).
 double Rmse(const std::vector<double>& errors);  // NaN when empty

@@ -57,13 +57,13 @@ TEST(Engine, ResultsAreTheRunFunctionsOutputInRunOrder) {
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line,
-            "run_id,point_id,seed,scenario,estimator,status,x,y,rmse_hspeed,rmse_vertical,mean_"
+            "run_id,point_id,seed,scenario,estimator,status,consistency,x,y,rmse_hspeed,rmse_vertical,mean_"
             "alpha_deg,wall_ms,reason");
   std::vector<std::string> f;
   std::uint64_t rows = 0;
   while (std::getline(in, line)) {
     ASSERT_TRUE(SplitCsvLine(line, &f));
-    ASSERT_EQ(f.size(), 13u);
+    ASSERT_EQ(f.size(), 14u);
     const std::uint64_t run_id = rows / 3;
     const RunSpec run = plan.Run(run_id);
     EXPECT_EQ(f[0], std::to_string(run_id));
@@ -71,10 +71,10 @@ TEST(Engine, ResultsAreTheRunFunctionsOutputInRunOrder) {
     EXPECT_EQ(f[2], std::to_string(run.seed));
     EXPECT_EQ(f[4], plan.estimators[rows % 3]);
     const double x = plan.design.values[run.point_id][0];
-    EXPECT_EQ(std::stod(f[6]), x);
+    EXPECT_EQ(std::stod(f[7]), x);
     if (f[5] == "ok") {
       // mean_alpha_deg = 2 y + noise of 0.01.
-      EXPECT_NEAR(std::stod(f[10]), 2 * plan.design.values[run.point_id][1], 0.1);
+      EXPECT_NEAR(std::stod(f[11]), 2 * plan.design.values[run.point_id][1], 0.1);
     }
     ++rows;
   }
@@ -116,13 +116,13 @@ TEST(Engine, FailuresAreRecordedAndTheSweepGoesOn) {
     ASSERT_TRUE(SplitCsvLine(line, &f));
     if (f[5] == "diverged") {
       ++diverged;
-      EXPECT_EQ(f[12], "covariance not positive definite");
+      EXPECT_EQ(f[13], "covariance not positive definite");
       EXPECT_EQ(f[4], "ekf");
-      EXPECT_EQ(f[8], "nan");  // a failed row never carries metrics
+      EXPECT_EQ(f[9], "nan");  // a failed row never carries metrics
     }
     if (f[5] == "error") {
       ++errors;
-      EXPECT_EQ(f[12], "fake solver blew up, badly");  // quoted comma kept, line break flattened
+      EXPECT_EQ(f[13], "fake solver blew up, badly");  // quoted comma kept, line break flattened
     }
   }
   // x = -2 (one point) diverges for ekf in all 4 seeds; x = 2 throws for odd seeds.

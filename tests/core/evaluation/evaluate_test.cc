@@ -132,6 +132,47 @@ TEST_F(EvaluateTest, ModelErrorsMoveAlphaAndDragTheExpectedWay) {
   }
 }
 
+// The innovation-consistency verdict: silent with the right model in every scenario, raised by
+// the model errors that the study's detection targets name, on the groups that a lift error
+// (airspeed) and a drag error (accelerometer) reach.
+TEST_F(EvaluateTest, ConsistencyVerdictFlagsModelErrorsOnly) {
+  for (const char* name : {"steady", "linear", "abrupt", "sinusoidal"}) {
+    for (const FlightLog& log : logs_->at(name).logs) {
+      const RunResult r = EvaluateLog(log, logs_->at(name).scenario.truth_aircraft,
+                                      DefaultEstimatorOptions(), MetricsOptions{});
+      for (const char* est : {"ekf", "ekf_amae"}) {
+        const WindMetrics& m = r.estimators.at(est);
+        EXPECT_EQ(m.consistency, "ok") << name << " " << est;
+        EXPECT_EQ(m.nis_inconsistent, 0.0);
+        EXPECT_NEAR(m.nis_ratio_airspeed, 1.0, 0.1) << name;
+        EXPECT_NEAR(m.nis_ratio_attitude, 1.0, 0.1) << name;
+      }
+      EXPECT_EQ(r.estimators.at("direct").consistency, "");
+      EXPECT_TRUE(std::isnan(r.estimators.at("direct").nis_inconsistent));
+    }
+  }
+  const Aircraft nominal = logs_->at("steady").scenario.truth_aircraft;
+  const auto verdict = [&](const char* coefficient, double error, const FlightLog& log) {
+    Aircraft ac = nominal;
+    ac.Set(coefficient, ac.Get(coefficient) + error);
+    return EvaluateLog(log, ac, DefaultEstimatorOptions(), MetricsOptions{}).estimators.at("ekf");
+  };
+  for (const FlightLog& log : logs_->at("steady").logs) {
+    for (double e : {-0.06, 0.06}) {
+      const WindMetrics m = verdict("CL0", e, log);
+      EXPECT_EQ(m.nis_inconsistent, 1.0) << "CL0 " << e;
+      EXPECT_NE(m.consistency.find("airspeed"), std::string::npos) << m.consistency;
+    }
+    for (double e : {-0.006, 0.006}) {
+      const WindMetrics m = verdict("CD0", e, log);
+      EXPECT_EQ(m.nis_inconsistent, 1.0) << "CD0 " << e;
+      EXPECT_NE(m.consistency.find("accel"), std::string::npos) << m.consistency;
+    }
+    EXPECT_EQ(verdict("CLalpha", 1.0, log).nis_inconsistent, 1.0);
+    EXPECT_EQ(verdict("CLalpha", -1.0, log).nis_inconsistent, 1.0);
+  }
+}
+
 TEST_F(EvaluateTest, ResultJsonHasTheDocumentedForm) {
   const ScenarioLogs& s = logs_->at("abrupt");
   const RunResult r = EvaluateLog(s.logs.front(), s.scenario.truth_aircraft,

@@ -32,8 +32,8 @@ TEST(MetricTable, NamesUniqueUnitsKnownFieldsDistinct) {
     EXPECT_EQ(MetricIndex(info.name), static_cast<std::size_t>(&info - kMetrics.data()));
   }
   // Every double of WindMetrics is a metric (the struct's other members are the two sample counts
-  // and the status and reason strings).
-  EXPECT_EQ(fields.size() * sizeof(double) + 2 * sizeof(std::int64_t) + 2 * sizeof(std::string),
+  // and the status, reason and consistency strings).
+  EXPECT_EQ(fields.size() * sizeof(double) + 2 * sizeof(std::int64_t) + 3 * sizeof(std::string),
             sizeof(WindMetrics));
   EXPECT_FALSE(MetricIndex("not_a_metric").has_value());
   EXPECT_EQ(FindMetric("not_a_metric"), nullptr);
