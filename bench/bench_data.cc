@@ -66,9 +66,19 @@ std::unique_ptr<PreparedFlight> Build() {
       std::make_unique<Ekf>(EkfModelConstants(p->estimator_aircraft, p->rho_kg_m3), p->options.ekf);
   p->warm_ekf->Initialize(p->x0);
   if (p->steps.size() < 2 * kWarmupSteps) throw JobError("bench: the prepared log is too short");
+  const OffsetOptions offsets;  // CL0 and CD0
+  p->warm_offsets_ekf = std::make_unique<EkfT<2>>(
+      EkfModelConstants(p->estimator_aircraft, p->rho_kg_m3), p->options.ekf, offsets);
+  StateVectorOf<2> x0_offsets = StateVectorOf<2>::Zero();
+  x0_offsets.head<State::kSize>() = p->x0;
+  p->warm_offsets_ekf->Initialize(x0_offsets);
   for (std::size_t k = 1; k <= kWarmupSteps; ++k) {
     if (!EkfFullStep(p->steps[k], p->warm_ekf.get())) {
       throw JobError("bench: the filter diverged during warm-up: " + p->warm_ekf->reason());
+    }
+    if (!EkfFullStep(p->steps[k], p->warm_offsets_ekf.get())) {
+      throw JobError("bench: the offsets filter diverged during warm-up: " +
+                     p->warm_offsets_ekf->reason());
     }
   }
   return p;
@@ -89,21 +99,6 @@ std::string SteadyScenarioPath() {
 const PreparedFlight& Prepared() {
   static const std::unique_ptr<PreparedFlight> prepared = Build();
   return *prepared;
-}
-
-bool EkfUpdate(const EkfStepInput& in, bool gnss, Ekf* ekf) {
-  ekf->BeginUpdate(in.u);
-  ekf->FuseRates(in.rates_rad_s);
-  ekf->FuseAttitude(in.euler_rad);
-  if (in.has_airspeed) ekf->FuseAirspeed(in.airspeed_m_s);
-  if (gnss) ekf->FuseGnss(in.gnss_ned_m_s);
-  ekf->FuseAccelerometer(in.specific_force_m_s2);
-  return ekf->EndStep();
-}
-
-bool EkfFullStep(const EkfStepInput& in, Ekf* ekf) {
-  ekf->Predict(in.dt_s, in.u_prev);
-  return EkfUpdate(in, in.has_gnss, ekf);
 }
 
 }  // namespace aerosens::bench

@@ -7,7 +7,8 @@
 // filter at that step: the prediction interval and controls, the INS rates, attitude and specific
 // force, the airspeed sample and, every tenth step, the GNSS velocity. The filter is started from
 // the truth at the first INS sample and warmed up for kWarmupSteps steps before any timing, so that
-// the covariance is the filter's steady one.
+// the covariance is the filter's steady one. The offsets filter (EkfT<2>, the default CL0 and CD0
+// offsets of OffsetOptions) is prepared the same way, its offsets starting at zero.
 #pragma once
 
 #include <cstddef>
@@ -53,16 +54,32 @@ struct PreparedFlight {
   // The filter after kWarmupSteps steps; the benchmarks copy it and go on from step kWarmupSteps
   // + 1.
   std::unique_ptr<Ekf> warm_ekf;
+  // The same for the filter with the two default offset states.
+  std::unique_ptr<EkfT<2>> warm_offsets_ekf;
 };
 
 // The prepared flight, built on first use (about a second) and then shared read-only.
 const PreparedFlight& Prepared();
 
+// The update half of a step: BeginUpdate, the fusions, EndStep. GNSS rows only when `gnss`.
+template <int K>
+bool EkfUpdate(const EkfStepInput& in, bool gnss, EkfT<K>* ekf) {
+  ekf->BeginUpdate(in.u);
+  ekf->FuseRates(in.rates_rad_s);
+  ekf->FuseAttitude(in.euler_rad);
+  if (in.has_airspeed) ekf->FuseAirspeed(in.airspeed_m_s);
+  if (gnss) ekf->FuseGnss(in.gnss_ned_m_s);
+  ekf->FuseAccelerometer(in.specific_force_m_s2);
+  return ekf->EndStep();
+}
+
 // A filter step: Predict, BeginUpdate, the rows of every sensor with a sample, EndStep. Returns
 // false when the filter diverged.
-bool EkfFullStep(const EkfStepInput& in, Ekf* ekf);
-// The update half of a step: BeginUpdate, the fusions, EndStep. GNSS rows only when `gnss`.
-bool EkfUpdate(const EkfStepInput& in, bool gnss, Ekf* ekf);
+template <int K>
+bool EkfFullStep(const EkfStepInput& in, EkfT<K>* ekf) {
+  ekf->Predict(in.dt_s, in.u_prev);
+  return EkfUpdate(in, in.has_gnss, ekf);
+}
 
 // Minor page faults of this process so far (getrusage): pages touched for the first time.
 std::int64_t MinorPageFaults();

@@ -1,6 +1,7 @@
-// Benchmarks of the wind estimators (core/estimation/): the EKF step and its parts, the AMAE step,
-// the direct calculation, and a whole 90 s run. "items" are filter steps, so Google Benchmark's
-// items_per_second is filter steps per second. Inputs: bench/bench_data.h.
+// Benchmarks of the wind estimators (core/estimation/): the EKF step and its parts, the offsets
+// filter's step, the AMAE step, the direct calculation, and a whole 90 s run. "items" are filter
+// steps, so Google Benchmark's items_per_second is filter steps per second. Inputs:
+// bench/bench_data.h.
 #include <benchmark/benchmark.h>
 
 #include <cstddef>
@@ -21,10 +22,11 @@ namespace {
 constexpr std::size_t kRestoreInterval = 100;
 
 // Walks the prepared steps from the warm state; Restart() goes back to it.
+template <int K = 0>
 class StepCursor {
  public:
-  explicit StepCursor(const PreparedFlight& p) : p_(p), ekf_(*p.warm_ekf) {}
-  Ekf* ekf() { return &ekf_; }
+  explicit StepCursor(const PreparedFlight& p) : p_(p), ekf_(Warm(p)) {}
+  EkfT<K>* ekf() { return &ekf_; }
   const EkfStepInput& input() const { return p_.steps[k_]; }
   // Next step; at the end of the log (or after `restore_every` steps when given) restart.
   void Advance(std::size_t restore_every = 0) {
@@ -33,20 +35,28 @@ class StepCursor {
     if (k_ == p_.steps.size() || (restore_every > 0 && since_restore_ == restore_every)) Restart();
   }
   void Restart() {
-    ekf_ = *p_.warm_ekf;
+    ekf_ = Warm(p_);
     k_ = kWarmupSteps + 1;
     since_restore_ = 0;
   }
 
  private:
+  static const EkfT<K>& Warm(const PreparedFlight& p) {
+    if constexpr (K == 0) {
+      return *p.warm_ekf;
+    } else {
+      static_assert(K == 2, "the prepared offsets filter has two offset states");
+      return *p.warm_offsets_ekf;
+    }
+  }
   const PreparedFlight& p_;
-  Ekf ekf_;
+  EkfT<K> ekf_;
   std::size_t k_ = kWarmupSteps + 1;
   std::size_t since_restore_ = 0;
 };
 
 void BM_EkfPredict(benchmark::State& state) {
-  StepCursor c(Prepared());
+  StepCursor<> c(Prepared());
   for (auto _ : state) {
     c.ekf()->Predict(c.input().dt_s, c.input().u_prev);
     c.Advance(kRestoreInterval);
@@ -58,7 +68,7 @@ BENCHMARK(BM_EkfPredict);
 
 // BeginUpdate, rates, attitude, airspeed, accelerometer (10 rows), [GNSS (3 rows),] EndStep.
 void TimeUpdates(benchmark::State& state, bool gnss) {
-  StepCursor c(Prepared());
+  StepCursor<> c(Prepared());
   for (auto _ : state) {
     if (!EkfUpdate(c.input(), gnss, c.ekf())) {
       state.SkipWithError("the filter diverged");
@@ -77,7 +87,7 @@ BENCHMARK(BM_EkfUpdateGnss);
 
 // Predict + update in the log's own sequence: GNSS rows on every tenth step (10 Hz of 100 Hz).
 void BM_EkfFullStep(benchmark::State& state) {
-  StepCursor c(Prepared());
+  StepCursor<> c(Prepared());
   for (auto _ : state) {
     if (!EkfFullStep(c.input(), c.ekf())) {
       state.SkipWithError("the filter diverged");
@@ -88,6 +98,20 @@ void BM_EkfFullStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_EkfFullStep);
+
+// The same with the offsets filter's two offset states (CL0, CD0): 14 states instead of 12.
+void BM_EkfOffsetsFullStep(benchmark::State& state) {
+  StepCursor<2> c(Prepared());
+  for (auto _ : state) {
+    if (!EkfFullStep(c.input(), c.ekf())) {
+      state.SkipWithError("the filter diverged");
+      break;
+    }
+    c.Advance();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_EkfOffsetsFullStep);
 
 // One AMAE step of the three wind components.
 void BM_AmaeStep(benchmark::State& state) {

@@ -63,3 +63,12 @@ amae:
 direct:
   enabled: true
   gnss_alignment: interpolate
+# EKF with coefficient-offset states (estimates ekf_offsets, ekf_offsets_amae; docs/method.md §6.2):
+# a separate filter with the ekf settings above plus one random-walk state per listed coefficient,
+# added to that coefficient of the estimator's model. Supported: CL0, CD0, CLalpha, Cm0, CYbeta.
+offsets:
+  enabled: true
+  coefficients:
+    # process_noise_per_sqrt_s: random-walk density q (Q = q^2 dt); initial_sigma: prior 1-sigma.
+    CL0: {process_noise_per_sqrt_s: 1.0e-4, initial_sigma: 0.1}
+    CD0: {process_noise_per_sqrt_s: 2.0e-5, initial_sigma: 0.01}

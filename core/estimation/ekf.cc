@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace aerosens {
 namespace {
@@ -28,10 +30,60 @@ constexpr DynamicRowPattern kDynamicPattern[State::kDynamic] = {
 };
 // clang-format on
 
-StateVector ProcessDensitySquared(const EkfOptions& o) {
-  StateVector q;
-  q << o.q_air_velocity_m_s2, o.q_rate_rad_s2, o.q_attitude_rad_s, o.q_wind_m_s2;
+// The estimated coefficients' options in state order (State::kOffset + i).
+template <int K>
+std::array<OffsetCoefficientOptions, static_cast<std::size_t>(K)> OffsetStates(
+    const OffsetOptions& o) {
+  if (o.Count() != K) {
+    throw std::invalid_argument("EkfT<" + std::to_string(K) + ">: the offset options estimate " +
+                                std::to_string(o.Count()) + " coefficients");
+  }
+  std::array<OffsetCoefficientOptions, static_cast<std::size_t>(K)> states{};
+  std::size_t n = 0;
+  for (const OffsetCoefficientOptions& c : o.coefficients) {
+    if (o.enabled && c.estimated) states[n++] = c;
+  }
+  return states;
+}
+
+template <int K>
+StateVectorOf<K> ProcessDensitySquared(const EkfOptions& o, const OffsetOptions& offsets) {
+  StateVectorOf<K> q;
+  q.template head<State::kSize>() << o.q_air_velocity_m_s2, o.q_rate_rad_s2, o.q_attitude_rad_s,
+      o.q_wind_m_s2;
+  const auto states = OffsetStates<K>(offsets);
+  for (int i = 0; i < K; ++i) {
+    q(State::kOffset + i) = states[static_cast<std::size_t>(i)].process_noise_per_sqrt_s;
+  }
   return q.cwiseProduct(q);
+}
+
+template <int K>
+StateVectorOf<K> InitialSigma(const EkfOptions& o, const OffsetOptions& offsets) {
+  StateVectorOf<K> sigma0;
+  sigma0.template head<State::kSize>() << o.p0_air_velocity_m_s, o.p0_rate_rad_s, o.p0_attitude_rad,
+      o.p0_wind_m_s;
+  const auto states = OffsetStates<K>(offsets);
+  for (int i = 0; i < K; ++i) {
+    sigma0(State::kOffset + i) = states[static_cast<std::size_t>(i)].initial_sigma;
+  }
+  return sigma0;
+}
+
+EkfModelConstants WithOffsetLayout(const EkfModelConstants& constants,
+                                   const OffsetOptions& offsets) {
+  EkfModelConstants k = constants;
+  k.offsets = OffsetLayout::Of(offsets);
+  return k;
+}
+
+// Columns of the accelerometer rows: [u, v, w, p, q, r] and the offsets.
+template <int K>
+constexpr std::array<int, 6 + K> AccelColumns() {
+  std::array<int, 6 + K> idx{};
+  for (int i = 0; i < 6; ++i) idx[static_cast<std::size_t>(i)] = State::kU + i;
+  for (int i = 0; i < K; ++i) idx[static_cast<std::size_t>(6 + i)] = State::kOffset + i;
+  return idx;
 }
 
 }  // namespace
@@ -54,10 +106,13 @@ const char* EkfSensorName(EkfSensor sensor) {
   return "unknown";
 }
 
-Ekf::Ekf(const EkfModelConstants& constants, const EkfOptions& options)
-    : model_(constants),
+template <int K>
+EkfT<K>::EkfT(const EkfModelConstants& constants, const EkfOptions& options,
+              const OffsetOptions& offsets)
+    : model_(WithOffsetLayout(constants, offsets)),
       options_(options),
-      q_density2_(ProcessDensitySquared(options)),
+      q_density2_(ProcessDensitySquared<K>(options, offsets)),
+      p0_sigma_(InitialSigma<K>(options, offsets)),
       r_gnss_(options.sigma_gnss_velocity_m_s.cwiseProduct(options.sigma_gnss_velocity_m_s)),
       r_rates_(options.sigma_rate_rad_s.cwiseProduct(options.sigma_rate_rad_s)),
       r_attitude_(options.sigma_attitude_rad.cwiseProduct(options.sigma_attitude_rad)),
@@ -66,12 +121,10 @@ Ekf::Ekf(const EkfModelConstants& constants, const EkfOptions& options)
   step_nis_.fill(kNaN);
 }
 
-void Ekf::Initialize(const StateVector& x0) {
+template <int K>
+void EkfT<K>::Initialize(const StateVec& x0) {
   x_ = x0;
-  StateVector sigma0;
-  sigma0 << options_.p0_air_velocity_m_s, options_.p0_rate_rad_s, options_.p0_attitude_rad,
-      options_.p0_wind_m_s;
-  p_ = sigma0.cwiseProduct(sigma0).asDiagonal();
+  p_ = p0_sigma_.cwiseProduct(p0_sigma_).asDiagonal();
   x_lin_ = x0;
   step_nis_.fill(kNaN);
   step_rows_.fill(0);
@@ -82,13 +135,15 @@ void Ekf::Initialize(const StateVector& x0) {
   if (!x_.allFinite()) Diverge("non-finite initial state");
 }
 
-void Ekf::Diverge(const char* what) {
+template <int K>
+void EkfT<K>::Diverge(const char* what) {
   if (diverged_) return;
   diverged_ = true;
   reason_ = std::string(what) + " at step " + std::to_string(steps_);
 }
 
-void Ekf::Predict(double dt_s, const Controls<double>& u) {
+template <int K>
+void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
   if (diverged_) return;
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
     Diverge("non-positive or non-finite prediction step");
@@ -101,65 +156,86 @@ void Ekf::Predict(double dt_s, const Controls<double>& u) {
   constexpr int kD = State::kDynamic;
   for (int step = 0; step < n; ++step) {
     const EulerTrig trig = EulerTrig::Of(x_(State::kPsi), x_(State::kTheta), x_(State::kPhi));
-    Eigen::Matrix<double, kD, 1> f;
+    DynamicVector f;
     DynamicMatrix a;
+    typename EkfModelT<K>::OffsetColumns b;
     AeroLinearization sub_step_aero;
-    model_.Process(x_, u, trig, &f, &a, step == 0 ? &prediction_aero_ : &sub_step_aero);
-    x_.head<kD>() += h * f;
+    model_.Process(x_, u, trig, &f, &a, step == 0 ? &prediction_aero_ : &sub_step_aero, &b);
+    x_.template head<kD>() += h * f;
 
-    // P = F P F^T with F = [[F9, 0], [0, I]], using the sparsity of F9 (kDynamicPattern):
-    //   T = P[:, D] F9^T (12 x 9)           gives the wind-dynamic cross block T[W, :]
-    //   P[D, D] = F9 T[D, :], column i = sum_k F9(i, k) T[D, :]^T column k (P is symmetric).
+    // P = F P F^T with F = [[F9, 0, hB], [0, I, 0], [0, 0, I]] (D: dynamic, W: wind, O: offsets),
+    // using the sparsity of F9 (kDynamicPattern) and of B (only the force and moment rows):
+    //   T = P F[D, :]^T = P[:, D] F9^T + P[:, O] (hB)^T  (n x 9) gives the cross blocks T[W, :] and
+    //   T[O, :]; P[D, D] = F[D, :] T = F9 T[D, :] + hB T[O, :], column i = sum_k F9(i, k) T[D, :]^T
+    //   column k + sum_o hB(i, o) T[O, :]^T column o (P is symmetric). P[W, W], P[W, O], P[O, O]
+    //   are unchanged.
     DynamicMatrix f9 = h * a;
     f9.diagonal().array() += 1.0;
-    Eigen::Matrix<double, State::kSize, kD> t;
+    Eigen::Matrix<double, kSize, kD> t;
     for (int i = 0; i < kD; ++i) {
       const DynamicRowPattern& row = kDynamicPattern[i];
       t.col(i) = f9(i, row.cols[0]) * p_.col(row.cols[0]);
       for (int m = 1; m < row.n; ++m) t.col(i) += f9(i, row.cols[m]) * p_.col(row.cols[m]);
     }
-    const DynamicMatrix t_dynamic_transposed = t.topRows<kD>().transpose();
+    typename EkfModelT<K>::OffsetColumns hb;
+    if constexpr (K > 0) {
+      hb = h * b;
+      for (int i = State::kU; i <= State::kR; ++i) {
+        for (int o = 0; o < K; ++o) t.col(i) += hb(i, o) * p_.col(State::kOffset + o);
+      }
+    }
+    const DynamicMatrix t_dynamic_transposed = t.template topRows<kD>().transpose();
+    Eigen::Matrix<double, kD, K> t_offsets_transposed;
+    if constexpr (K > 0) t_offsets_transposed = t.template bottomRows<K>().transpose();
     for (int i = 0; i < kD; ++i) {
       const DynamicRowPattern& row = kDynamicPattern[i];
       Eigen::Matrix<double, kD, 1> col = f9(i, row.cols[0]) * t_dynamic_transposed.col(row.cols[0]);
       for (int m = 1; m < row.n; ++m)
         col += f9(i, row.cols[m]) * t_dynamic_transposed.col(row.cols[m]);
-      p_.block<kD, 1>(0, i) = col;
+      if constexpr (K > 0) {
+        if (i <= State::kR) {
+          for (int o = 0; o < K; ++o) col += hb(i, o) * t_offsets_transposed.col(o);
+        }
+      }
+      p_.template block<kD, 1>(0, i) = col;
     }
-    p_.bottomLeftCorner<3, kD>() = t.bottomRows<3>();
-    p_.topRightCorner<kD, 3>() = t.bottomRows<3>().transpose();
+    p_.template block<kSize - kD, kD>(kD, 0) = t.template bottomRows<kSize - kD>();
+    p_.template block<kD, kSize - kD>(0, kD) = t.template bottomRows<kSize - kD>().transpose();
 
     p_.diagonal() += h * q_density2_;
     if (options_.wind_couples_air_velocity) {
       // Wind noise n enters as dW = n, dV_b = -R^T n: Q += G Sigma G^T, G = [-R^T; 0; 0; I]
       // (the W-W block Sigma is already on the diagonal above).
       const Mat3d r = trig.RotationNedFromBody();
-      const Vec3d sigma = h * q_density2_.tail<3>();
+      const Vec3d sigma = h * q_density2_.template segment<3>(State::kWindN);
       const Mat3d rt_sigma = r.transpose() * sigma.asDiagonal();
-      p_.block<3, 3>(State::kU, State::kU).noalias() += rt_sigma * r;
-      p_.block<3, 3>(State::kU, State::kWindN) -= rt_sigma;
-      p_.block<3, 3>(State::kWindN, State::kU) -= rt_sigma.transpose();
+      p_.template block<3, 3>(State::kU, State::kU).noalias() += rt_sigma * r;
+      p_.template block<3, 3>(State::kU, State::kWindN) -= rt_sigma;
+      p_.template block<3, 3>(State::kWindN, State::kU) -= rt_sigma.transpose();
     }
   }
 }
 
-void Ekf::BeginUpdate(const Controls<double>& u) {
+template <int K>
+void EkfT<K>::BeginUpdate(const Controls<double>& u) {
   x_lin_ = x_;
   update_controls_ = u;
   step_nis_.fill(kNaN);
   step_rows_.fill(0);
 }
 
-void Ekf::AddNis(EkfSensor s, double nis) {
+template <int K>
+void EkfT<K>::AddNis(EkfSensor s, double nis) {
   const int i = static_cast<int>(s);
   step_nis_[i] = (step_rows_[i] == 0 ? 0.0 : step_nis_[i]) + nis;
   ++step_rows_[i];
 }
 
+template <int K>
 template <int N>
-double Ekf::ScalarUpdate(const std::array<int, N>& idx, const Eigen::Matrix<double, N, 1>& h,
-                         double y, double r) {
-  StateVector a = p_.col(idx[0]) * h(0);
+double EkfT<K>::ScalarUpdate(const std::array<int, N>& idx, const Eigen::Matrix<double, N, 1>& h,
+                             double y, double r) {
+  StateVec a = p_.col(idx[0]) * h(0);
   for (int k = 1; k < N; ++k) a += p_.col(idx[k]) * h(k);
   double hph = 0.0;
   for (int k = 0; k < N; ++k) hph += h(k) * a(idx[k]);
@@ -168,18 +244,19 @@ double Ekf::ScalarUpdate(const std::array<int, N>& idx, const Eigen::Matrix<doub
     Diverge("non-positive or non-finite innovation variance");
     return kNaN;
   }
-  const StateVector gain = a / s;
+  const StateVec gain = a / s;
   x_ += gain * y;
   // Joseph form for one row, expanded with a = P h^T and s = h a + r:
   //   (I - K h) P (I - K h)^T + r K K^T = P - K a^T - a K^T + s K K^T = P - K a^T - (a - s K) K^T,
   // one pass over P (a rank-2 update; a - s K is zero in exact arithmetic and carries the rounding
   // of K that the Joseph form is there to absorb).
-  const StateVector c = a - s * gain;
-  for (int j = 0; j < State::kSize; ++j) p_.col(j) -= gain * a(j) + c * gain(j);
+  const StateVec c = a - s * gain;
+  for (int j = 0; j < kSize; ++j) p_.col(j) -= gain * a(j) + c * gain(j);
   return y * y / s;
 }
 
-void Ekf::FuseRates(const Vec3d& z) {
+template <int K>
+void EkfT<K>::FuseRates(const Vec3d& z) {
   if (diverged_) return;
   for (int j = 0; j < 3; ++j) {
     if (!std::isfinite(z(j))) {
@@ -194,7 +271,8 @@ void Ekf::FuseRates(const Vec3d& z) {
   }
 }
 
-void Ekf::FuseAttitude(const Vec3d& z) {
+template <int K>
+void EkfT<K>::FuseAttitude(const Vec3d& z) {
   if (diverged_) return;
   for (int j = 0; j < 3; ++j) {
     if (!std::isfinite(z(j))) {
@@ -210,7 +288,8 @@ void Ekf::FuseAttitude(const Vec3d& z) {
   }
 }
 
-void Ekf::FuseAccelerometer(const Vec3d& z) {
+template <int K>
+void EkfT<K>::FuseAccelerometer(const Vec3d& z) {
   if (diverged_) return;
   if (!z.allFinite()) {
     for (int j = 0; j < 3; ++j) {
@@ -219,53 +298,62 @@ void Ekf::FuseAccelerometer(const Vec3d& z) {
   }
   Vec3d a0;
   Mat36 h;
-  model_.Accelerometer(x_lin_, update_controls_, &a0, &h, &update_aero_);
-  if (!a0.allFinite() || !h.allFinite()) {
+  typename EkfModelT<K>::AccelOffsetColumns h_offsets;
+  model_.Accelerometer(x_lin_, update_controls_, &a0, &h, &update_aero_, &h_offsets);
+  if (!a0.allFinite() || !h.allFinite() || !h_offsets.allFinite()) {
     Diverge("non-finite specific-force prediction");
     return;
   }
-  static constexpr std::array<int, 6> kIdx = {State::kU, State::kV, State::kW,
-                                              State::kP, State::kQ, State::kR};
+  static constexpr std::array<int, 6 + K> kIdx = AccelColumns<K>();
   for (int j = 0; j < 3; ++j) {
     if (!std::isfinite(z(j))) continue;
-    const Eigen::Matrix<double, 6, 1> dx = (x_ - x_lin_).head<6>();
-    const double y = z(j) - a0(j) - h.row(j).dot(dx);
-    const double nis = ScalarUpdate<6>(kIdx, h.row(j).transpose(), y, r_accel_(j));
+    const Eigen::Matrix<double, 6, 1> dx = (x_ - x_lin_).template head<6>();
+    double y = z(j) - a0(j) - h.row(j).dot(dx);
+    Eigen::Matrix<double, 6 + K, 1> h_row;
+    if constexpr (K == 0) {
+      h_row = h.row(j).transpose();
+    } else {
+      y -= h_offsets.row(j).dot((x_ - x_lin_).template tail<K>());
+      h_row << h.row(j).transpose(), h_offsets.row(j).transpose();
+    }
+    const double nis = ScalarUpdate<6 + K>(kIdx, h_row, y, r_accel_(j));
     if (diverged_) return;
     AddNis(EkfSensor::kAccel, nis);
   }
 }
 
-void Ekf::FuseAirspeed(double z) {
+template <int K>
+void EkfT<K>::FuseAirspeed(double z) {
   if (diverged_) return;
   if (!std::isfinite(z)) {
     ++skipped_rows_[static_cast<int>(EkfSensor::kAirspeed)];
     return;
   }
-  const Vec3d v_lin = x_lin_.head<3>();
+  const Vec3d v_lin = x_lin_.template head<3>();
   const double v0 = v_lin.norm();
   const Vec3d h = v_lin / v0;
-  const double y = z - v0 - h.dot((x_ - x_lin_).head<3>());
+  const double y = z - v0 - h.dot((x_ - x_lin_).template head<3>());
   const double nis = ScalarUpdate<3>({State::kU, State::kV, State::kW}, h, y, r_airspeed_);
   if (diverged_) return;
   AddNis(EkfSensor::kAirspeed, nis);
 }
 
-void Ekf::FuseGnss(const Vec3d& z) {
+template <int K>
+void EkfT<K>::FuseGnss(const Vec3d& z) {
   if (diverged_) return;
   const EulerTrig trig =
       EulerTrig::Of(x_lin_(State::kPsi), x_lin_(State::kTheta), x_lin_(State::kPhi));
   Vec3d v0;
   Mat3d h_v, h_e;
-  EkfModel::GnssVelocity(x_lin_, trig, &v0, &h_v, &h_e);
+  EkfModelT<K>::GnssVelocity(x_lin_, trig, &v0, &h_v, &h_e);
   for (int j = 0; j < 3; ++j) {
     if (!std::isfinite(z(j))) {
       ++skipped_rows_[static_cast<int>(EkfSensor::kGnss)];
       continue;
     }
-    const StateVector dx = x_ - x_lin_;
-    const double y = z(j) - v0(j) - h_v.row(j).dot(dx.segment<3>(State::kU)) -
-                     h_e.row(j).dot(dx.segment<3>(State::kPsi)) - dx(State::kWindN + j);
+    const StateVec dx = x_ - x_lin_;
+    const double y = z(j) - v0(j) - h_v.row(j).dot(dx.template segment<3>(State::kU)) -
+                     h_e.row(j).dot(dx.template segment<3>(State::kPsi)) - dx(State::kWindN + j);
     Eigen::Matrix<double, 7, 1> h;
     h << h_v.row(j).transpose(), h_e.row(j).transpose(), 1.0;
     const std::array<int, 7> idx = {State::kU,     State::kV,   State::kW,        State::kPsi,
@@ -276,18 +364,19 @@ void Ekf::FuseGnss(const Vec3d& z) {
   }
 }
 
-bool Ekf::EndStep() {
+template <int K>
+bool EkfT<K>::EndStep() {
   if (diverged_) return false;
   ++steps_;
   // Symmetrise (the Joseph form keeps P symmetric up to rounding; this removes the rounding).
-  const StateMatrix p_transposed = p_.transpose();
+  const StateMat p_transposed = p_.transpose();
   p_ = 0.5 * (p_ + p_transposed);
   x_(State::kPsi) = WrapPi(x_(State::kPsi));
   if (!x_.allFinite()) {
     Diverge("non-finite state");
     return false;
   }
-  for (int i = 0; i < State::kSize; ++i) {
+  for (int i = 0; i < kSize; ++i) {
     if (!(p_(i, i) > 0.0) || !std::isfinite(p_(i, i))) {
       Diverge("covariance lost positive definiteness (non-positive or non-finite variance)");
       return false;
@@ -298,7 +387,7 @@ bool Ekf::EndStep() {
       Diverge("non-finite covariance");
       return false;
     }
-    const Eigen::LLT<StateMatrix> llt(p_);
+    const Eigen::LLT<StateMat> llt(p_);
     if (llt.info() != Eigen::Success) {
       Diverge("covariance lost positive definiteness (Cholesky failed)");
       return false;
@@ -306,5 +395,12 @@ bool Ekf::EndStep() {
   }
   return true;
 }
+
+template class EkfT<0>;
+template class EkfT<1>;
+template class EkfT<2>;
+template class EkfT<3>;
+template class EkfT<4>;
+template class EkfT<5>;
 
 }  // namespace aerosens

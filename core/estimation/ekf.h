@@ -1,5 +1,8 @@
 // The aerodynamic-model extended Kalman filter of METHOD.md §6 (state, observations and frames in
-// core/estimation/ekf_model.h).
+// core/estimation/ekf_model.h), with K offset states (EkfT<K>; Ekf = EkfT<0> is the plain filter).
+// The offsets are random walks (d offset/dt = 0, Q = q^2 dt) that enter the model's coefficients;
+// their columns of F and of the accelerometer rows are the only additions, so EkfT<0> runs exactly
+// the operations of the plain filter. Instantiated for K = 0..5 (kNumOffsetCoefficients).
 //
 // One filter step at INS time t_k:
 //   Predict(dt, u_{k-1}):  x^- = x + dt f(x, u),  P^- = F P F^T + Q,  F = I + dt df/dx  (forward
@@ -41,14 +44,22 @@ inline constexpr int kNumEkfSensors = static_cast<int>(EkfSensor::kCount);
 // "gnss", "airspeed", "rates", "attitude", "accel".
 const char* EkfSensorName(EkfSensor sensor);
 
-class Ekf {
+template <int K>
+class EkfT {
  public:
-  Ekf(const EkfModelConstants& constants, const EkfOptions& options);
+  static constexpr int kSize = State::kSize + K;
+  using StateVec = StateVectorOf<K>;
+  using StateMat = StateMatrixOf<K>;
+
+  // `offsets` must estimate K coefficients (offsets.Count() == K; std::invalid_argument otherwise);
+  // its noise and prior sigmas give the offsets' Q and P0.
+  EkfT(const EkfModelConstants& constants, const EkfOptions& options,
+       const OffsetOptions& offsets = NoOffsets());
 
   // Sets x and P = P0 (from the options) and clears the status.
-  void Initialize(const StateVector& x0);
+  void Initialize(const StateVec& x0);
   // Replaces P (to restart from a saved filter; checked by the next EndStep).
-  void SetCovariance(const StateMatrix& p) { p_ = p; }
+  void SetCovariance(const StateMat& p) { p_ = p; }
 
   void Predict(double dt_s, const Controls<double>& u);
   void BeginUpdate(const Controls<double>& u);
@@ -60,9 +71,9 @@ class Ekf {
   // Returns false when the filter has diverged.
   bool EndStep();
 
-  const StateVector& x() const { return x_; }
-  const StateMatrix& P() const { return p_; }
-  const EkfModel& model() const { return model_; }
+  const StateVec& x() const { return x_; }
+  const StateMat& P() const { return p_; }
+  const EkfModelT<K>& model() const { return model_; }
   bool diverged() const { return diverged_; }
   const std::string& reason() const { return reason_; }
 
@@ -76,6 +87,12 @@ class Ekf {
   // Measurement rows skipped because the value was not finite, per sensor, since Initialize.
   std::int64_t skipped_rows(EkfSensor s) const { return skipped_rows_[static_cast<int>(s)]; }
 
+  static OffsetOptions NoOffsets() {
+    OffsetOptions o;
+    o.enabled = false;
+    return o;
+  }
+
  private:
   // One scalar update with a row h that is non-zero only at columns idx. Returns y^2 / s, or NaN
   // after declaring divergence when s is not positive.
@@ -85,17 +102,18 @@ class Ekf {
   void AddNis(EkfSensor s, double nis);
   void Diverge(const char* what);
 
-  EkfModel model_;
+  EkfModelT<K> model_;
   EkfOptions options_;
-  Eigen::Matrix<double, State::kSize, 1> q_density2_;  // q^2 per state
-  Vec3d r_gnss_, r_rates_, r_attitude_, r_accel_;      // sigma^2
+  StateVec q_density2_;                            // q^2 per state
+  StateVec p0_sigma_;                              // initial 1-sigma per state
+  Vec3d r_gnss_, r_rates_, r_attitude_, r_accel_;  // sigma^2
   double r_airspeed_ = 1.0;
 
-  StateVector x_ = StateVector::Zero();
-  StateMatrix p_ = StateMatrix::Identity();
+  StateVec x_ = StateVec::Zero();
+  StateMat p_ = StateMat::Identity();
 
   // Linearisation point x^- and controls of the current update (BeginUpdate).
-  StateVector x_lin_ = StateVector::Zero();
+  StateVec x_lin_ = StateVec::Zero();
   Controls<double> update_controls_;
   AeroLinearization update_aero_;
   AeroLinearization prediction_aero_;
@@ -107,5 +125,14 @@ class Ekf {
   bool diverged_ = false;
   std::string reason_;
 };
+
+using Ekf = EkfT<0>;
+
+extern template class EkfT<0>;
+extern template class EkfT<1>;
+extern template class EkfT<2>;
+extern template class EkfT<3>;
+extern template class EkfT<4>;
+extern template class EkfT<5>;
 
 }  // namespace aerosens

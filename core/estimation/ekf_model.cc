@@ -3,6 +3,8 @@
 #include <ceres/jet.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace aerosens {
 namespace {
@@ -78,14 +80,47 @@ Mat3d EulerTrig::RotationNedFromBody() const {
   return r;
 }
 
-EkfModel::EkfModel(const EkfModelConstants& constants)
-    : k_(constants), inertia_(constants.mass.inertia), inertia_inv_(constants.mass.inertia_inv) {}
+OffsetLayout OffsetLayout::Of(const OffsetOptions& options) {
+  OffsetLayout layout;
+  if (!options.enabled) return layout;
+  for (int i = 0; i < kNumOffsetCoefficients; ++i) {
+    if (!options.coefficients[static_cast<std::size_t>(i)].estimated) continue;
+    layout.param[static_cast<std::size_t>(layout.count++)] =
+        kOffsetCoefficients[static_cast<std::size_t>(i)];
+  }
+  return layout;
+}
 
-void EkfModel::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega, const Controls<double>& u,
-                             AeroLinearization* out) const {
+template <int K>
+EkfModelT<K>::EkfModelT(const EkfModelConstants& constants)
+    : k_(constants), inertia_(constants.mass.inertia), inertia_inv_(constants.mass.inertia_inv) {
+  if (constants.offsets.count != K) {
+    throw std::invalid_argument("EkfModelT<" + std::to_string(K) + ">: the offset layout has " +
+                                std::to_string(constants.offsets.count) + " offsets");
+  }
+}
+
+template <int K>
+const ModelParameters<double>& EkfModelT<K>::Parameters(const StateVec& x,
+                                                        ModelParameters<double>* scratch) const {
+  if constexpr (K == 0) {
+    return k_.aircraft.params;
+  } else {
+    *scratch = k_.aircraft.params;
+    for (int i = 0; i < K; ++i) {
+      (*scratch)[k_.offsets.param[static_cast<std::size_t>(i)]] += x(State::kOffset + i);
+    }
+    return *scratch;
+  }
+}
+
+template <int K>
+void EkfModelT<K>::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega,
+                                 const Controls<double>& u, const ModelParameters<double>& c,
+                                 AeroLinearization* out) const {
   const Aircraft& ac = k_.aircraft;
   const double rho = k_.rho_kg_m3;
-  out->fm = ComputeForcesMoments(ac, ac.params, v_air_body, omega, u, rho);
+  out->fm = ComputeForcesMoments(ac, c, v_air_body, omega, u, rho);
   const ForcesMoments<double>& fm = out->fm;
 
   // Air data and its derivatives with respect to V_b, without trigonometric calls:
@@ -101,7 +136,7 @@ void EkfModel::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega, const 
   const Eigen::RowVector3d d_beta = Eigen::RowVector3d(-uu * vv, uw2, -vv * ww) / (v * v * uw);
 
   // Chain: coefficient partials in (alpha, beta, V, p, q, r), then to (u, v, w, p, q, r).
-  const Eigen::Matrix<double, 6, 6> dc_dy = CoefficientPartials(ac, ac.params, fm.air, omega);
+  const Eigen::Matrix<double, 6, 6> dc_dy = CoefficientPartials(ac, c, fm.air, omega);
   Eigen::Matrix<double, 6, 6> dc_dz;  // rows CL, CD, CC, Cl, Cm, Cn
   dc_dz.leftCols<3>().noalias() =
       dc_dy.col(0) * d_alpha + dc_dy.col(1) * d_beta + dc_dy.col(2) * d_airspeed;
@@ -128,7 +163,7 @@ void EkfModel::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega, const 
   // Thrust depends on the airspeed (aerosonde model) and the throttle.
   using Jet1 = ceres::Jet<double, 1>;
   ModelParameters<Jet1> thrust_params;
-  thrust_params[kTp] = Jet1(ac.params[kTp]);
+  thrust_params[kTp] = Jet1(c[kTp]);
   const Jet1 thrust = Thrust(ac, thrust_params, Jet1(v, 0), Jet1(u.delta_p), Jet1(rho));
   out->d_force.block<1, 3>(0, 0) += thrust.v(0) * d_airspeed;
 
@@ -140,12 +175,65 @@ void EkfModel::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega, const 
   out->d_moment.row(2) += qbar_s * ac.span_m * dc_dz.row(5);
 }
 
-void EkfModel::Process(const StateVector& x, const Controls<double>& u, const EulerTrig& trig,
-                       Eigen::Matrix<double, State::kDynamic, 1>* f, DynamicMatrix* a,
-                       AeroLinearization* aero) const {
-  const Vec3d v_air = x.segment<3>(State::kU);
-  const Vec3d omega = x.segment<3>(State::kP);
-  LinearizeAero(v_air, omega, u, aero);
+template <int K>
+void EkfModelT<K>::OffsetDerivatives(const Vec3d& v_air_body, const AeroLinearization& aero,
+                                     Eigen::Matrix<double, 3, K>* d_force,
+                                     Eigen::Matrix<double, 3, K>* d_moment) const {
+  // The offsets enter the coefficients linearly: dCL/dCL0 = 1, dCL/dCLalpha = alpha, dCD/dCD0 = 1,
+  // dCC/dCYbeta = beta, dCm/dCm0 = 1 (EvaluateCoefficients; no other term of either model form
+  // contains them). Forces: F_body = R_bw qbar S [-CD, CC, -CL], so dF/dd = qbar S R_bw [-dCD, dCC,
+  // -dCL] with the columns of R_bw = [V_b / V, (-ca sb, cb, -sa sb), (-sa, 0, ca)]; moments:
+  // dM/dCm0 = [0, qbar S cbar, 0].
+  if constexpr (K == 0) {
+    return;
+  } else {
+    const Aircraft& ac = k_.aircraft;
+    const double uu = v_air_body(0), vv = v_air_body(1), ww = v_air_body(2);
+    const double v = aero.fm.air.airspeed;
+    const double uw = std::sqrt(uu * uu + ww * ww);
+    const double ca = uu / uw, sa = ww / uw, cb = uw / v, sb = vv / v;
+    const double qbar_s = 0.5 * k_.rho_kg_m3 * v * v * ac.wing_area_m2;
+    const Vec3d wind_x = v_air_body / v;
+    const Vec3d wind_y(-ca * sb, cb, -sa * sb);
+    const Vec3d wind_z(-sa, 0.0, ca);
+    d_force->setZero();
+    d_moment->setZero();
+    for (int i = 0; i < K; ++i) {
+      switch (k_.offsets.param[static_cast<std::size_t>(i)]) {
+        case kCL0:
+          d_force->col(i) = -qbar_s * wind_z;
+          break;
+        case kCLalpha:
+          d_force->col(i) = (-qbar_s * aero.fm.air.alpha) * wind_z;
+          break;
+        case kCD0:
+          d_force->col(i) = -qbar_s * wind_x;
+          break;
+        case kCYbeta:
+          d_force->col(i) = (qbar_s * aero.fm.air.beta) * wind_y;
+          break;
+        case kCm0:
+          (*d_moment)(1, i) = qbar_s * ac.chord_m;
+          break;
+        default:
+          break;
+      }
+    }
+  }
+}
+
+template <int K>
+void EkfModelT<K>::Process(const StateVec& x, const Controls<double>& u, const EulerTrig& trig,
+                           DynamicVector* f, DynamicMatrix* a, AeroLinearization* aero,
+                           OffsetColumns* b) const {
+  const Vec3d v_air = x.template segment<3>(State::kU);
+  const Vec3d omega = x.template segment<3>(State::kP);
+  if constexpr (K == 0) {
+    LinearizeAero(v_air, omega, u, aero);
+  } else {
+    ModelParameters<double> c;
+    LinearizeAero(v_air, omega, u, Parameters(x, &c), aero);
+  }
   const double g = k_.gravity_m_s2;
   const double sth = trig.s_theta, cth = trig.c_theta, sph = trig.s_phi, cph = trig.c_phi;
   const double tth = sth / cth;
@@ -190,22 +278,45 @@ void EkfModel::Process(const StateVector& x, const Controls<double>& u, const Eu
   (*a)(State::kPhi, State::kR) = cph * tth;
   (*a)(State::kPhi, State::kTheta) = a_term * inv_c * inv_c;
   (*a)(State::kPhi, State::kPhi) = b_term * tth;
+
+  if constexpr (K > 0) {
+    // Offset columns: the forces drive the translational rows, the moments the rotational rows.
+    Eigen::Matrix<double, 3, K> d_force, d_moment;
+    OffsetDerivatives(v_air, *aero, &d_force, &d_moment);
+    b->setZero();
+    b->template topRows<3>() = d_force / m;
+    b->template middleRows<3>(State::kP) = inertia_inv_ * d_moment;
+  }
 }
 
-void EkfModel::Accelerometer(const StateVector& x, const Controls<double>& u, Vec3d* a, Mat36* h,
-                             AeroLinearization* aero) const {
-  LinearizeAero(x.segment<3>(State::kU), x.segment<3>(State::kP), u, aero);
+template <int K>
+void EkfModelT<K>::Accelerometer(const StateVec& x, const Controls<double>& u, Vec3d* a, Mat36* h,
+                                 AeroLinearization* aero, AccelOffsetColumns* h_offsets) const {
+  const Vec3d v_air = x.template segment<3>(State::kU);
+  const Vec3d omega = x.template segment<3>(State::kP);
+  if constexpr (K == 0) {
+    LinearizeAero(v_air, omega, u, aero);
+  } else {
+    ModelParameters<double> c;
+    LinearizeAero(v_air, omega, u, Parameters(x, &c), aero);
+  }
   const double inv_m = 1.0 / k_.mass.mass_kg;
   *a = aero->fm.force_body * inv_m;
   *h = aero->d_force * inv_m;
+  if constexpr (K > 0) {
+    Eigen::Matrix<double, 3, K> d_moment;
+    OffsetDerivatives(v_air, *aero, h_offsets, &d_moment);
+    *h_offsets *= inv_m;
+  }
 }
 
-void EkfModel::GnssVelocity(const StateVector& x, const EulerTrig& t, Vec3d* v_ned, Mat3d* h_v_air,
-                            Mat3d* h_euler) {
-  const Vec3d v_air = x.segment<3>(State::kU);
+template <int K>
+void EkfModelT<K>::GnssVelocity(const StateVec& x, const EulerTrig& t, Vec3d* v_ned, Mat3d* h_v_air,
+                                Mat3d* h_euler) {
+  const Vec3d v_air = x.template segment<3>(State::kU);
   *h_v_air = t.RotationNedFromBody();
   const Vec3d rv = *h_v_air * v_air;
-  *v_ned = rv + x.segment<3>(State::kWindN);
+  *v_ned = rv + x.template segment<3>(State::kWindN);
   // d(R v)/dpsi = [-(R v)_e, (R v)_n, 0]
   h_euler->col(0) = Vec3d(-rv(1), rv(0), 0.0);
   // d(R v)/dtheta
@@ -217,43 +328,57 @@ void EkfModel::GnssVelocity(const StateVector& x, const EulerTrig& t, Vec3d* v_n
   h_euler->col(2) = h_v_air->col(2) * v_air(1) - h_v_air->col(1) * v_air(2);
 }
 
-void EkfModel::ObserveAll(const StateVector& x, const Controls<double>& u, ObsVector* z,
-                          ObsJacobian* h) const {
+template <int K>
+void EkfModelT<K>::ObserveAll(const StateVec& x, const Controls<double>& u, ObsVector* z,
+                              ObsJacobianOf<K>* h) const {
   h->setZero();
   const EulerTrig trig = EulerTrig::Of(x(State::kPsi), x(State::kTheta), x(State::kPhi));
   Vec3d v_ned;
   Mat3d h_v, h_e;
   GnssVelocity(x, trig, &v_ned, &h_v, &h_e);
   z->segment<3>(Obs::kVn) = v_ned;
-  h->block<3, 3>(Obs::kVn, State::kU) = h_v;
-  h->block<3, 3>(Obs::kVn, State::kPsi) = h_e;
-  h->block<3, 3>(Obs::kVn, State::kWindN).setIdentity();
-  z->segment<3>(Obs::kP) = x.segment<3>(State::kP);
-  h->block<3, 3>(Obs::kP, State::kP).setIdentity();
-  z->segment<3>(Obs::kPsi) = x.segment<3>(State::kPsi);
-  h->block<3, 3>(Obs::kPsi, State::kPsi).setIdentity();
+  h->template block<3, 3>(Obs::kVn, State::kU) = h_v;
+  h->template block<3, 3>(Obs::kVn, State::kPsi) = h_e;
+  h->template block<3, 3>(Obs::kVn, State::kWindN).setIdentity();
+  z->segment<3>(Obs::kP) = x.template segment<3>(State::kP);
+  h->template block<3, 3>(Obs::kP, State::kP).setIdentity();
+  z->segment<3>(Obs::kPsi) = x.template segment<3>(State::kPsi);
+  h->template block<3, 3>(Obs::kPsi, State::kPsi).setIdentity();
   Vec3d a;
   Mat36 h_a;
+  AccelOffsetColumns h_offsets;
   AeroLinearization aero;
-  Accelerometer(x, u, &a, &h_a, &aero);
+  Accelerometer(x, u, &a, &h_a, &aero, &h_offsets);
   z->segment<3>(Obs::kAx) = a;
-  h->block<3, 6>(Obs::kAx, State::kU) = h_a;
+  h->template block<3, 6>(Obs::kAx, State::kU) = h_a;
+  if constexpr (K > 0) h->template block<3, K>(Obs::kAx, State::kOffset) = h_offsets;
   const double v = aero.fm.air.airspeed;
   (*z)(Obs::kAirspeed) = v;
-  h->block<1, 3>(Obs::kAirspeed, State::kU) = x.segment<3>(State::kU).transpose() / v;
+  h->template block<1, 3>(Obs::kAirspeed, State::kU) =
+      x.template segment<3>(State::kU).transpose() / v;
 }
 
-void EkfModel::EulerStep(const StateVector& x, const Controls<double>& u, double dt,
-                         StateVector* x_next, StateMatrix* f_jac) const {
+template <int K>
+void EkfModelT<K>::EulerStep(const StateVec& x, const Controls<double>& u, double dt,
+                             StateVec* x_next, StateMat* f_jac) const {
   const EulerTrig trig = EulerTrig::Of(x(State::kPsi), x(State::kTheta), x(State::kPhi));
-  Eigen::Matrix<double, State::kDynamic, 1> f;
+  DynamicVector f;
   DynamicMatrix a;
+  OffsetColumns b;
   AeroLinearization aero;
-  Process(x, u, trig, &f, &a, &aero);
+  Process(x, u, trig, &f, &a, &aero, &b);
   *x_next = x;
-  x_next->head<State::kDynamic>() += dt * f;
+  x_next->template head<State::kDynamic>() += dt * f;
   f_jac->setIdentity();
-  f_jac->topLeftCorner<State::kDynamic, State::kDynamic>() += dt * a;
+  f_jac->template topLeftCorner<State::kDynamic, State::kDynamic>() += dt * a;
+  if constexpr (K > 0) f_jac->template block<State::kDynamic, K>(0, State::kOffset) = dt * b;
 }
+
+template class EkfModelT<0>;
+template class EkfModelT<1>;
+template class EkfModelT<2>;
+template class EkfModelT<3>;
+template class EkfModelT<4>;
+template class EkfModelT<5>;
 
 }  // namespace aerosens

@@ -28,7 +28,7 @@ void EmptyCells(std::size_t n, CsvWriter* w) {
 
 }  // namespace
 
-std::vector<std::string> EstimatesCsvColumns() {
+std::vector<std::string> EstimatesCsvColumns(const Estimates& estimates) {
   std::vector<std::string> c;
   for (const char* name : kSeriesColumns) c.push_back(std::string("ekf_") + name);
   for (const char* name : kEkfStateColumns) c.push_back(std::string("ekf_") + name);
@@ -36,6 +36,12 @@ std::vector<std::string> EstimatesCsvColumns() {
     c.push_back(std::string("ekf_nis_") + EkfSensorName(static_cast<EkfSensor>(s)));
   for (const char* name : kSeriesColumns) c.push_back(std::string("ekf_amae_") + name);
   for (const char* name : kSeriesColumns) c.push_back(std::string("direct_") + name);
+  for (const char* name : kSeriesColumns) c.push_back(std::string("ekf_offsets_") + name);
+  for (const OffsetSeries& o : estimates.offsets) {
+    c.push_back("ekf_offsets_d" + o.name);
+    c.push_back("ekf_offsets_d" + o.name + "_sigma");
+  }
+  for (const char* name : kSeriesColumns) c.push_back(std::string("ekf_offsets_amae_") + name);
   return c;
 }
 
@@ -48,37 +54,54 @@ void WriteEstimatesCsv(const Estimates& e, std::ostream& out) {
   w.Comment("rho_source: " + d.rho_source);
   for (const auto& [name, s] : {std::pair<const char*, const EstimateSeries*>{"ekf", &e.ekf},
                                 {"ekf_amae", &e.ekf_amae},
-                                {"direct", &e.direct}}) {
+                                {"direct", &e.direct},
+                                {"ekf_offsets", &e.ekf_offsets},
+                                {"ekf_offsets_amae", &e.ekf_offsets_amae}}) {
     w.Comment(std::string(name) + "_status: " + s->status);
     if (!s->reason.empty()) w.Comment(std::string(name) + "_reason: " + s->reason);
   }
-  w.Comment("ekf_steps: " + std::to_string(d.steps));
-  for (int s = 0; s < kNumEkfSensors; ++s) {
-    const std::string sensor = EkfSensorName(static_cast<EkfSensor>(s));
-    const auto i = static_cast<std::size_t>(s);
-    w.Comment("ekf_mean_nis_" + sensor + ": " + FormatDouble(d.mean_nis[i]));
-    w.Comment("ekf_fusions_" + sensor + ": " + std::to_string(d.fusions[i]));
-    w.Comment("ekf_skipped_rows_" + sensor + ": " + std::to_string(d.skipped_rows[i]));
+  const EkfDiagnostics& od = e.ekf_offsets_diagnostics;
+  const bool has_offsets = e.ekf_offsets.status != "unavailable";
+  for (const auto& [prefix, diag] :
+       {std::pair<const char*, const EkfDiagnostics*>{"ekf", &d}, {"ekf_offsets", &od}}) {
+    if (diag == &od && !has_offsets) continue;
+    const std::string p = prefix;
+    w.Comment(p + "_steps: " + std::to_string(diag->steps));
+    for (int s = 0; s < kNumEkfSensors; ++s) {
+      const std::string sensor = EkfSensorName(static_cast<EkfSensor>(s));
+      const auto i = static_cast<std::size_t>(s);
+      w.Comment(p + "_mean_nis_" + sensor + ": " + FormatDouble(diag->mean_nis[i]));
+      w.Comment(p + "_fusions_" + sensor + ": " + std::to_string(diag->fusions[i]));
+      w.Comment(p + "_skipped_rows_" + sensor + ": " + std::to_string(diag->skipped_rows[i]));
+    }
+    w.Comment(p + "_skipped_ins_samples: " + std::to_string(diag->skipped_ins_samples));
+    w.Comment(p + "_held_controls: " + std::to_string(diag->held_controls));
   }
-  w.Comment("ekf_skipped_ins_samples: " + std::to_string(d.skipped_ins_samples));
-  w.Comment("ekf_held_controls: " + std::to_string(d.held_controls));
+  for (const OffsetSeries& o : e.offsets)
+    w.Comment("ekf_offsets_d" + o.name + "_prior_sigma: " + FormatDouble(o.prior_sigma));
 
   w.Cell("t_s");
-  for (const std::string& c : EstimatesCsvColumns()) w.Cell(c);
+  for (const std::string& c : EstimatesCsvColumns(e)) w.Cell(c);
   w.EndRow();
 
   constexpr std::size_t kSeries = std::size(kSeriesColumns);
   constexpr std::size_t kEkfExtra = std::size(kEkfStateColumns) + kNumEkfSensors;
+  const std::size_t offset_columns = 2 * e.offsets.size();
   const double inf = std::numeric_limits<double>::infinity();
-  std::size_t ie = 0, ia = 0, id = 0;
+  std::size_t ie = 0, ia = 0, id = 0, io = 0, ioa = 0;
   const EstimateSeries& ekf = e.ekf;
   const EstimateSeries& amae = e.ekf_amae;
   const EstimateSeries& direct = e.direct;
-  while (ie < ekf.size() || ia < amae.size() || id < direct.size()) {
+  const EstimateSeries& offsets = e.ekf_offsets;
+  const EstimateSeries& offsets_amae = e.ekf_offsets_amae;
+  while (ie < ekf.size() || ia < amae.size() || id < direct.size() || io < offsets.size() ||
+         ioa < offsets_amae.size()) {
     const double te = ie < ekf.size() ? ekf.t[ie] : inf;
     const double ta = ia < amae.size() ? amae.t[ia] : inf;
     const double td = id < direct.size() ? direct.t[id] : inf;
-    const double t = std::min({te, ta, td});
+    const double to = io < offsets.size() ? offsets.t[io] : inf;
+    const double toa = ioa < offsets_amae.size() ? offsets_amae.t[ioa] : inf;
+    const double t = std::min({te, ta, td, to, toa});
     w.Cell(t);
     if (te == t) {
       SeriesCells(ekf, ie, &w);
@@ -98,6 +121,21 @@ void WriteEstimatesCsv(const Estimates& e, std::ostream& out) {
     }
     if (td == t) {
       SeriesCells(direct, id++, &w);
+    } else {
+      EmptyCells(kSeries, &w);
+    }
+    if (to == t) {
+      SeriesCells(offsets, io, &w);
+      for (const OffsetSeries& o : e.offsets) {
+        w.Cell(o.value[io]);
+        w.Cell(o.sigma[io]);
+      }
+      ++io;
+    } else {
+      EmptyCells(kSeries + offset_columns, &w);
+    }
+    if (toa == t) {
+      SeriesCells(offsets_amae, ioa++, &w);
     } else {
       EmptyCells(kSeries, &w);
     }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
 
@@ -99,7 +100,70 @@ void ParseDirect(const ConfigNode& node, DirectOptions* o) {
   node.CheckNoUnknownKeys();
 }
 
+// offsets: {enabled, coefficients: {<name>: {process_noise_per_sqrt_s, initial_sigma}, ...}}. A
+// coefficients mapping replaces the default set: exactly the coefficients it names are estimated.
+void ParseOffsets(const ConfigNode& node, OffsetOptions* o) {
+  node.Read("enabled", &o->enabled);
+  if (auto coefficients = node.OptionalChild("coefficients")) {
+    if (!coefficients->IsMap()) {
+      node.Fail("coefficients",
+                "expected a mapping of coefficient names (" + OffsetCoefficientList() + ")");
+    }
+    for (OffsetCoefficientOptions& c : o->coefficients) c = OffsetCoefficientOptions{};
+    for (const std::string& name : coefficients->Keys()) {
+      int index = -1;
+      for (int i = 0; i < kNumOffsetCoefficients; ++i) {
+        if (OffsetCoefficientName(i) == name) index = i;
+      }
+      if (index < 0) {
+        coefficients->Fail(name, "the offsets filter does not support coefficient '" + name +
+                                     "'; supported: " + OffsetCoefficientList());
+      }
+      const ConfigNode entry = coefficients->Child(name);
+      OffsetCoefficientOptions& c = o->coefficients[static_cast<std::size_t>(index)];
+      c.estimated = true;
+      if (!entry.IsMap()) {
+        coefficients->Fail(name, "expected a mapping {process_noise_per_sqrt_s, initial_sigma}");
+      }
+      c.process_noise_per_sqrt_s = entry.RequireDouble("process_noise_per_sqrt_s");
+      if (!(c.process_noise_per_sqrt_s >= 0.0)) {
+        entry.Fail("process_noise_per_sqrt_s",
+                   "value " + FormatDouble(c.process_noise_per_sqrt_s) + " must be >= 0");
+      }
+      c.initial_sigma = entry.RequirePositive("initial_sigma");
+      entry.CheckNoUnknownKeys();
+    }
+  }
+  node.CheckNoUnknownKeys();
+  if (o->enabled && o->Count() == 0) {
+    node.Fail("enabled",
+              "offsets are enabled but no coefficient is listed; list at least one under "
+              "'coefficients' (" +
+                  OffsetCoefficientList() + ") or set enabled: false");
+  }
+}
+
 }  // namespace
+
+int OffsetOptions::Count() const {
+  if (!enabled) return 0;
+  int n = 0;
+  for (const OffsetCoefficientOptions& c : coefficients) n += c.estimated ? 1 : 0;
+  return n;
+}
+
+std::string_view OffsetCoefficientName(int i) {
+  return kParamNames[static_cast<std::size_t>(kOffsetCoefficients[static_cast<std::size_t>(i)])];
+}
+
+std::string OffsetCoefficientList() {
+  std::string list;
+  for (int i = 0; i < kNumOffsetCoefficients; ++i) {
+    if (i > 0) list += ", ";
+    list += OffsetCoefficientName(i);
+  }
+  return list;
+}
 
 EstimatorOptions ParseEstimatorOptions(const ConfigNode& node) {
   EstimatorOptions o;
@@ -115,6 +179,7 @@ EstimatorOptions ParseEstimatorOptions(const ConfigNode& node) {
   if (auto ekf = node.OptionalChild("ekf")) ParseEkf(*ekf, &o.ekf);
   if (auto amae = node.OptionalChild("amae")) ParseAmae(*amae, &o.amae);
   if (auto direct = node.OptionalChild("direct")) ParseDirect(*direct, &o.direct);
+  if (auto offsets = node.OptionalChild("offsets")) ParseOffsets(*offsets, &o.offsets);
   node.CheckNoUnknownKeys();
   return o;
 }
@@ -152,6 +217,20 @@ std::string ValidateEstimatorOptions(const EstimatorOptions& o) {
   }
   if (!(a.threshold_m_s >= 0.0) || !(a.gain_per_m_s >= 0.0))
     return "amae: threshold_m_s and gain_per_m_s must be >= 0";
+  const OffsetOptions& f = o.offsets;
+  for (int i = 0; i < kNumOffsetCoefficients; ++i) {
+    const OffsetCoefficientOptions& c = f.coefficients[static_cast<std::size_t>(i)];
+    if (!c.estimated) continue;
+    const auto key = [i] {
+      return "offsets.coefficients." + std::string(OffsetCoefficientName(i));
+    };
+    if (!(c.process_noise_per_sqrt_s >= 0.0) || !std::isfinite(c.process_noise_per_sqrt_s))
+      return key() + ".process_noise_per_sqrt_s: must be >= 0 and finite";
+    if (!(c.initial_sigma > 0.0) || !std::isfinite(c.initial_sigma))
+      return key() + ".initial_sigma: must be > 0 and finite";
+  }
+  if (f.enabled && f.Count() == 0)
+    return "offsets.enabled: no coefficient is estimated (list one or disable the offsets)";
   return "";
 }
 

@@ -1,5 +1,6 @@
 // Options of the wind estimators (configs/estimators/*.yaml; keys in docs/method.md §11): the
-// aerodynamic-model EKF (METHOD.md §6), the AMAE smoother (§7) and the direct calculation (§8).
+// aerodynamic-model EKF (METHOD.md §6), the AMAE smoother (§7), the direct calculation (§8) and the
+// EKF with coefficient-offset states (docs/method.md §6.2).
 //
 // The in-class defaults are the ones of configs/estimators/default.yaml (a test checks that they
 // agree) and are explained in docs/method.md. Units: SI and radians inside; in the YAML, angles are
@@ -20,7 +21,9 @@
 #include <array>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
+#include "core/aircraft/parameters.h"
 #include "core/math/types.h"
 
 namespace aerosens {
@@ -85,10 +88,50 @@ struct DirectOptions {
   GnssAlignment gnss_alignment = GnssAlignment::kInterpolate;
 };
 
+// The coefficients of the estimator's aerodynamic model that the offsets filter can carry an
+// additive offset of, in the canonical order of the offset states (State::kOffset + i is the i-th
+// estimated one of this list). Each enters the coefficient model linearly (aero_model.h).
+inline constexpr int kNumOffsetCoefficients = 5;
+inline constexpr std::array<Param, kNumOffsetCoefficients> kOffsetCoefficients = {
+    kCL0, kCD0, kCLalpha, kCm0, kCYbeta};
+
+struct OffsetCoefficientOptions {
+  bool estimated = false;
+  // Random walk d offset / dt = n, Q = q^2 dt: coefficient units per sqrt(s), >= 0.
+  double process_noise_per_sqrt_s = 0.0;
+  // 1-sigma of the offset's prior (initial value 0): coefficient units, > 0.
+  double initial_sigma = 1.0;
+};
+
+// The EKF with offset states (estimates "ekf_offsets" and "ekf_offsets_amae"): the plain EKF's
+// options plus one random-walk state per estimated coefficient, added to that coefficient of the
+// estimator's model in the process model and the accelerometer observation.
+struct OffsetOptions {
+  bool enabled = true;
+  // Indexed like kOffsetCoefficients. Default: CL0 and CD0 (docs/method.md §6.2 explains the
+  // values).
+  std::array<OffsetCoefficientOptions, kNumOffsetCoefficients> coefficients = {{
+      {true, 1.0e-4, 0.1},   // CL0
+      {true, 2.0e-5, 0.01},  // CD0
+      {},                    // CLalpha
+      {},                    // Cm0
+      {},                    // CYbeta
+  }};
+
+  // Number of offset states: the estimated coefficients, 0 when disabled.
+  int Count() const;
+};
+
+// Name of the i-th coefficient of kOffsetCoefficients ("CL0", ...).
+std::string_view OffsetCoefficientName(int i);
+// Comma-separated list of the supported coefficients, for error messages.
+std::string OffsetCoefficientList();
+
 struct EstimatorOptions {
   EkfOptions ekf;
   AmaeOptions amae;
   DirectOptions direct;
+  OffsetOptions offsets;
 };
 
 // Reads the schema of configs/estimators/*.yaml from a mapping. Every key is optional with the

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 
 #include "core/atmosphere/isa.h"
 #include "core/common/csv.h"
@@ -168,16 +170,21 @@ void CheckEstimatorInputs(const FlightLog& log) {
   }
 }
 
-void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& options,
-            EstimateSeries* out, EkfDiagnostics* diag) {
-  CheckEstimatorInputs(log);
-  const std::string invalid = ValidateEstimatorOptions(EstimatorOptions{options, {}, {}});
-  if (!invalid.empty()) throw InputError("estimator options: " + invalid);
+namespace {
+
+// The EKF with K offset states (K = 0: the plain filter, whose operations are exactly those of
+// Ekf). Options are validated by the caller. *offset_series is used only when K > 0.
+template <int K>
+void RunEkfT(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& options,
+             const OffsetOptions& offsets, EstimateSeries* out, EkfDiagnostics* diag,
+             std::vector<OffsetSeries>* offset_series) {
+  using StateVec = StateVectorOf<K>;
+  using StateMat = StateMatrixOf<K>;
   diag->Reset();
   const double rho = EstimatorAirDensity(log, options, &diag->rho_source);
   diag->rho_kg_m3 = rho;
   const EkfModelConstants constants(aircraft, rho);
-  Ekf ekf(constants, options);
+  EkfT<K> ekf(constants, options, offsets);
 
   const InsStream& ins = log.ins;
   const GnssStream& gnss = log.gnss;
@@ -189,6 +196,21 @@ void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& op
   out->Reserve(n);
   for (auto* v : diag->StateSeries()) v->reserve(n);
   for (auto& v : diag->nis) v.reserve(n);
+  if constexpr (K > 0) {
+    offset_series->resize(K);
+    int k = 0;
+    for (int i = 0; i < kNumOffsetCoefficients; ++i) {
+      const OffsetCoefficientOptions& c = offsets.coefficients[static_cast<std::size_t>(i)];
+      if (!c.estimated) continue;
+      OffsetSeries& o = (*offset_series)[static_cast<std::size_t>(k++)];
+      o.name = OffsetCoefficientName(i);
+      o.prior_sigma = c.initial_sigma;
+      o.value.clear();
+      o.sigma.clear();
+      o.value.reserve(n);
+      o.sigma.reserve(n);
+    }
+  }
 
   ControlHold controls(log.controls);
   std::size_t ig = 0, ia = 0;
@@ -239,19 +261,21 @@ void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& op
         options.initial_alpha_from_lift
             ? AlphaFromLift(aircraft, rho, airspeed_init, ins.q[k0], ins.az[k0], u_prev)
             : 0.0;
-    StateVector x0;
-    x0.segment<3>(State::kU) = airspeed_init * Vec3d(std::cos(alpha0), 0.0, std::sin(alpha0));
-    x0.segment<3>(State::kP) = Vec3d(ins.p[k0], ins.q[k0], ins.r[k0]);
-    x0.segment<3>(State::kPsi) = Vec3d(WrapPi(ins.psi[k0]), ins.theta[k0], ins.phi[k0]);
+    StateVec x0;
+    x0.template segment<3>(State::kU) =
+        airspeed_init * Vec3d(std::cos(alpha0), 0.0, std::sin(alpha0));
+    x0.template segment<3>(State::kP) = Vec3d(ins.p[k0], ins.q[k0], ins.r[k0]);
+    x0.template segment<3>(State::kPsi) = Vec3d(WrapPi(ins.psi[k0]), ins.theta[k0], ins.phi[k0]);
     const Mat3d r = RotationNedFromBody(x0(State::kPsi), x0(State::kTheta), x0(State::kPhi));
-    x0.segment<3>(State::kWindN) = gnss_init - r * x0.segment<3>(State::kU);
+    x0.template segment<3>(State::kWindN) = gnss_init - r * x0.template segment<3>(State::kU);
+    if constexpr (K > 0) x0.template tail<K>().setZero();  // the prior mean of every offset
     ekf.Initialize(x0);
   }
 
   std::array<double, kNumEkfSensors> nis_sum{};
   const auto record = [&](double t) {
-    const StateVector& x = ekf.x();
-    const StateMatrix& p = ekf.P();
+    const StateVec& x = ekf.x();
+    const StateMat& p = ekf.P();
     out->t.push_back(t);
     out->wn.push_back(x(State::kWindN));
     out->we.push_back(x(State::kWindE));
@@ -270,6 +294,13 @@ void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& op
     diag->sigma_wn.push_back(std::sqrt(p(State::kWindN, State::kWindN)));
     diag->sigma_we.push_back(std::sqrt(p(State::kWindE, State::kWindE)));
     diag->sigma_wd.push_back(std::sqrt(p(State::kWindD, State::kWindD)));
+    if constexpr (K > 0) {
+      for (int i = 0; i < K; ++i) {
+        OffsetSeries& o = (*offset_series)[static_cast<std::size_t>(i)];
+        o.value.push_back(x(State::kOffset + i));
+        o.sigma.push_back(std::sqrt(p(State::kOffset + i, State::kOffset + i)));
+      }
+    }
     for (int s = 0; s < kNumEkfSensors; ++s) {
       const double nis = ekf.step_nis(static_cast<EkfSensor>(s));
       diag->nis[static_cast<std::size_t>(s)].push_back(nis);
@@ -310,11 +341,14 @@ void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& op
     u_prev = u;
   }
   if (!ekf.diverged()) {
-    const StateVector& x = ekf.x();
+    const StateVec& x = ekf.x();
     const Aircraft& ac = ekf.model().constants().aircraft;
-    const Vec3d v_air = x.segment<3>(State::kU);
-    const Vec3d omega = x.segment<3>(State::kP);
-    FillAero(ComputeForcesMoments(ac, ac.params, v_air, omega, u_prev, rho), out->size() - 1, out);
+    const Vec3d v_air = x.template segment<3>(State::kU);
+    const Vec3d omega = x.template segment<3>(State::kP);
+    ModelParameters<double> scratch;
+    FillAero(
+        ComputeForcesMoments(ac, ekf.model().Parameters(x, &scratch), v_air, omega, u_prev, rho),
+        out->size() - 1, out);
   }
   for (int s = 0; s < kNumEkfSensors; ++s) {
     const auto i = static_cast<std::size_t>(s);
@@ -322,6 +356,69 @@ void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& op
         diag->fusions[i] > 0 ? nis_sum[i] / static_cast<double>(diag->fusions[i]) : kNaN;
     diag->skipped_rows[i] = ekf.skipped_rows(static_cast<EkfSensor>(s));
   }
+}
+
+void CheckOptions(const EkfOptions& ekf, const OffsetOptions& offsets) {
+  EstimatorOptions all;
+  all.ekf = ekf;
+  all.offsets = offsets;
+  const std::string invalid = ValidateEstimatorOptions(all);
+  if (!invalid.empty()) throw InputError("estimator options: " + invalid);
+}
+
+}  // namespace
+
+void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& options,
+            EstimateSeries* out, EkfDiagnostics* diag) {
+  CheckEstimatorInputs(log);
+  const OffsetOptions none = Ekf::NoOffsets();
+  CheckOptions(options, none);
+  RunEkfT<0>(log, aircraft, options, none, out, diag, nullptr);
+}
+
+void RunEkfOffsets(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& options,
+                   const OffsetOptions& offsets, EstimateSeries* out, EkfDiagnostics* diag,
+                   std::vector<OffsetSeries>* offset_series) {
+  CheckEstimatorInputs(log);
+  CheckOptions(options, offsets);
+  switch (offsets.Count()) {
+    case 1:
+      return RunEkfT<1>(log, aircraft, options, offsets, out, diag, offset_series);
+    case 2:
+      return RunEkfT<2>(log, aircraft, options, offsets, out, diag, offset_series);
+    case 3:
+      return RunEkfT<3>(log, aircraft, options, offsets, out, diag, offset_series);
+    case 4:
+      return RunEkfT<4>(log, aircraft, options, offsets, out, diag, offset_series);
+    case 5:
+      return RunEkfT<5>(log, aircraft, options, offsets, out, diag, offset_series);
+    default:
+      throw InputError("estimator options: the offsets filter needs 1 to " +
+                       std::to_string(kNumOffsetCoefficients) +
+                       " estimated coefficients with offsets.enabled: true, got " +
+                       std::to_string(offsets.Count()));
+  }
+}
+
+std::vector<OffsetSummary> SummariseOffsets(const Estimates& e, double t_settled_s) {
+  std::vector<OffsetSummary> out;
+  const std::vector<double>& t = e.ekf_offsets.t;
+  for (const OffsetSeries& o : e.offsets) {
+    OffsetSummary s;
+    s.name = o.name;
+    s.prior_sigma = o.prior_sigma;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < std::min(o.size(), t.size()); ++i) {
+      if (!(t[i] >= t_settled_s)) continue;
+      sum += o.value[i];
+      ++s.samples_after_settling;
+    }
+    s.mean_after_settling =
+        s.samples_after_settling > 0 ? sum / static_cast<double>(s.samples_after_settling) : kNaN;
+    s.final_sigma = o.sigma.empty() ? kNaN : o.sigma.back();
+    out.push_back(std::move(s));
+  }
+  return out;
 }
 
 EstimateSeries RunAmae(const EstimateSeries& ekf, const AmaeOptions& options) {
@@ -371,6 +468,19 @@ void RunEstimatorsInto(const FlightLog& log, const Aircraft& estimator_aircraft,
   RunEkf(log, estimator_aircraft, options.ekf, &out->ekf, &out->ekf_diagnostics);
   RunAmaeInto(out->ekf, options.amae, &out->ekf_amae);
   RunDirectInto(log, estimator_aircraft, options.direct, &out->direct);
+  if (options.offsets.Count() > 0) {
+    RunEkfOffsets(log, estimator_aircraft, options.ekf, options.offsets, &out->ekf_offsets,
+                  &out->ekf_offsets_diagnostics, &out->offsets);
+    RunAmaeInto(out->ekf_offsets, options.amae, &out->ekf_offsets_amae);
+  } else {
+    for (EstimateSeries* s : {&out->ekf_offsets, &out->ekf_offsets_amae}) {
+      s->Clear();
+      s->status = "unavailable";
+      s->reason = "offsets disabled in the estimator config";
+    }
+    out->ekf_offsets_diagnostics.Reset();
+    out->offsets.clear();
+  }
 }
 
 }  // namespace aerosens

@@ -1,6 +1,8 @@
 // Runs the wind estimators of aerosens on a flight log: the aerodynamic-model EKF (METHOD.md §6),
-// its AMAE-smoothed output (§7) and the direct calculation with vanes (§8). The log may be
-// simulated or real; truth columns are never read here.
+// its AMAE-smoothed output (§7), the direct calculation with vanes (§8), and the EKF with
+// coefficient-offset states with its AMAE output (docs/method.md §6.2; a separate filter, so the
+// plain EKF's results do not depend on it). The log may be simulated or real; truth columns are
+// never read here.
 //
 // Inputs taken from the log: the INS stream defines the filter steps (times t_k, dt = t_k -
 // t_{k-1}); GNSS and airspeed samples are fused at the first INS step at or after their timestamp,
@@ -77,12 +79,41 @@ struct EkfDiagnostics {
   void Reset();
 };
 
+// One offset state of the offsets filter over time (at the times of its EstimateSeries).
+struct OffsetSeries {
+  std::string name;           // the coefficient, e.g. "CL0"
+  double prior_sigma = 0.0;   // initial_sigma of the config
+  std::vector<double> value;  // estimate of the offset (truth minus the estimator's model)
+  std::vector<double> sigma;  // 1-sigma, sqrt of its variance in P
+
+  std::size_t size() const { return value.size(); }
+};
+
 struct Estimates {
   EstimateSeries direct;
   EstimateSeries ekf;
   EstimateSeries ekf_amae;
   EkfDiagnostics ekf_diagnostics;
+  // The EKF with offset states ("unavailable" with a reason when the offsets are disabled), its
+  // AMAE output, its diagnostics and one series per offset state in the canonical order of
+  // kOffsetCoefficients (empty when disabled).
+  EstimateSeries ekf_offsets;
+  EstimateSeries ekf_offsets_amae;
+  EkfDiagnostics ekf_offsets_diagnostics;
+  std::vector<OffsetSeries> offsets;
 };
+
+// The run of one offset, for metrics: the mean estimate over the samples at or after t_settled_s
+// (in the log's time, e.g. the first INS time plus the settling time; NaN without samples), the
+// last 1-sigma and the prior's.
+struct OffsetSummary {
+  std::string name;
+  double mean_after_settling = 0.0;
+  std::size_t samples_after_settling = 0;
+  double final_sigma = 0.0;
+  double prior_sigma = 0.0;
+};
+std::vector<OffsetSummary> SummariseOffsets(const Estimates& estimates, double t_settled_s);
 
 // Air density for a log: metadata density_kg_m3 (InputError if present but not a positive number),
 // else ISA at options.altitude_m. *source (optional) receives a description.
@@ -97,14 +128,20 @@ void CheckEstimatorInputs(const FlightLog& log);
 // reused).
 void RunEkf(const FlightLog& log, const Aircraft& estimator_aircraft, const EkfOptions& options,
             EstimateSeries* ekf, EkfDiagnostics* diagnostics);
+// The EKF with the offset states of `offsets` (offsets.Count() in 1..5; InputError otherwise) into
+// *ekf, *diagnostics and *offset_series (one per offset state), reusing their buffers.
+void RunEkfOffsets(const FlightLog& log, const Aircraft& estimator_aircraft,
+                   const EkfOptions& options, const OffsetOptions& offsets, EstimateSeries* ekf,
+                   EkfDiagnostics* diagnostics, std::vector<OffsetSeries>* offset_series);
 // AMAE applied to an EKF series (same times; the sample period is the median INS interval).
 EstimateSeries RunAmae(const EstimateSeries& ekf, const AmaeOptions& options);
 void RunAmaeInto(const EstimateSeries& ekf, const AmaeOptions& options, EstimateSeries* out);
 
 // All estimators. The direct calculation is "unavailable" when the log has no vanes or when
-// disabled. RunEstimatorsInto reuses the buffers of *out: a caller that runs many logs (a sweep
-// thread) keeps one Estimates and, once its vectors are large enough, allocates nothing per run
-// and keeps the output buffers in cache.
+// disabled; ekf_offsets and ekf_offsets_amae are "unavailable" when the offsets are disabled.
+// RunEstimatorsInto reuses the buffers of *out: a caller that runs many logs (a sweep thread) keeps
+// one Estimates and, once its vectors are large enough, allocates nothing per run and keeps the
+// output buffers in cache.
 Estimates RunEstimators(const FlightLog& log, const Aircraft& estimator_aircraft,
                         const EstimatorOptions& options);
 void RunEstimatorsInto(const FlightLog& log, const Aircraft& estimator_aircraft,

@@ -3,7 +3,8 @@
 // of tests/core/sim/allocation_counter.cc (so it is a test binary of its own), flies the steady
 // scenario for 20 s, and counts the allocations of whole EKF steps (Predict, BeginUpdate, every
 // fusion, EndStep) with and without the GNSS rows, and of AMAE steps, after construction and a
-// warm-up; and RunEkf's allocations do not grow with the log's length.
+// warm-up; the same for the filter with offset states; and RunEkf's allocations do not grow with
+// the log's length.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -218,6 +219,37 @@ TEST(EkfAllocations, FilterStepsDoNotAllocate) {
   EXPECT_EQ(AllocationCount() - before, 0);
 }
 
+// The same with the offsets filter: two (CL0, CD0) and all five offset states.
+template <int K>
+void ExpectOffsetsFilterStepsDoNotAllocate(const OffsetOptions& offsets) {
+  const Aircraft ac =
+      LoadAircraft(std::string(AEROSENS_SOURCE_DIR) + "/configs/aircraft/study_flying_wing.yaml");
+  EkfT<K> ekf(EkfModelConstants(ac, 1.219), EkfOptions{}, offsets);
+  StateVectorOf<K> x0 = StateVectorOf<K>::Zero();
+  x0.template head<State::kSize>() << 16.7, 0.0, 0.8, 0.0, 0.0, 0.0, 0.3, 0.03, 0.0, 5.0, 5.0, -1.0;
+  ekf.Initialize(x0);
+  const Controls<double> u{0.0, 0.02, 0.4};
+  const std::int64_t before = AllocationCount();
+  for (int k = 0; k < 5000; ++k) {
+    ekf.Predict(k % 7 == 0 ? 0.05 : 0.01, u);
+    ekf.BeginUpdate(u);
+    ekf.FuseRates(Vec3d(0.001, -0.002, 0.0005));
+    ekf.FuseAttitude(Vec3d(0.3, 0.03, 0.001));
+    ekf.FuseAirspeed(16.72);
+    if (k % 10 == 0) ekf.FuseGnss(Vec3d(21.0, 9.8, -1.0));
+    ekf.FuseAccelerometer(Vec3d(0.1, 0.0, -9.7));
+    ASSERT_TRUE(ekf.EndStep()) << ekf.reason();
+  }
+  EXPECT_EQ(AllocationCount() - before, 0) << K << " offsets";
+}
+
+TEST(EkfAllocations, OffsetsFilterStepsDoNotAllocate) {
+  ExpectOffsetsFilterStepsDoNotAllocate<2>(OffsetOptions{});
+  OffsetOptions all;
+  for (auto& c : all.coefficients) c = {true, 1e-4, 0.05};
+  ExpectOffsetsFilterStepsDoNotAllocate<5>(all);
+}
+
 // The steady scenario flown for 10 s and for 30 s, for the tests of whole runs.
 struct ShortAndLongLogs {
   Scenario scenario =
@@ -248,8 +280,9 @@ TEST(EkfAllocations, RunEkfAllocationsDoNotGrowWithLogLength) {
 }
 
 // A sweep thread reuses one Estimates (RunEstimatorsInto): after the first run, a run on a log of
-// any length allocates only a handful of small objects (the filter's and the smoother's working
-// memory, the density note, option copies; 10 here), not its ~40 output vectors again.
+// any length allocates only a handful of small objects (the two filters' and smoothers' working
+// memory, the density notes, option copies; 22 here, 10 of them without the offsets filter), not
+// its ~80 output vectors again.
 TEST(EkfAllocations, RunEstimatorsIntoReusesItsBuffers) {
   const ShortAndLongLogs logs;
   const Aircraft& aircraft = logs.scenario.truth_aircraft;
@@ -270,7 +303,7 @@ TEST(EkfAllocations, RunEstimatorsIntoReusesItsBuffers) {
   }
   EXPECT_GE(first, 40) << "the first run allocates the output vectors";
   EXPECT_EQ(again[0], again[1]) << "independent of the log's length";
-  EXPECT_LE(again[1], 16) << "first run: " << first;
+  EXPECT_LE(again[1], 26) << "first run: " << first;
 }
 
 }  // namespace

@@ -6,4 +6,5 @@ aerosens_add_test(test_core_estimation SOURCES
   direct_test.cc
   run_estimators_test.cc
   estimator_options_test.cc
-  estimates_csv_test.cc)
+  estimates_csv_test.cc
+  offsets_test.cc)

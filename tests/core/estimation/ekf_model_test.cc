@@ -1,12 +1,15 @@
 // The EKF's fast model path against its templated definition (the shared simulator equations), and
 // its hand-derived Jacobians against central finite differences of that definition (relative error
-// < 1e-6) and against exact jets (ceres::Jet through the shared templates).
+// < 1e-6) and against exact jets (ceres::Jet through the shared templates), for the 12 states and
+// for the coefficient-offset states.
 #include "core/estimation/ekf_model.h"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
+#include <stdexcept>
 #include <string>
 
 #include "core/aircraft/aircraft.h"
@@ -182,6 +185,142 @@ TEST_P(EkfModelTest, JacobiansMatchJetsThroughTheSharedTemplates) {
     ExpectEntriesClose(f_jac, f_exact, 1e-11, 1e-6, "F vs jet");
     ExpectEntriesClose(h, h_exact, 1e-11, 1e-6, "H vs jet");
   }
+}
+
+// The offset states: the fast path's values and its new columns of F and H (and the columns of the
+// dynamic states, which the offsets change through the coefficients) against the templated
+// definition, central differences and jets. All five offsets (K = 5, canonical order) and a subset
+// in its own order (K = 2: CLalpha, CYbeta, whose columns depend on alpha and beta).
+OffsetOptions Offsets(std::initializer_list<int> indices) {
+  OffsetOptions o;
+  for (auto& c : o.coefficients) c = OffsetCoefficientOptions{};
+  for (int i : indices) o.coefficients[static_cast<std::size_t>(i)] = {true, 1e-4, 0.1};
+  return o;
+}
+
+template <int K>
+StateVectorOf<K> OffsetTestState(int variant) {
+  const double offsets[5] = {0.03, -0.004, 0.35, -0.012, 0.06};
+  StateVectorOf<K> x;
+  x.template head<State::kSize>() = TestState(variant);
+  for (int i = 0; i < K; ++i) x(State::kOffset + i) = (variant == 1 ? -1.0 : 1.0) * offsets[i];
+  return x;
+}
+
+template <int K>
+void CheckOffsetModel(const EkfModelConstants& base, const OffsetOptions& options) {
+  using StateVec = StateVectorOf<K>;
+  using StateMat = StateMatrixOf<K>;
+  constexpr int kN = State::kSize + K;
+  EkfModelConstants constants = base;
+  constants.offsets = OffsetLayout::Of(options);
+  ASSERT_EQ(constants.offsets.count, K);
+  const EkfModelT<K> model(constants);
+  const double dt = 0.01;
+  for (int v = 0; v < 3; ++v) {
+    const StateVec x = OffsetTestState<K>(v);
+    const Controls<double> u = TestControls(v);
+    const std::string where = "K " + std::to_string(K) + " variant " + std::to_string(v);
+    // Values against the definition.
+    const StateVec f_ref = ProcessDerivative<double>(constants, x, u);
+    const ObsVector z_ref = Observation<double>(constants, x, u);
+    StateVec x_next;
+    StateMat f_jac;
+    model.EulerStep(x, u, dt, &x_next, &f_jac);
+    for (int i = 0; i < kN; ++i) {
+      EXPECT_NEAR(x_next(i), x(i) + dt * f_ref(i), 1e-13 * (1.0 + std::abs(x(i))))
+          << where << " state " << i;
+    }
+    ObsVector z;
+    ObsJacobianOf<K> h;
+    model.ObserveAll(x, u, &z, &h);
+    for (int i = 0; i < Obs::kSize; ++i) {
+      EXPECT_NEAR(z(i), z_ref(i), 1e-12 * (1.0 + std::abs(z_ref(i)))) << where << " obs " << i;
+    }
+    // Central differences of f and h over every state, offsets included.
+    StateMat a_fd;
+    ObsJacobianOf<K> h_fd;
+    for (int j = 0; j < kN; ++j) {
+      const double step = 1e-5 * std::max(1.0, std::abs(x(j)));
+      StateVec xp = x, xm = x;
+      xp(j) += step;
+      xm(j) -= step;
+      a_fd.col(j) = (ProcessDerivative<double>(constants, xp, u) -
+                     ProcessDerivative<double>(constants, xm, u)) /
+                    (2.0 * step);
+      h_fd.col(j) =
+          (Observation<double>(constants, xp, u) - Observation<double>(constants, xm, u)) /
+          (2.0 * step);
+    }
+    const StateMat a = (f_jac - StateMat::Identity()) / dt;
+    ExpectEntriesClose(a, a_fd, 1e-6, 1e-2, "df/dx " + where);
+    ExpectEntriesClose(h, h_fd, 1e-6, 1e-2, "dh/dx " + where);
+    // The offset columns are not trivially zero: each offset moves the forces or moments.
+    for (int o = 0; o < K; ++o) {
+      EXPECT_GT(a.col(State::kOffset + o).norm(), 1e-3) << where << " offset " << o;
+    }
+    // Exact jets through the shared templates.
+    using Jet = ceres::Jet<double, kN>;
+    Eigen::Matrix<Jet, kN, 1> xj;
+    for (int i = 0; i < kN; ++i) xj(i) = Jet(x(i), i);
+    const Eigen::Matrix<Jet, kN, 1> fj = ProcessDerivative<Jet>(constants, xj, u);
+    const ObsVectorT<Jet> zj = Observation<Jet>(constants, xj, u);
+    StateMat f_exact = StateMat::Identity();
+    ObsJacobianOf<K> h_exact;
+    for (int i = 0; i < kN; ++i) f_exact.row(i) += dt * fj(i).v.transpose();
+    for (int i = 0; i < Obs::kSize; ++i) h_exact.row(i) = zj(i).v.transpose();
+    ExpectEntriesClose(f_jac, f_exact, 1e-11, 1e-6, "F vs jet " + where);
+    ExpectEntriesClose(h, h_exact, 1e-11, 1e-6, "H vs jet " + where);
+  }
+}
+
+TEST_P(EkfModelTest, OffsetColumnsMatchDefinitionDifferencesAndJets) {
+  CheckOffsetModel<5>(constants_, Offsets({0, 1, 2, 3, 4}));
+  CheckOffsetModel<2>(constants_, Offsets({2, 4}));  // CLalpha, CYbeta
+  CheckOffsetModel<1>(constants_, Offsets({3}));     // Cm0
+}
+
+// With every offset zero, the offsets model is the plain model: the same values and the same
+// dynamic block, bit for bit.
+TEST_P(EkfModelTest, ZeroOffsetsGiveThePlainModel) {
+  EkfModelConstants with_offsets = constants_;
+  with_offsets.offsets = OffsetLayout::Of(Offsets({0, 1, 2, 3, 4}));
+  const EkfModelT<5> offsets_model(with_offsets);
+  const EkfModel plain(constants_);
+  for (int v = 0; v < 3; ++v) {
+    StateVectorOf<5> x = StateVectorOf<5>::Zero();
+    x.head<State::kSize>() = TestState(v);
+    const Controls<double> u = TestControls(v);
+    StateVectorOf<5> x5;
+    StateMatrixOf<5> f5;
+    offsets_model.EulerStep(x, u, 0.01, &x5, &f5);
+    StateVector x0;
+    StateMatrix f0;
+    plain.EulerStep(x.head<State::kSize>(), u, 0.01, &x0, &f0);
+    EXPECT_EQ(x5.head<State::kSize>(), x0);
+    EXPECT_EQ((f5.topLeftCorner<State::kSize, State::kSize>()), f0);
+    ObsVector z5, z0;
+    ObsJacobianOf<5> h5;
+    ObsJacobian h0;
+    offsets_model.ObserveAll(x, u, &z5, &h5);
+    plain.ObserveAll(x.head<State::kSize>(), u, &z0, &h0);
+    EXPECT_EQ(z5, z0);
+    EXPECT_EQ((h5.leftCols<State::kSize>()), h0);
+  }
+}
+
+TEST(EkfModelOffsets, LayoutFollowsTheCanonicalOrderAndMustMatchK) {
+  const OffsetLayout layout = OffsetLayout::Of(Offsets({4, 1}));
+  ASSERT_EQ(layout.count, 2);
+  EXPECT_EQ(layout.param[0], kCD0);
+  EXPECT_EQ(layout.param[1], kCYbeta);
+  OffsetOptions disabled = Offsets({0, 1});
+  disabled.enabled = false;
+  EXPECT_EQ(OffsetLayout::Of(disabled).count, 0);
+  EkfModelConstants constants(LoadAircraft(Config("aircraft/study_flying_wing.yaml")), 1.2);
+  constants.offsets = layout;
+  EXPECT_THROW(EkfModelT<3>{constants}, std::invalid_argument);
+  EXPECT_THROW(EkfModel{constants}, std::invalid_argument);
 }
 
 INSTANTIATE_TEST_SUITE_P(Aircraft, EkfModelTest,

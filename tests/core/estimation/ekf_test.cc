@@ -1,14 +1,18 @@
 // The EKF update and prediction against independent dense-matrix references: the sequential Joseph
 // update equals the batch update K = P H^T (H P H^T + R)^-1 of METHOD.md §6, the NIS equals
 // y^T S^-1 y, sub-stepping equals repeated prediction, and the wind noise coupling leaves the
-// ground velocity untouched. Plus health handling: yaw wrap, non-finite inputs and divergence.
+// ground velocity untouched. Plus health handling: yaw wrap, non-finite inputs and divergence. The
+// same references for the filter with offset states (EkfT<2>), and its reduction to the plain
+// filter when the offsets are frozen.
 #include "core/estimation/ekf.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "core/aircraft/aircraft.h"
 
@@ -248,6 +252,149 @@ TEST_F(EkfTest, LossOfPositiveDefinitenessIsDetected) {
     EXPECT_FALSE(ekf.EndStep());
     EXPECT_NE(ekf.reason().find("positive definiteness"), std::string::npos) << ekf.reason();
   }
+}
+
+// The offsets filter (K = 2: CL0, CD0) against the same dense references: the prediction is
+// F P F^T + Q with the offset columns of F and the offsets' random-walk Q, and the sequential
+// update is the batch update over all 14 states.
+class EkfOffsetsTest : public EkfTest {
+ protected:
+  void SetUp() override {
+    EkfTest::SetUp();
+    x0k_.head<State::kSize>() = x0_;
+    x0k_.tail<2>() << 0.01, -0.002;
+  }
+  OffsetOptions offsets_;  // the default: CL0 and CD0
+  StateVectorOf<2> x0k_;
+};
+
+TEST_F(EkfOffsetsTest, PredictionIsForwardEulerWithFPFtPlusQ) {
+  EkfOptions options;
+  options.wind_couples_air_velocity = false;
+  EkfT<2> ekf(constants_, options, offsets_);
+  ekf.Initialize(x0k_);
+  // Correlate the offsets with the other states before predicting.
+  ekf.BeginUpdate(u_);
+  ekf.FuseAccelerometer(Vec3d(0.3, -0.05, -9.4));
+  ASSERT_TRUE(ekf.EndStep()) << ekf.reason();
+  const StateVectorOf<2> x = ekf.x();
+  const StateMatrixOf<2> p0 = ekf.P();
+  const double dt = 0.01;
+  ekf.Predict(dt, u_);
+  const EkfModelT<2> model(ekf.model().constants());
+  StateVectorOf<2> x_next;
+  StateMatrixOf<2> f;
+  model.EulerStep(x, u_, dt, &x_next, &f);
+  StateVectorOf<2> q;
+  q << options.q_air_velocity_m_s2, options.q_rate_rad_s2, options.q_attitude_rad_s,
+      options.q_wind_m_s2, offsets_.coefficients[0].process_noise_per_sqrt_s,
+      offsets_.coefficients[1].process_noise_per_sqrt_s;
+  const StateMatrixOf<2> p_ref =
+      f * p0 * f.transpose() + StateMatrixOf<2>(q.cwiseProduct(q).asDiagonal()) * dt;
+  for (int i = 0; i < State::kSize + 2; ++i)
+    EXPECT_NEAR(ekf.x()(i), x_next(i), 1e-12 * (1.0 + std::abs(x_next(i))));
+  for (int i = 0; i < State::kSize + 2; ++i) {
+    for (int j = 0; j < State::kSize + 2; ++j) {
+      EXPECT_NEAR(ekf.P()(i, j), p_ref(i, j), 1e-12 * std::sqrt(p_ref(i, i) * p_ref(j, j)))
+          << "P(" << i << "," << j << ")";
+    }
+  }
+  // The offsets' own variances grow by q^2 dt only (their rows of F are identity rows).
+  EXPECT_NEAR(ekf.P()(State::kOffset, State::kOffset),
+              p0(State::kOffset, State::kOffset) + q(State::kOffset) * q(State::kOffset) * dt,
+              1e-15);
+}
+
+TEST_F(EkfOffsetsTest, SequentialJosephUpdateEqualsBatchUpdate) {
+  EkfOptions options;
+  EkfT<2> ekf(constants_, options, offsets_);
+  ekf.Initialize(x0k_);
+  for (int i = 0; i < 5; ++i) ekf.Predict(0.01, u_);
+  const StateVectorOf<2> x_prior = ekf.x();
+  const StateMatrixOf<2> p_prior = ekf.P();
+  ObsVector z;
+  z << 21.0, 10.6, -0.2, 0.012, -0.018, 0.02, 0.43, 0.035, 0.06, 0.25, -0.05, -9.6, 16.9;
+  ekf.BeginUpdate(u_);
+  ekf.FuseRates(z.segment<3>(Obs::kP));
+  ekf.FuseAttitude(z.segment<3>(Obs::kPsi));
+  ekf.FuseAirspeed(z(Obs::kAirspeed));
+  ekf.FuseGnss(z.segment<3>(Obs::kVn));
+  ekf.FuseAccelerometer(z.segment<3>(Obs::kAx));
+  ASSERT_TRUE(ekf.EndStep()) << ekf.reason();
+
+  const EkfModelT<2> model(ekf.model().constants());
+  ObsVector h_x;
+  ObsJacobianOf<2> h;
+  model.ObserveAll(x_prior, u_, &h_x, &h);
+  ObsVector y = z - h_x;
+  y(Obs::kPsi) = WrapPi(y(Obs::kPsi));
+  ObsVector r_diag;
+  r_diag << options.sigma_gnss_velocity_m_s, options.sigma_rate_rad_s, options.sigma_attitude_rad,
+      options.sigma_accel_m_s2, options.sigma_airspeed_m_s;
+  const Eigen::Matrix<double, Obs::kSize, Obs::kSize> r = r_diag.cwiseProduct(r_diag).asDiagonal();
+  const Eigen::Matrix<double, Obs::kSize, Obs::kSize> s = h * p_prior * h.transpose() + r;
+  const Eigen::Matrix<double, State::kSize + 2, Obs::kSize> k =
+      p_prior * h.transpose() * s.inverse();
+  StateVectorOf<2> x_post = x_prior + k * y;
+  x_post(State::kPsi) = WrapPi(x_post(State::kPsi));
+  const StateMatrixOf<2> ikh = StateMatrixOf<2>::Identity() - k * h;
+  const StateMatrixOf<2> p_post = ikh * p_prior * ikh.transpose() + k * r * k.transpose();
+  for (int i = 0; i < State::kSize + 2; ++i) {
+    EXPECT_NEAR(ekf.x()(i), x_post(i), 1e-9 * (1.0 + std::abs(x_post(i)))) << "state " << i;
+    for (int j = 0; j < State::kSize + 2; ++j) {
+      EXPECT_NEAR(ekf.P()(i, j), p_post(i, j), 1e-9 * std::sqrt(p_post(i, i) * p_post(j, j)))
+          << "P(" << i << "," << j << ")";
+    }
+  }
+  // The accelerometer moved the offsets.
+  EXPECT_NE(ekf.x()(State::kOffset), x_prior(State::kOffset));
+}
+
+// Offsets with a negligible prior and no process noise are constants at zero: the filter then
+// reproduces the plain filter to rounding.
+TEST_F(EkfOffsetsTest, FrozenOffsetsReproduceThePlainFilter) {
+  OffsetOptions frozen = offsets_;
+  for (int i = 0; i < 2; ++i) frozen.coefficients[static_cast<std::size_t>(i)] = {true, 0.0, 1e-12};
+  Ekf plain(constants_, EkfOptions{});
+  EkfT<2> with_offsets(constants_, EkfOptions{}, frozen);
+  plain.Initialize(x0_);
+  StateVectorOf<2> x0 = StateVectorOf<2>::Zero();
+  x0.head<State::kSize>() = x0_;
+  with_offsets.Initialize(x0);
+  for (int k = 0; k < 50; ++k) {
+    const Vec3d gnss(21.0, 10.6, -0.2);
+    plain.Predict(0.01, u_);
+    with_offsets.Predict(0.01, u_);
+    plain.BeginUpdate(u_);
+    with_offsets.BeginUpdate(u_);
+    plain.FuseRates(Vec3d(0.01, -0.02, 0.015));
+    with_offsets.FuseRates(Vec3d(0.01, -0.02, 0.015));
+    plain.FuseAirspeed(16.9);
+    with_offsets.FuseAirspeed(16.9);
+    if (k % 10 == 0) {
+      plain.FuseGnss(gnss);
+      with_offsets.FuseGnss(gnss);
+    }
+    plain.FuseAccelerometer(Vec3d(0.25, -0.05, -9.6));
+    with_offsets.FuseAccelerometer(Vec3d(0.25, -0.05, -9.6));
+    ASSERT_TRUE(plain.EndStep());
+    ASSERT_TRUE(with_offsets.EndStep());
+  }
+  for (int i = 0; i < State::kSize; ++i) {
+    EXPECT_NEAR(with_offsets.x()(i), plain.x()(i), 1e-9 * (1.0 + std::abs(plain.x()(i))))
+        << "state " << i;
+    for (int j = 0; j < State::kSize; ++j) {
+      EXPECT_NEAR(with_offsets.P()(i, j), plain.P()(i, j),
+                  1e-9 * std::sqrt(plain.P()(i, i) * plain.P()(j, j)));
+    }
+  }
+  EXPECT_LT(std::abs(with_offsets.x()(State::kOffset)), 1e-12);
+}
+
+TEST_F(EkfOffsetsTest, OffsetCountMustMatchK) {
+  EXPECT_THROW((EkfT<3>(constants_, EkfOptions{}, offsets_)), std::invalid_argument);
+  EXPECT_THROW((Ekf(constants_, EkfOptions{}, offsets_)), std::invalid_argument);
+  static_assert(std::is_same_v<Ekf, EkfT<0>>);
 }
 
 }  // namespace

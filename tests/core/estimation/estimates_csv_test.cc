@@ -1,5 +1,6 @@
 // The estimates CSV reads back with the shared CSV reader: documented columns, one row per estimate
-// time, empty groups where an estimator has no sample, values bit-exact.
+// time, empty groups where an estimator has no sample, values bit-exact; the offsets filter's
+// groups with one value and one sigma column per offset state.
 #include "core/estimation/estimates_csv.h"
 
 #include <gtest/gtest.h>
@@ -42,7 +43,7 @@ TEST(EstimatesCsv, ColumnsRowsAndValuesReadBack) {
   WriteEstimatesCsv(e, out);
   CsvReader in(out, "est.csv");
   EXPECT_EQ(in.columns().front(), "t_s");
-  EXPECT_EQ(in.columns().size(), 1 + EstimatesCsvColumns().size());
+  EXPECT_EQ(in.columns().size(), 1 + EstimatesCsvColumns(e).size());
   const std::size_t ekf_wn = in.RequireColumn("ekf_wn_m_s");
   const std::size_t direct_wn = in.RequireColumn("direct_wn_m_s");
   const std::size_t nis_gnss = in.RequireColumn("ekf_nis_gnss");
@@ -63,6 +64,49 @@ TEST(EstimatesCsv, ColumnsRowsAndValuesReadBack) {
   bool has_status = false;
   for (const auto& c : in.comments()) has_status |= c.text == "ekf_status: ok";
   EXPECT_TRUE(has_status);
+  // Without an offsets filter its groups are empty and there are no offset columns.
+  for (const std::string& c : in.columns()) EXPECT_EQ(c.find("ekf_offsets_d"), std::string::npos);
+}
+
+TEST(EstimatesCsv, OffsetsFilterColumnsCarryEachOffsetAndItsSigma) {
+  Estimates e;
+  e.ekf = Series({0.01, 0.02}, 1.0);
+  e.ekf_offsets = Series({0.01, 0.02}, 4.0);
+  e.ekf_offsets_amae = Series({0.01, 0.02}, 5.0);
+  for (auto* v : e.ekf_diagnostics.StateSeries()) *v = {7.0, 8.0};
+  for (auto& v : e.ekf_diagnostics.nis) v = {2.0, 3.0};
+  e.ekf_offsets_diagnostics.mean_nis.fill(2.9);
+  for (const char* name : {"CL0", "CD0"}) {
+    OffsetSeries o;
+    o.name = name;
+    o.prior_sigma = 0.1;
+    o.value = {-0.01, -0.02};
+    o.sigma = {0.09, 1.0 / 3.0};
+    e.offsets.push_back(o);
+  }
+  std::stringstream out;
+  WriteEstimatesCsv(e, out);
+  CsvReader in(out, "est.csv");
+  EXPECT_EQ(in.columns().size(), 1 + EstimatesCsvColumns(e).size());
+  const std::size_t wn = in.RequireColumn("ekf_offsets_wn_m_s");
+  const std::size_t amae_wn = in.RequireColumn("ekf_offsets_amae_wn_m_s");
+  const std::size_t d_cl0 = in.RequireColumn("ekf_offsets_dCL0");
+  const std::size_t d_cd0_sigma = in.RequireColumn("ekf_offsets_dCD0_sigma");
+  ASSERT_TRUE(in.Next());
+  ASSERT_TRUE(in.Next());
+  EXPECT_EQ(in.Double(0), 0.02);
+  EXPECT_EQ(in.Double(wn), 4.0 + 0.1);
+  EXPECT_EQ(in.Double(amae_wn), 5.0 + 0.1);
+  EXPECT_EQ(in.Double(d_cl0), -0.02);
+  EXPECT_EQ(in.Double(d_cd0_sigma), 1.0 / 3.0);
+  EXPECT_FALSE(in.Next());
+  bool has_prior = false, has_nis = false;
+  for (const auto& c : in.comments()) {
+    has_prior |= c.text == "ekf_offsets_dCL0_prior_sigma: 0.1";
+    has_nis |= c.text == "ekf_offsets_mean_nis_accel: 2.9";
+  }
+  EXPECT_TRUE(has_prior);
+  EXPECT_TRUE(has_nis);
 }
 
 }  // namespace

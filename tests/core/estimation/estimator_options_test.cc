@@ -1,5 +1,6 @@
 // The estimator config: the shipped default.yaml, the built-in copy and the in-class defaults
-// agree; bad keys and values are InputErrors naming file, line and key.
+// agree; bad keys and values (including those of the offsets section) are InputErrors naming file,
+// line and key.
 #include "core/estimation/estimator_options.h"
 
 #include <gtest/gtest.h>
@@ -48,6 +49,16 @@ void ExpectSame(const EstimatorOptions& a, const EstimatorOptions& b) {
   EXPECT_DOUBLE_EQ(a.amae.weight_raw, b.amae.weight_raw);
   EXPECT_EQ(a.direct.enabled, b.direct.enabled);
   EXPECT_EQ(a.direct.gnss_alignment, b.direct.gnss_alignment);
+  EXPECT_EQ(a.offsets.enabled, b.offsets.enabled);
+  for (int i = 0; i < kNumOffsetCoefficients; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const OffsetCoefficientOptions& p = a.offsets.coefficients[k];
+    const OffsetCoefficientOptions& q = b.offsets.coefficients[k];
+    EXPECT_EQ(p.estimated, q.estimated) << OffsetCoefficientName(i);
+    if (!p.estimated || !q.estimated) continue;
+    EXPECT_DOUBLE_EQ(p.process_noise_per_sqrt_s, q.process_noise_per_sqrt_s);
+    EXPECT_DOUBLE_EQ(p.initial_sigma, q.initial_sigma);
+  }
 }
 
 TEST(EstimatorOptions, DefaultYamlBuiltInCopyAndInClassDefaultsAgree) {
@@ -61,6 +72,35 @@ TEST(EstimatorOptions, DefaultYamlBuiltInCopyAndInClassDefaultsAgree) {
   EXPECT_DOUBLE_EQ(file.ekf.sigma_gnss_velocity_m_s(2), 0.3);
   EXPECT_DOUBLE_EQ(file.ekf.sigma_airspeed_m_s, 1.0);
   EXPECT_DOUBLE_EQ(file.ekf.sigma_accel_m_s2(0), 0.1);
+}
+
+TEST(EstimatorOptions, DefaultOffsetsAreCL0AndCD0) {
+  const EstimatorOptions o = LoadEstimatorOptions(Config("estimators/default.yaml"));
+  EXPECT_TRUE(o.offsets.enabled);
+  EXPECT_EQ(o.offsets.Count(), 2);
+  EXPECT_TRUE(o.offsets.coefficients[0].estimated);  // CL0
+  EXPECT_TRUE(o.offsets.coefficients[1].estimated);  // CD0
+  EXPECT_EQ(OffsetCoefficientName(0), "CL0");
+  EXPECT_EQ(OffsetCoefficientName(4), "CYbeta");
+}
+
+TEST(EstimatorOptions, OffsetCoefficientsReplaceTheDefaultSetInCanonicalOrder) {
+  const auto o = ParseEstimatorOptions(
+      ConfigNode::LoadString("offsets:\n"
+                             "  coefficients:\n"
+                             "    CYbeta: {process_noise_per_sqrt_s: 0.0, initial_sigma: 0.05}\n"
+                             "    Cm0: {process_noise_per_sqrt_s: 1.0e-5, initial_sigma: 0.01}\n",
+                             "test.yaml"));
+  EXPECT_TRUE(o.offsets.enabled);
+  EXPECT_EQ(o.offsets.Count(), 2);
+  EXPECT_FALSE(o.offsets.coefficients[0].estimated);  // CL0 is no longer estimated
+  EXPECT_TRUE(o.offsets.coefficients[3].estimated);   // Cm0
+  EXPECT_DOUBLE_EQ(o.offsets.coefficients[3].process_noise_per_sqrt_s, 1.0e-5);
+  EXPECT_DOUBLE_EQ(o.offsets.coefficients[4].initial_sigma, 0.05);
+  EXPECT_EQ(ValidateEstimatorOptions(o), "");
+  const auto off =
+      ParseEstimatorOptions(ConfigNode::LoadString("offsets: {enabled: false}\n", "t"));
+  EXPECT_EQ(off.offsets.Count(), 0);
 }
 
 TEST(EstimatorOptions, BuiltInAircraftIsTheStudyFlyingWing) {
@@ -120,6 +160,66 @@ TEST(EstimatorOptions, BadInputNamesFileLineAndKey) {
   EXPECT_NE(choice.find("interpolate"), std::string::npos) << choice;
   const std::string version = ErrorOf("format_version: 2\n");
   EXPECT_NE(version.find("format_version"), std::string::npos) << version;
+}
+
+TEST(EstimatorOptions, BadOffsetsNameFileLineAndKey) {
+  const std::string unsupported = ErrorOf(
+      "offsets:\n  coefficients:\n    CL0: {process_noise_per_sqrt_s: 1e-4, initial_sigma: 0.1}\n"
+      "    CLq: {process_noise_per_sqrt_s: 1e-4, initial_sigma: 0.1}\n");
+  EXPECT_NE(unsupported.find("est.yaml:4"), std::string::npos) << unsupported;
+  EXPECT_NE(unsupported.find("offsets.coefficients.CLq"), std::string::npos) << unsupported;
+  EXPECT_NE(unsupported.find("CL0, CD0, CLalpha, Cm0, CYbeta"), std::string::npos) << unsupported;
+  const std::string negative_sigma = ErrorOf(
+      "offsets:\n  coefficients:\n    CD0:\n      process_noise_per_sqrt_s: 2e-5\n"
+      "      initial_sigma: -0.01\n");
+  EXPECT_NE(negative_sigma.find("est.yaml:5"), std::string::npos) << negative_sigma;
+  EXPECT_NE(negative_sigma.find("offsets.coefficients.CD0.initial_sigma"), std::string::npos)
+      << negative_sigma;
+  const std::string negative_noise = ErrorOf(
+      "offsets:\n  coefficients:\n    CD0:\n      process_noise_per_sqrt_s: -2e-5\n"
+      "      initial_sigma: 0.01\n");
+  EXPECT_NE(negative_noise.find("est.yaml:4"), std::string::npos) << negative_noise;
+  EXPECT_NE(negative_noise.find("offsets.coefficients.CD0.process_noise_per_sqrt_s"),
+            std::string::npos)
+      << negative_noise;
+  EXPECT_NE(negative_noise.find(">= 0"), std::string::npos) << negative_noise;
+  const std::string wrong_type = ErrorOf(
+      "offsets:\n  coefficients:\n    CL0: {process_noise_per_sqrt_s: small, "
+      "initial_sigma: 0.1}\n");
+  EXPECT_NE(wrong_type.find("est.yaml:3"), std::string::npos) << wrong_type;
+  EXPECT_NE(wrong_type.find("process_noise_per_sqrt_s"), std::string::npos) << wrong_type;
+  const std::string missing = ErrorOf("offsets:\n  coefficients:\n    CL0: {initial_sigma: 0.1}\n");
+  EXPECT_NE(missing.find("process_noise_per_sqrt_s"), std::string::npos) << missing;
+  const std::string unknown = ErrorOf(
+      "offsets:\n  coefficients:\n    CL0: {process_noise_per_sqrt_s: 1e-4, initial_sigma: 0.1, "
+      "bias: 1}\n");
+  EXPECT_NE(unknown.find("bias"), std::string::npos) << unknown;
+  const std::string unknown_top = ErrorOf("offsets:\n  enabled: true\n  noise: 1\n");
+  EXPECT_NE(unknown_top.find("est.yaml:3"), std::string::npos) << unknown_top;
+  EXPECT_NE(unknown_top.find("offsets.noise"), std::string::npos) << unknown_top;
+  const std::string not_bool = ErrorOf("offsets:\n  enabled: maybe\n");
+  EXPECT_NE(not_bool.find("offsets.enabled"), std::string::npos) << not_bool;
+  const std::string none = ErrorOf("offsets:\n  enabled: true\n  coefficients: {}\n");
+  EXPECT_NE(none.find("no coefficient"), std::string::npos) << none;
+  const std::string not_map = ErrorOf("offsets:\n  coefficients:\n    CL0: 0.1\n");
+  EXPECT_NE(not_map.find("offsets.coefficients.CL0"), std::string::npos) << not_map;
+}
+
+TEST(EstimatorOptions, ValidatorChecksOffsetsBuiltInCode) {
+  EstimatorOptions o;
+  EXPECT_EQ(ValidateEstimatorOptions(o), "");
+  o.offsets.coefficients[1].initial_sigma = 0.0;
+  EXPECT_NE(ValidateEstimatorOptions(o).find("offsets.coefficients.CD0.initial_sigma"),
+            std::string::npos);
+  o = EstimatorOptions{};
+  o.offsets.coefficients[0].process_noise_per_sqrt_s = -1.0;
+  EXPECT_NE(ValidateEstimatorOptions(o).find("offsets.coefficients.CL0.process_noise"),
+            std::string::npos);
+  o = EstimatorOptions{};
+  for (auto& c : o.offsets.coefficients) c.estimated = false;
+  EXPECT_NE(ValidateEstimatorOptions(o).find("offsets.enabled"), std::string::npos);
+  o.offsets.enabled = false;
+  EXPECT_EQ(ValidateEstimatorOptions(o), "");
 }
 
 }  // namespace

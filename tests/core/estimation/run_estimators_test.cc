@@ -101,6 +101,16 @@ TEST(RunEstimators, ReusedEstimatesEqualAFreshRun) {
   ExpectSameSeries(reused.ekf, fresh.ekf, "ekf");
   ExpectSameSeries(reused.ekf_amae, fresh.ekf_amae, "ekf_amae");
   ExpectSameSeries(reused.direct, fresh.direct, "direct");
+  ExpectSameSeries(reused.ekf_offsets, fresh.ekf_offsets, "ekf_offsets");
+  ExpectSameSeries(reused.ekf_offsets_amae, fresh.ekf_offsets_amae, "ekf_offsets_amae");
+  ASSERT_EQ(reused.offsets.size(), fresh.offsets.size());
+  for (std::size_t k = 0; k < fresh.offsets.size(); ++k) {
+    EXPECT_EQ(reused.offsets[k].name, fresh.offsets[k].name);
+    EXPECT_EQ(reused.offsets[k].value, fresh.offsets[k].value);
+    EXPECT_EQ(reused.offsets[k].sigma, fresh.offsets[k].sigma);
+  }
+  EXPECT_EQ(reused.ekf_offsets_diagnostics.steps, fresh.ekf_offsets_diagnostics.steps);
+  EXPECT_EQ(reused.ekf_offsets_diagnostics.sigma_wd, fresh.ekf_offsets_diagnostics.sigma_wd);
   const EkfDiagnostics& a = reused.ekf_diagnostics;
   const EkfDiagnostics& b = fresh.ekf_diagnostics;
   EXPECT_EQ(a.u, b.u);
