@@ -6,7 +6,7 @@
 //                [wn, we, wd]  m/s    wind, NED (constant between steps: dW/dt = 0)
 //                [d_1 .. d_K]  -      additive offsets of K coefficients of the estimator's model
 //                              (OffsetLayout; constant between steps: dd/dt = 0). K = 0 is the
-//                              plain filter of METHOD.md §6; the offsets filter has K = 1..5.
+//                              plain filter; the offsets filter has K = 1..5.
 // Controls u:    delta_a, delta_e (rad), delta_p (0..1), held over a step.
 // Observation z (13): [Vn, Ve, Vd] = R_ned_body V_b + W (GNSS), [p, q, r] and [psi, theta, phi]
 // (INS),
@@ -159,7 +159,7 @@ ForcesMoments<T> StateForcesMoments(const EkfModelConstants& k, const Eigen::Mat
                               Vec3<T>(x.template segment<3>(State::kP)), uc, T(k.rho_kg_m3));
 }
 
-// dx/dt = f(x, u) of METHOD.md §6 through the shared templated model; the offsets are constant.
+// dx/dt = f(x, u) through the shared templated model; the offsets are constant.
 template <typename T, int N>
 Eigen::Matrix<T, N, 1> ProcessDerivative(const EkfModelConstants& k,
                                          const Eigen::Matrix<T, N, 1>& x,

@@ -1,6 +1,6 @@
 // Options of the wind estimators (configs/estimators/*.yaml; keys in docs/method.md §11): the
-// aerodynamic-model EKF (METHOD.md §6), the AMAE smoother (§7), the direct calculation (§8) and the
-// EKF with coefficient-offset states (docs/method.md §6.2).
+// aerodynamic-model EKF, the AMAE smoother, the direct calculation (docs/method.md §6-8) and the
+// EKF with coefficient-offset states (§6.2).
 //
 // The in-class defaults are the ones of configs/estimators/default.yaml (a test checks that they
 // agree) and are explained in docs/method.md. Units: SI and radians inside; in the YAML, angles are
