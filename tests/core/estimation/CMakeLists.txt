@@ -7,4 +7,5 @@ aerosens_add_test(test_core_estimation SOURCES
   run_estimators_test.cc
   estimator_options_test.cc
   estimates_csv_test.cc
-  nis_consistency_test.cc)
+  nis_consistency_test.cc
+  offsets_test.cc)
