@@ -45,6 +45,9 @@ struct RunArgs {
   std::string output_dir;
 };
 
+// An offset whose sigma fell below this fraction of its prior's was learned from the flight.
+constexpr double kOffsetLearnedSigmaRatio = 0.5;
+
 std::string Num(double v, int digits) {
   if (!std::isfinite(v)) return "—";
   char buf[64];
@@ -98,6 +101,25 @@ void PrintMarkdown(const RunResult& r, const std::string& model_note, double set
       line += " " + cell + " |";
     }
     std::printf("%s\n", line.c_str());
+  }
+  if (const auto it = r.estimators.find("ekf_offsets");
+      it != r.estimators.end() && it->second.status == "ok") {
+    const WindMetrics& m = it->second;
+    std::printf(
+        "\nCoefficient offsets of ekf_offsets (mean after settling +- final 1-sigma; sigma over the "
+        "prior's;\ntrue offset = truth - estimator model):\n");
+    for (const char* c : {"CL0", "CD0", "CLalpha", "Cm0", "CYbeta"}) {
+      const std::string n = std::string("offset_") + c;
+      const MetricInfo& mean = *FindMetric(n);
+      const double v = m.*mean.field, sigma = m.*FindMetric(n + "_sigma")->field;
+      if (!std::isfinite(v)) continue;
+      const double ratio = m.*FindMetric(n + "_sigma_ratio")->field;
+      std::printf("- %s: %s +- %s (sigma / prior %s: %s); true %s\n", c, Num(v, mean.digits).c_str(),
+                  Num(sigma, mean.digits).c_str(), Num(ratio, 3).c_str(),
+                  ratio < kOffsetLearnedSigmaRatio ? "learned"
+                                                   : "not learned, the flight does not separate it",
+                  Num(m.*FindMetric(n + "_true")->field, mean.digits).c_str());
+    }
   }
   bool any_reason = false;
   for (const auto& [name, m] : r.estimators) {

@@ -63,7 +63,8 @@ struct Settings {
 
 struct EstimatorConfig {
   EstimatorOptions options;
-  Aircraft aircraft;  // before coefficient factors
+  EstimatorOptions without_offsets;  // options with the offsets filter disabled
+  Aircraft aircraft;                 // before coefficient factors
 };
 
 }  // namespace
@@ -146,6 +147,8 @@ std::shared_ptr<const EstimatorConfig> BuildEstimatorConfig(const StudyModel::Im
   }
   auto config = std::make_shared<EstimatorConfig>();
   config->options = ParseEstimatorOptions(NodeOf(etree, base.estimator_origin));
+  config->without_offsets = config->options;
+  config->without_offsets.offsets.enabled = false;
   config->aircraft = ParseAircraft(NodeOf(mtree, base.model_origin));
   return config;
 }
@@ -390,8 +393,12 @@ RunFunctions StudyModel::Functions() const {
     const std::shared_ptr<const Scenario> scenario = truth_scenario(variant);
     return std::make_shared<const FlightLog>(Simulate(*scenario, seed));
   };
-  fns.evaluate = [m, spec, estimator_config](const FlightLog& truth, std::size_t point,
-                                             std::uint64_t) {
+  // The offsets filter costs as much as the plain one: run it only for a study that keeps it.
+  bool offsets_wanted = false;
+  for (const std::string& e : spec->estimators)
+    offsets_wanted = offsets_wanted || e == "ekf_offsets" || e == "ekf_offsets_amae";
+  fns.evaluate = [m, spec, estimator_config, offsets_wanted](
+                     const FlightLog& truth, std::size_t point, std::uint64_t) {
     const std::shared_ptr<const EstimatorConfig> config =
         estimator_config(m->point_estimator.at(point));
     Aircraft aircraft = config->aircraft;
@@ -404,7 +411,9 @@ RunFunctions StudyModel::Functions() const {
     // the buffers stay in cache (docs/performance.md, "Sweep throughput").
     thread_local Estimates scratch;
     const RunResult result =
-        EvaluateLog(truth, aircraft, config->options, m->metrics_options, &scratch);
+        offsets_wanted || !config->options.offsets.enabled
+            ? EvaluateLog(truth, aircraft, config->options, m->metrics_options, &scratch)
+            : EvaluateLog(truth, aircraft, config->without_offsets, m->metrics_options, &scratch);
     RunOutput out;
     for (const auto& [name, metrics] : result.estimators) {
       EstimatorOutcome o;

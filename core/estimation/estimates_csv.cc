@@ -1,10 +1,13 @@
 #include "core/estimation/estimates_csv.h"
 
+#include <array>
 #include <limits>
 #include <ostream>
+#include <vector>
 
 #include "core/common/atomic_file.h"
 #include "core/common/csv.h"
+#include "core/estimation/nis_consistency.h"
 
 namespace aerosens {
 namespace {
@@ -34,12 +37,18 @@ std::vector<std::string> EstimatesCsvColumns(const Estimates& estimates) {
   for (const char* name : kEkfStateColumns) c.push_back(std::string("ekf_") + name);
   for (int s = 0; s < kNumEkfSensors; ++s)
     c.push_back(std::string("ekf_nis_") + EkfSensorName(static_cast<EkfSensor>(s)));
+  for (int s = 0; s < kNumEkfSensors; ++s)
+    c.push_back(std::string("ekf_nis_ratio_") + EkfSensorName(static_cast<EkfSensor>(s)));
   for (const char* name : kSeriesColumns) c.push_back(std::string("ekf_amae_") + name);
   for (const char* name : kSeriesColumns) c.push_back(std::string("direct_") + name);
   for (const char* name : kSeriesColumns) c.push_back(std::string("ekf_offsets_") + name);
   for (const OffsetSeries& o : estimates.offsets) {
     c.push_back("ekf_offsets_d" + o.name);
     c.push_back("ekf_offsets_d" + o.name + "_sigma");
+  }
+  if (!estimates.offsets.empty()) {
+    for (int s = 0; s < kNumEkfSensors; ++s)
+      c.push_back(std::string("ekf_offsets_nis_ratio_") + EkfSensorName(static_cast<EkfSensor>(s)));
   }
   for (const char* name : kSeriesColumns) c.push_back(std::string("ekf_offsets_amae_") + name);
   return c;
@@ -79,14 +88,26 @@ void WriteEstimatesCsv(const Estimates& e, std::ostream& out) {
   }
   for (const OffsetSeries& o : e.offsets)
     w.Comment("ekf_offsets_d" + o.name + "_prior_sigma: " + FormatDouble(o.prior_sigma));
+  // The windowed NIS ratios (core/estimation/nis_consistency.h) of both filters.
+  const double window_s = NisConsistencyOptions{}.window_s;
+  w.Comment("nis_ratio_window_s: " + FormatDouble(window_s));
+  std::array<std::vector<double>, kNumEkfSensors> ratio, offsets_ratio;
+  for (int s = 0; s < kNumEkfSensors; ++s) {
+    const auto i = static_cast<std::size_t>(s);
+    WindowedNisRatio(e.ekf.t, d.nis[i], kEkfSensorRows[i], window_s, &ratio[i]);
+    if (!e.offsets.empty()) {
+      WindowedNisRatio(e.ekf_offsets.t, od.nis[i], kEkfSensorRows[i], window_s,
+                       &offsets_ratio[i]);
+    }
+  }
 
   w.Cell("t_s");
   for (const std::string& c : EstimatesCsvColumns(e)) w.Cell(c);
   w.EndRow();
 
   constexpr std::size_t kSeries = std::size(kSeriesColumns);
-  constexpr std::size_t kEkfExtra = std::size(kEkfStateColumns) + kNumEkfSensors;
-  const std::size_t offset_columns = 2 * e.offsets.size();
+  constexpr std::size_t kEkfExtra = std::size(kEkfStateColumns) + 2 * kNumEkfSensors;
+  const std::size_t offset_columns = 2 * e.offsets.size() + (e.offsets.empty() ? 0 : kNumEkfSensors);
   const double inf = std::numeric_limits<double>::infinity();
   std::size_t ie = 0, ia = 0, id = 0, io = 0, ioa = 0;
   const EstimateSeries& ekf = e.ekf;
@@ -110,6 +131,7 @@ void WriteEstimatesCsv(const Estimates& e, std::ostream& out) {
         w.Cell((*v)[ie]);
       }
       for (const auto& nis : d.nis) w.Cell(nis[ie]);
+      for (const auto& r : ratio) w.Cell(r[ie]);
       ++ie;
     } else {
       EmptyCells(kSeries + kEkfExtra, &w);
@@ -129,6 +151,9 @@ void WriteEstimatesCsv(const Estimates& e, std::ostream& out) {
       for (const OffsetSeries& o : e.offsets) {
         w.Cell(o.value[io]);
         w.Cell(o.sigma[io]);
+      }
+      if (!e.offsets.empty()) {
+        for (const auto& r : offsets_ratio) w.Cell(r[io]);
       }
       ++io;
     } else {

@@ -16,10 +16,12 @@ struct EstimatorInfo {
   bool uses_model;
 };
 
-inline constexpr std::array<EstimatorInfo, 3> kEstimators = {{
+inline constexpr std::array<EstimatorInfo, 5> kEstimators = {{
     {"direct", "direct", false},
     {"ekf", "EKF", true},
     {"ekf_amae", "EKF+AMAE", true},
+    {"ekf_offsets", "EKF+offsets", true},
+    {"ekf_offsets_amae", "EKF+offsets+AMAE", true},
 }};
 
 // The row of an estimator; nullptr for a name that is not one.

@@ -24,6 +24,18 @@ void WriteMetrics(const WindMetrics& m, JsonWriter* j) {
 
 }  // namespace
 
+std::array<double, kNumParams> TruthParameters(const FlightLog& log) {
+  std::array<double, kNumParams> v;
+  v.fill(std::numeric_limits<double>::quiet_NaN());
+  for (int p = 0; p < kNumParams; ++p) {
+    const auto it =
+        log.metadata.find("truth_" + std::string(kParamNames[static_cast<std::size_t>(p)]));
+    if (it == log.metadata.end()) continue;
+    if (const std::optional<double> x = ParseDouble(it->second)) v[static_cast<std::size_t>(p)] = *x;
+  }
+  return v;
+}
+
 RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft,
                       const EstimatorOptions& options, const MetricsOptions& metrics_options,
                       Estimates* estimates_out) {
@@ -40,12 +52,26 @@ RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft,
   r.estimators["direct"] = ComputeWindMetrics(e.direct, log.truth, t0, metrics_options);
   r.estimators["ekf"] = ComputeWindMetrics(e.ekf, log.truth, t0, metrics_options);
   r.estimators["ekf_amae"] = ComputeWindMetrics(e.ekf_amae, log.truth, t0, metrics_options);
-  // The verdict belongs to the filter: ekf and its AMAE-smoothed output share it.
-  const NisConsistency consistency =
-      AssessNisConsistency(e.ekf.t, e.ekf_diagnostics.nis, t0 + metrics_options.settling_time_s,
-                           metrics_options.consistency);
+  r.estimators["ekf_offsets"] = ComputeWindMetrics(e.ekf_offsets, log.truth, t0, metrics_options);
+  r.estimators["ekf_offsets_amae"] =
+      ComputeWindMetrics(e.ekf_offsets_amae, log.truth, t0, metrics_options);
+  // The verdict and the offsets belong to a filter: its AMAE-smoothed output shares them.
+  const double t_settled = t0 + metrics_options.settling_time_s;
+  const NisConsistency consistency = AssessNisConsistency(
+      e.ekf.t, e.ekf_diagnostics.nis, t_settled, metrics_options.consistency);
   SetNisConsistency(consistency, &r.estimators["ekf"]);
   SetNisConsistency(consistency, &r.estimators["ekf_amae"]);
+  if (e.ekf_offsets.status == "ok") {
+    const NisConsistency offsets_consistency =
+        AssessNisConsistency(e.ekf_offsets.t, e.ekf_offsets_diagnostics.nis, t_settled,
+                             metrics_options.consistency);
+    const std::vector<OffsetSummary> offsets = SummariseOffsets(e, t_settled);
+    const std::array<double, kNumParams> truth_params = TruthParameters(log);
+    for (const char* name : {"ekf_offsets", "ekf_offsets_amae"}) {
+      SetNisConsistency(offsets_consistency, &r.estimators[name]);
+      SetOffsetMetrics(offsets, truth_params, estimator_aircraft, &r.estimators[name]);
+    }
+  }
   for (int s = 0; s < kNumEkfSensors; ++s) {
     r.ekf_mean_nis[EkfSensorName(static_cast<EkfSensor>(s))] =
         e.ekf_diagnostics.mean_nis[static_cast<std::size_t>(s)];

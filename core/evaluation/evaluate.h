@@ -6,6 +6,7 @@
 // EvaluateLog.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -29,6 +30,10 @@ struct RunResult {
   std::string scenario;    // log metadata "scenario" when present
   std::uint64_t seed = 0;  // log metadata "seed" when present
 };
+
+// The truth model's parameters recorded by the simulator in the log's metadata (truth_<name>), NaN
+// for those the log does not have (a real flight, or a log written before they were recorded).
+std::array<double, kNumParams> TruthParameters(const FlightLog& log);
 
 // Runs the estimators and computes their metrics. The log must have truth (InputError otherwise).
 // `estimates` (optional) receives the estimator time series; its buffers are reused, so a caller

@@ -23,7 +23,7 @@ struct MetricInfo {
 };
 
 // In the order of results.csv and the run JSON (docs/file-formats.md).
-inline constexpr std::array<MetricInfo, 34> kMetrics = {{
+inline constexpr std::array<MetricInfo, 54> kMetrics = {{
     {"rmse_hspeed", "m/s", "horizontal speed RMSE", 3, &WindMetrics::rmse_hspeed},
     {"rmse_hdir_deg", "deg", "direction RMSE", 2, &WindMetrics::rmse_hdir_deg},
     {"rmse_vertical", "m/s", "vertical RMSE", 3, &WindMetrics::rmse_vertical},
@@ -69,6 +69,31 @@ inline constexpr std::array<MetricInfo, 34> kMetrics = {{
     {"nis_ratio_accel", "", "accelerometer NIS ratio", 3, &WindMetrics::nis_ratio_accel},
     {"nis_inconsistent", "", "share flagged inconsistent", 2,
      &WindMetrics::nis_inconsistent},
+    {"offset_CL0", "", "CL0 offset estimate", 4, &WindMetrics::offset_CL0},
+    {"offset_CL0_sigma", "", "CL0 offset final sigma", 4, &WindMetrics::offset_CL0_sigma},
+    {"offset_CL0_sigma_ratio", "", "CL0 offset sigma / prior", 3,
+     &WindMetrics::offset_CL0_sigma_ratio},
+    {"offset_CL0_true", "", "CL0 true offset", 4, &WindMetrics::offset_CL0_true},
+    {"offset_CD0", "", "CD0 offset estimate", 5, &WindMetrics::offset_CD0},
+    {"offset_CD0_sigma", "", "CD0 offset final sigma", 5, &WindMetrics::offset_CD0_sigma},
+    {"offset_CD0_sigma_ratio", "", "CD0 offset sigma / prior", 3,
+     &WindMetrics::offset_CD0_sigma_ratio},
+    {"offset_CD0_true", "", "CD0 true offset", 5, &WindMetrics::offset_CD0_true},
+    {"offset_CLalpha", "1/rad", "CLalpha offset estimate", 3, &WindMetrics::offset_CLalpha},
+    {"offset_CLalpha_sigma", "1/rad", "CLalpha offset final sigma", 3, &WindMetrics::offset_CLalpha_sigma},
+    {"offset_CLalpha_sigma_ratio", "", "CLalpha offset sigma / prior", 3,
+     &WindMetrics::offset_CLalpha_sigma_ratio},
+    {"offset_CLalpha_true", "1/rad", "CLalpha true offset", 3, &WindMetrics::offset_CLalpha_true},
+    {"offset_Cm0", "", "Cm0 offset estimate", 4, &WindMetrics::offset_Cm0},
+    {"offset_Cm0_sigma", "", "Cm0 offset final sigma", 4, &WindMetrics::offset_Cm0_sigma},
+    {"offset_Cm0_sigma_ratio", "", "Cm0 offset sigma / prior", 3,
+     &WindMetrics::offset_Cm0_sigma_ratio},
+    {"offset_Cm0_true", "", "Cm0 true offset", 4, &WindMetrics::offset_Cm0_true},
+    {"offset_CYbeta", "1/rad", "CYbeta offset estimate", 3, &WindMetrics::offset_CYbeta},
+    {"offset_CYbeta_sigma", "1/rad", "CYbeta offset final sigma", 3, &WindMetrics::offset_CYbeta_sigma},
+    {"offset_CYbeta_sigma_ratio", "", "CYbeta offset sigma / prior", 3,
+     &WindMetrics::offset_CYbeta_sigma_ratio},
+    {"offset_CYbeta_true", "1/rad", "CYbeta true offset", 3, &WindMetrics::offset_CYbeta_true},
 }};
 inline constexpr std::size_t kNumMetrics = kMetrics.size();
 

@@ -67,6 +67,42 @@ void SetNisConsistency(const NisConsistency& c, WindMetrics* m) {
   m->nis_inconsistent = c.verdict == "ok" ? 0.0 : 1.0;
 }
 
+void SetOffsetMetrics(const std::vector<OffsetSummary>& offsets,
+                      const std::array<double, kNumParams>& truth_params,
+                      const Aircraft& estimator_aircraft, WindMetrics* m) {
+  if (m->status != "ok" && m->status != "no_data") return;
+  struct Fields {
+    const char* name;
+    double WindMetrics::*mean;
+    double WindMetrics::*sigma;
+    double WindMetrics::*ratio;
+    double WindMetrics::*truth;
+  };
+  static constexpr Fields kFields[] = {
+      {"CL0", &WindMetrics::offset_CL0, &WindMetrics::offset_CL0_sigma,
+       &WindMetrics::offset_CL0_sigma_ratio, &WindMetrics::offset_CL0_true},
+      {"CD0", &WindMetrics::offset_CD0, &WindMetrics::offset_CD0_sigma,
+       &WindMetrics::offset_CD0_sigma_ratio, &WindMetrics::offset_CD0_true},
+      {"CLalpha", &WindMetrics::offset_CLalpha, &WindMetrics::offset_CLalpha_sigma,
+       &WindMetrics::offset_CLalpha_sigma_ratio, &WindMetrics::offset_CLalpha_true},
+      {"Cm0", &WindMetrics::offset_Cm0, &WindMetrics::offset_Cm0_sigma,
+       &WindMetrics::offset_Cm0_sigma_ratio, &WindMetrics::offset_Cm0_true},
+      {"CYbeta", &WindMetrics::offset_CYbeta, &WindMetrics::offset_CYbeta_sigma,
+       &WindMetrics::offset_CYbeta_sigma_ratio, &WindMetrics::offset_CYbeta_true},
+  };
+  for (const OffsetSummary& o : offsets) {
+    for (const Fields& f : kFields) {
+      if (o.name != f.name) continue;
+      m->*f.mean = o.mean_after_settling;
+      m->*f.sigma = o.final_sigma;
+      m->*f.ratio = o.final_sigma / o.prior_sigma;
+      const int p = ParamFromNameOrThrow(o.name, "offset");
+      m->*f.truth =
+          truth_params[static_cast<std::size_t>(p)] - estimator_aircraft.params[p];
+    }
+  }
+}
+
 double WrapDeg180(double a) {
   a = std::remainder(a, 360.0);
   if (a <= -180.0) a += 360.0;

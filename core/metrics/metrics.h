@@ -19,9 +19,12 @@
 // series with no settled sample (status "no_data").
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 
+#include "core/aircraft/aircraft.h"
+#include "core/aircraft/parameters.h"
 #include "core/estimation/nis_consistency.h"
 #include "core/estimation/run_estimators.h"
 #include "core/flight_log/flight_log.h"
@@ -86,6 +89,30 @@ struct WindMetrics {
   double nis_ratio_attitude = 0.0;
   double nis_ratio_accel = 0.0;
   double nis_inconsistent = 0.0;
+  // Coefficient offsets of an estimator with offset states (NaN otherwise, and for an offset it
+  // does not estimate): the mean estimate after settling, its final 1-sigma, that sigma over the
+  // prior's (near 1: the flight did not teach the filter the offset), and the true offset, truth
+  // minus estimator model, when the log's metadata has the truth model (truth_<name>).
+  double offset_CL0 = 0.0;
+  double offset_CL0_sigma = 0.0;
+  double offset_CL0_sigma_ratio = 0.0;
+  double offset_CL0_true = 0.0;
+  double offset_CD0 = 0.0;
+  double offset_CD0_sigma = 0.0;
+  double offset_CD0_sigma_ratio = 0.0;
+  double offset_CD0_true = 0.0;
+  double offset_CLalpha = 0.0;
+  double offset_CLalpha_sigma = 0.0;
+  double offset_CLalpha_sigma_ratio = 0.0;
+  double offset_CLalpha_true = 0.0;
+  double offset_Cm0 = 0.0;
+  double offset_Cm0_sigma = 0.0;
+  double offset_Cm0_sigma_ratio = 0.0;
+  double offset_Cm0_true = 0.0;
+  double offset_CYbeta = 0.0;
+  double offset_CYbeta_sigma = 0.0;
+  double offset_CYbeta_sigma_ratio = 0.0;
+  double offset_CYbeta_true = 0.0;
   std::int64_t samples = 0;      // settled samples used
   std::int64_t samples_all = 0;  // samples used over the whole run
   std::string status = "ok";
@@ -102,6 +129,12 @@ WindMetrics ComputeWindMetrics(const EstimateSeries& estimate, const TruthStream
 // The NIS fields and the consistency verdict of *m from a filter's verdict (nothing when the
 // estimate's status is not ok).
 void SetNisConsistency(const NisConsistency& consistency, WindMetrics* m);
+
+// The offset fields of *m from the run's offset summaries and, where known, the truth model's
+// values (`truth_params`, NaN where unknown) and the estimator model's.
+void SetOffsetMetrics(const std::vector<OffsetSummary>& offsets,
+                      const std::array<double, kNumParams>& truth_params,
+                      const Aircraft& estimator_aircraft, WindMetrics* m);
 
 // Small statistics helpers (exposed for tests and reports).
 double Rmse(const std::vector<double>& errors);  // NaN when empty

@@ -49,7 +49,7 @@ TEST(StudySpec, LevelsFromToStepAreTheWrittenDecimals) {
   EXPECT_EQ(s.factors[0].target, FactorTarget::kEstimatorCoefficient);
   EXPECT_EQ(s.factors[0].mode, FactorMode::kAbsolute);
   EXPECT_EQ(s.replications, 1);
-  EXPECT_EQ(s.estimators, (std::vector<std::string>{"direct", "ekf", "ekf_amae"}));
+  EXPECT_EQ(s.estimators, (std::vector<std::string>{"direct", "ekf", "ekf_amae", "ekf_offsets", "ekf_offsets_amae"}));
 }
 
 TEST(StudySpec, FactorTargets) {

@@ -13,6 +13,7 @@
 
 #include "core/common/csv.h"
 #include "core/common/error.h"
+#include "core/estimation/estimator_table.h"
 #include "sweeps/analysis.h"
 #include "sweeps/engine.h"
 #include "sweeps/result_store.h"
@@ -128,7 +129,7 @@ TEST(Study, RealRunsWithCoefficientAndPathFactors) {
   EXPECT_EQ(NoWall(dir / "t1" / "results.csv"), NoWall(dir / "t2" / "results.csv"));
 
   const auto rows = ReadRows(dir / "t1" / "results.csv");
-  ASSERT_EQ(rows.size(), 4u * 2u * 3u);
+  ASSERT_EQ(rows.size(), 4u * 2u * kEstimators.size());
   for (const auto& [key, row] : rows) EXPECT_EQ(row.status, "ok") << std::get<2>(key);
   for (const auto seed : plan.seeds) {
     const std::string sd = std::to_string(seed);

@@ -58,7 +58,17 @@ TEST(EstimatesCsv, ColumnsRowsAndValuesReadBack) {
   EXPECT_EQ(in.Double(ekf_wn), 1.0);
   EXPECT_TRUE(std::isnan(in.Double(nis_gnss)));
   EXPECT_EQ(in.Double(amae_wd), 2.0);
-  int rows = 2;
+  // The windowed ratio: trailing mean NIS over the group's rows (gnss: 3; the window of 10 s holds
+  // every step here), NaN before the first fusion.
+  const std::size_t ratio_gnss = in.RequireColumn("ekf_nis_ratio_gnss");
+  const std::size_t ratio_airspeed = in.RequireColumn("ekf_nis_ratio_airspeed");
+  EXPECT_TRUE(std::isnan(in.Double(ratio_gnss)));
+  ASSERT_TRUE(in.Next());
+  EXPECT_DOUBLE_EQ(in.Double(ratio_gnss), 2.5 / 3.0);
+  EXPECT_DOUBLE_EQ(in.Double(ratio_airspeed), 2.5);
+  ASSERT_TRUE(in.Next());
+  EXPECT_DOUBLE_EQ(in.Double(ratio_gnss), (2.5 + 3.5) / 2.0 / 3.0);
+  int rows = 4;
   while (in.Next()) ++rows;
   EXPECT_EQ(rows, 4);
   bool has_status = false;

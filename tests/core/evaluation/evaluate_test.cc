@@ -173,6 +173,36 @@ TEST_F(EvaluateTest, ConsistencyVerdictFlagsModelErrorsOnly) {
   }
 }
 
+// ekf_offsets in the run metrics: the true offset comes from the truth model the simulator records
+// in the log, the estimate reaches it, and the wind errors stay those of a right model.
+TEST_F(EvaluateTest, OffsetsFilterLearnsTheModelErrorAndKeepsTheWindRight) {
+  const Aircraft nominal = logs_->at("steady").scenario.truth_aircraft;
+  Aircraft wrong = nominal;
+  wrong.Set("CL0", nominal.Get("CL0") + 0.06);
+  wrong.Set("CD0", nominal.Get("CD0") + 0.004);
+  for (const FlightLog& log : logs_->at("steady").logs) {
+    EXPECT_EQ(TruthParameters(log)[kCL0], nominal.Get("CL0"));
+    const RunResult right = EvaluateLog(log, nominal, DefaultEstimatorOptions(), MetricsOptions{});
+    const RunResult r = EvaluateLog(log, wrong, DefaultEstimatorOptions(), MetricsOptions{});
+    const WindMetrics& m = r.estimators.at("ekf_offsets");
+    ASSERT_EQ(m.status, "ok") << m.reason;
+    EXPECT_NEAR(m.offset_CL0_true, -0.06, 1e-12);
+    EXPECT_NEAR(m.offset_CD0_true, -0.004, 1e-12);
+    EXPECT_NEAR(m.offset_CL0, -0.06, 0.005);
+    EXPECT_NEAR(m.offset_CD0, -0.004, 0.0005);
+    EXPECT_LT(m.offset_CL0_sigma_ratio, 0.1);
+    EXPECT_TRUE(std::isnan(m.offset_CLalpha));  // not estimated by default
+    EXPECT_EQ(r.estimators.at("ekf_offsets_amae").offset_CL0, m.offset_CL0);
+    // The plain EKF pays for the error; the offsets filter stays within 15 % of the right model.
+    const WindMetrics& plain_right = right.estimators.at("ekf");
+    EXPECT_GT(r.estimators.at("ekf").rmse_hspeed, 3.0 * plain_right.rmse_hspeed);
+    EXPECT_LT(m.rmse_hspeed, 1.15 * plain_right.rmse_hspeed);
+    EXPECT_LT(m.rmse_vertical, 1.15 * plain_right.rmse_vertical);
+    EXPECT_EQ(m.consistency, "ok");
+    EXPECT_TRUE(std::isnan(r.estimators.at("ekf").offset_CL0));
+  }
+}
+
 TEST_F(EvaluateTest, ResultJsonHasTheDocumentedForm) {
   const ScenarioLogs& s = logs_->at("abrupt");
   const RunResult r = EvaluateLog(s.logs.front(), s.scenario.truth_aircraft,
