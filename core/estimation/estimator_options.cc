@@ -104,6 +104,7 @@ void ParseDirect(const ConfigNode& node, DirectOptions* o) {
 // coefficients mapping replaces the default set: exactly the coefficients it names are estimated.
 void ParseOffsets(const ConfigNode& node, OffsetOptions* o) {
   node.Read("enabled", &o->enabled);
+  node.ReadInRange("max_prediction_step_s", &o->max_prediction_step_s, 1e-4, 0.1);
   if (auto coefficients = node.OptionalChild("coefficients")) {
     if (!coefficients->IsMap()) {
       node.Fail("coefficients",
@@ -231,6 +232,8 @@ std::string ValidateEstimatorOptions(const EstimatorOptions& o) {
   }
   if (f.enabled && f.Count() == 0)
     return "offsets.enabled: no coefficient is estimated (list one or disable the offsets)";
+  if (!(f.max_prediction_step_s >= 1e-4 && f.max_prediction_step_s <= 0.1))
+    return "offsets.max_prediction_step_s: must be in [1e-4, 0.1] s";
   return "";
 }
 

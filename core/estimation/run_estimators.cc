@@ -376,10 +376,12 @@ void RunEkf(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& op
   RunEkfT<0>(log, aircraft, options, none, out, diag, nullptr);
 }
 
-void RunEkfOffsets(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& options,
+void RunEkfOffsets(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& ekf_options,
                    const OffsetOptions& offsets, EstimateSeries* out, EkfDiagnostics* diag,
                    std::vector<OffsetSeries>* offset_series) {
   CheckEstimatorInputs(log);
+  EkfOptions options = ekf_options;
+  options.max_prediction_step_s = offsets.max_prediction_step_s;
   CheckOptions(options, offsets);
   switch (offsets.Count()) {
     case 1:

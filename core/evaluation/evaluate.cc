@@ -1,6 +1,9 @@
 #include "core/evaluation/evaluate.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <optional>
 
 #include "core/common/csv.h"
 #include "core/common/error.h"
@@ -37,7 +40,7 @@ std::array<double, kNumParams> TruthParameters(const FlightLog& log) {
 }
 
 RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft,
-                      const EstimatorOptions& options, const MetricsOptions& metrics_options,
+                      const EstimatorOptions& options, const MetricsOptions& requested_metrics,
                       Estimates* estimates_out) {
   if (!log.has_truth()) {
     throw InputError(
@@ -48,6 +51,16 @@ RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft,
   Estimates& e = estimates_out ? *estimates_out : local;
   RunEstimatorsInto(log, estimator_aircraft, options, &e);
   const double t0 = log.ins.t.front();
+  // A scenario's metrics_start_s (a calibration block) moves the start of the metrics further.
+  MetricsOptions metrics_options = requested_metrics;
+  if (auto it = log.metadata.find("metrics_start_s"); it != log.metadata.end()) {
+    const std::optional<double> start = ParseDouble(it->second);
+    if (!start || !std::isfinite(*start) || *start < 0.0) {
+      throw InputError("flight log metadata metrics_start_s: '" + it->second +
+                       "' is not a non-negative number");
+    }
+    metrics_options.settling_time_s = std::max(metrics_options.settling_time_s, *start - t0);
+  }
   RunResult r;
   r.estimators["direct"] = ComputeWindMetrics(e.direct, log.truth, t0, metrics_options);
   r.estimators["ekf"] = ComputeWindMetrics(e.ekf, log.truth, t0, metrics_options);

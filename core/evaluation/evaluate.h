@@ -36,6 +36,8 @@ struct RunResult {
 std::array<double, kNumParams> TruthParameters(const FlightLog& log);
 
 // Runs the estimators and computes their metrics. The log must have truth (InputError otherwise).
+// The metrics start after metrics_options.settling_time_s, or at the log's metadata
+// metrics_start_s (a scenario's calibration block) when that is later.
 // `estimates` (optional) receives the estimator time series; its buffers are reused, so a caller
 // evaluating many logs (a sweep thread) should pass the same object each time.
 RunResult EvaluateLog(const FlightLog& log_with_truth, const Aircraft& estimator_aircraft,

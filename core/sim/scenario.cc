@@ -76,7 +76,11 @@ Scenario ParseScenario(const ConfigNode& node) {
     sim->ReadPositive("airspeed_m_s", &s.sim.airspeed_m_s);
     sim->ReadInRange("altitude_m", &s.sim.altitude_m, 1.0, 10999.0);
     sim->ReadAngleDeg("heading_deg", &s.sim.heading_rad);
+    sim->ReadInRange("metrics_start_s", &s.sim.metrics_start_s, 0.0, 1e9);
     sim->CheckNoUnknownKeys();
+    if (s.sim.metrics_start_s >= s.sim.duration_s)
+      sim->Fail("metrics_start_s", "must be less than duration_s (" +
+                                       FormatDouble(s.sim.duration_s) + " s)");
     if (s.sim.duration_s / s.sim.dt_s > 1e9)
       sim->Fail("duration_s", "more than 1e9 integration steps");
   }

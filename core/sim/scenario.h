@@ -29,6 +29,10 @@ struct SimOptions {
   double airspeed_m_s = 16.8;  // m/s, set point and trim airspeed
   double altitude_m = 50.0;    // m, set point and trim altitude (above ground = above sea level)
   double heading_rad = 0.0;    // rad (config key heading_deg), initial heading command
+  // s, >= 0, < duration_s: the metrics of a run on this scenario exclude the samples before this
+  // time (a calibration block at the start of a survey flight), on top of the settling time. The
+  // simulator records it in the log's metadata (metrics_start_s).
+  double metrics_start_s = 0.0;
 };
 
 struct Scenario {

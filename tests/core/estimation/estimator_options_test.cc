@@ -80,6 +80,7 @@ TEST(EstimatorOptions, DefaultOffsetsAreCL0AndCD0) {
   EXPECT_EQ(o.offsets.Count(), 2);
   EXPECT_TRUE(o.offsets.coefficients[0].estimated);  // CL0
   EXPECT_TRUE(o.offsets.coefficients[1].estimated);  // CD0
+  EXPECT_EQ(o.offsets.max_prediction_step_s, 0.005);
   EXPECT_EQ(OffsetCoefficientName(0), "CL0");
   EXPECT_EQ(OffsetCoefficientName(4), "CYbeta");
 }

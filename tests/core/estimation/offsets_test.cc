@@ -57,7 +57,7 @@ const FlightLog& IdentificationLog() {
 TEST(EkfOffsets, ConvergeToTheModelErrorOnTheIdentificationLog) {
   const FlightLog& log = IdentificationLog();
   EstimatorOptions options;
-  options.ekf.max_prediction_step_s = 0.001;
+  options.offsets.max_prediction_step_s = 0.001;
   const Estimates e = RunEstimators(log, WrongModel(Identification().truth_aircraft), options);
   ASSERT_EQ(e.ekf_offsets.status, "ok") << e.ekf_offsets.reason;
   ASSERT_EQ(e.offsets.size(), 2u);
@@ -83,14 +83,16 @@ TEST(EkfOffsets, ConvergeToTheModelErrorOnTheIdentificationLog) {
   EXPECT_GT(summary[0].samples_after_settling, 5000u);
 }
 
-// With the default 10 ms forward-Euler prediction the maneuvers' fast dynamics leave a prediction
-// error that the offsets absorb: measured with the true model, CL0 +0.010 and CD0 +0.0009 (20 and
-// 25 % of the errors here; 1 ms sub-steps cut it to 0.0006 and 0.0002). The offsets still remove
-// most of the model error from the wind.
-TEST(EkfOffsets, DefaultPredictionStepLeavesAManeuverBias) {
+// With a 10 ms forward-Euler prediction (the plain EKF's step) the maneuvers' fast dynamics leave a
+// prediction error that the offsets absorb: measured with the true model, CL0 +0.010 and CD0
+// +0.0009 (20 and 25 % of the errors here; 1 ms sub-steps cut it to 0.0006 and 0.0002; hence the
+// offsets filter's default sub-step of 5 ms). The offsets still remove most of the model error from
+// the wind.
+TEST(EkfOffsets, TenMillisecondPredictionLeavesAManeuverBias) {
   const FlightLog& log = IdentificationLog();
-  const Estimates e =
-      RunEstimators(log, WrongModel(Identification().truth_aircraft), EstimatorOptions{});
+  EstimatorOptions options;
+  options.offsets.max_prediction_step_s = 0.01;
+  const Estimates e = RunEstimators(log, WrongModel(Identification().truth_aircraft), options);
   ASSERT_EQ(e.ekf_offsets.status, "ok") << e.ekf_offsets.reason;
   EXPECT_NEAR(Find(e, "CL0").value.back(), -kCL0Error, 0.3 * kCL0Error);
   EXPECT_NEAR(Find(e, "CD0").value.back(), -kCD0Error, 0.35 * kCD0Error);
