@@ -74,12 +74,13 @@ RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft,
       e.ekf.t, e.ekf_diagnostics.nis, t_settled, metrics_options.consistency);
   SetNisConsistency(consistency, &r.estimators["ekf"]);
   SetNisConsistency(consistency, &r.estimators["ekf_amae"]);
+  const std::array<double, kNumParams> truth_params = TruthParameters(log);
+  for (auto& [name, m] : r.estimators) SetLiftErrorShare(truth_params, estimator_aircraft, &m);
   if (e.ekf_offsets.status == "ok") {
     const NisConsistency offsets_consistency =
         AssessNisConsistency(e.ekf_offsets.t, e.ekf_offsets_diagnostics.nis, t_settled,
                              metrics_options.consistency);
     const std::vector<OffsetSummary> offsets = SummariseOffsets(e, t_settled);
-    const std::array<double, kNumParams> truth_params = TruthParameters(log);
     for (const char* name : {"ekf_offsets", "ekf_offsets_amae"}) {
       SetNisConsistency(offsets_consistency, &r.estimators[name]);
       SetOffsetMetrics(offsets, truth_params, estimator_aircraft, &r.estimators[name]);

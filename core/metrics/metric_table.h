@@ -23,7 +23,7 @@ struct MetricInfo {
 };
 
 // In the order of results.csv and the run JSON (docs/file-formats.md).
-inline constexpr std::array<MetricInfo, 54> kMetrics = {{
+inline constexpr std::array<MetricInfo, 55> kMetrics = {{
     {"rmse_hspeed", "m/s", "horizontal speed RMSE", 3, &WindMetrics::rmse_hspeed},
     {"rmse_hdir_deg", "deg", "direction RMSE", 2, &WindMetrics::rmse_hdir_deg},
     {"rmse_vertical", "m/s", "vertical RMSE", 3, &WindMetrics::rmse_vertical},
@@ -69,6 +69,8 @@ inline constexpr std::array<MetricInfo, 54> kMetrics = {{
     {"nis_ratio_accel", "", "accelerometer NIS ratio", 3, &WindMetrics::nis_ratio_accel},
     {"nis_inconsistent", "", "share flagged inconsistent", 2,
      &WindMetrics::nis_inconsistent},
+    {"lift_error_alpha_share", "", "share of the CL0 error taken by alpha", 3,
+     &WindMetrics::lift_error_alpha_share},
     {"offset_CL0", "", "CL0 offset estimate", 4, &WindMetrics::offset_CL0},
     {"offset_CL0_sigma", "", "CL0 offset final sigma", 4, &WindMetrics::offset_CL0_sigma},
     {"offset_CL0_sigma_ratio", "", "CL0 offset sigma / prior", 3,

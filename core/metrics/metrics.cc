@@ -103,6 +103,14 @@ void SetOffsetMetrics(const std::vector<OffsetSummary>& offsets,
   }
 }
 
+void SetLiftErrorShare(const std::array<double, kNumParams>& truth_params,
+                       const Aircraft& estimator_aircraft, WindMetrics* m) {
+  const double cl0_error = estimator_aircraft.params[kCL0] - truth_params[kCL0];
+  if (!std::isfinite(cl0_error) || std::abs(cl0_error) < 1e-9) return;
+  const double d_alpha_rad = (m->mean_alpha_deg - m->true_mean_alpha_deg) * kDegToRad;
+  m->lift_error_alpha_share = d_alpha_rad * estimator_aircraft.params[kCLalpha] / -cl0_error;
+}
+
 double WrapDeg180(double a) {
   a = std::remainder(a, 360.0);
   if (a <= -180.0) a += 360.0;

@@ -89,6 +89,11 @@ struct WindMetrics {
   double nis_ratio_attitude = 0.0;
   double nis_ratio_accel = 0.0;
   double nis_inconsistent = 0.0;
+  // The share of a lift error that the angle of attack takes: (mean estimated alpha - true mean
+  // alpha) CLalpha / -(CL0 - true CL0), with the estimator model's CL0 and CLalpha and the truth
+  // model's CL0 (log metadata truth_CL0). 1 when alpha absorbs the whole CL0 error, 0 when the
+  // airspeed (dynamic pressure) does; NaN without a CL0 error or without the truth model.
+  double lift_error_alpha_share = 0.0;
   // Coefficient offsets of an estimator with offset states (NaN otherwise, and for an offset it
   // does not estimate): the mean estimate after settling, its final 1-sigma, that sigma over the
   // prior's (near 1: the flight did not teach the filter the offset), and the true offset, truth
@@ -135,6 +140,10 @@ void SetNisConsistency(const NisConsistency& consistency, WindMetrics* m);
 void SetOffsetMetrics(const std::vector<OffsetSummary>& offsets,
                       const std::array<double, kNumParams>& truth_params,
                       const Aircraft& estimator_aircraft, WindMetrics* m);
+
+// lift_error_alpha_share of *m (see WindMetrics); NaN when |CL0 error| < 1e-9 or a value is unknown.
+void SetLiftErrorShare(const std::array<double, kNumParams>& truth_params,
+                       const Aircraft& estimator_aircraft, WindMetrics* m);
 
 // Small statistics helpers (exposed for tests and reports).
 double Rmse(const std::vector<double>& errors);  // NaN when empty
