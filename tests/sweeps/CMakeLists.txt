@@ -36,3 +36,6 @@ endif()
 
 # The golden study: results.csv compared value for value with tests/data/golden/results.golden.csv.
 aerosens_add_test(sweeps_golden_study_test SOURCES golden_study_test.cc LIBS aerosens::sweeps)
+
+# Every shipped config loads; the documented studies plan their designs.
+aerosens_add_test(sweeps_shipped_configs_test SOURCES shipped_configs_test.cc LIBS aerosens::sweeps)

@@ -83,6 +83,28 @@ TEST(Metrics, ProfileAndTotalWindAreSeparate) {
   EXPECT_NEAR(m.rmse_profile_wind_vector_all, 0.5, 1e-12);
 }
 
+TEST(Metrics, LiftErrorShareIsTheAlphaChangeOverTheCL0Error) {
+  // CL0 is 0.05 too high in the estimator's model (CLalpha 4): if alpha took all of it, it would be
+  // 0.05 / 4 rad lower than the truth; half of that gives a share of 0.5.
+  Aircraft model;
+  model.params[kCL0] = 0.1;
+  model.params[kCLalpha] = 4.0;
+  std::array<double, kNumParams> truth;
+  truth.fill(std::nan(""));
+  truth[kCL0] = 0.05;
+  WindMetrics m;
+  m.true_mean_alpha_deg = 3.0;
+  m.mean_alpha_deg = 3.0 - 0.5 * 0.05 / 4.0 * kRadToDeg;
+  m.lift_error_alpha_share = std::nan("");
+  SetLiftErrorShare(truth, model, &m);
+  EXPECT_NEAR(m.lift_error_alpha_share, 0.5, 1e-12);
+  // No CL0 error, or no truth model: undefined.
+  truth[kCL0] = 0.1;
+  m.lift_error_alpha_share = std::nan("");
+  SetLiftErrorShare(truth, model, &m);
+  EXPECT_TRUE(std::isnan(m.lift_error_alpha_share));
+}
+
 TEST(Metrics, WindVectorErrorSeesADirectionErrorThatTheSpeedHides) {
   // The estimate has the true speed (5 m/s) but points 100 degrees off: the speed RMSE is zero, the
   // vector error is the chord 2 * 5 * sin(50 deg), and each component's RMSE is its own offset.
