@@ -6,9 +6,10 @@
 #   CL0      -0.15 to +0.15 in steps of 0.03
 #   CLalpha  -1 to +4 in steps of 1 (per rad)
 #   CD0      -0.010 to +0.010 in steps of 0.002
-# The steady (level, unexcited) scenario is the second value of the scenario factor, at zero error;
-# the same coefficient levels in the steady scenario are those of configs/sweeps/study.yaml, whose
-# default estimator set includes ekf_offsets. 16 seeds per point, common random numbers.
+# The steady (level, unexcited) scenario is the second value of the scenario factor, at zero error
+# (an OAT design moves one factor at a time from the nominal point, the survey); the same coefficient
+# levels in the steady scenario are those of configs/sweeps/study.yaml (add ekf_offsets to its
+# estimators). 16 seeds per point, common random numbers.
 # 28 points, 448 runs; about a minute and a half on 2 cores.
 # Run: aerosens sweep configs/sweeps/robust_study.yaml -o out/robust && aerosens report out/robust
 # Results and their reading: docs/method.md §6.3.

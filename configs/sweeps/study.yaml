@@ -15,6 +15,10 @@ description: METHOD.md §10 - four scenarios with the nominal model; CL0, CLalph
 seed: 2024
 replications: 16
 settling_time_s: 10          # s, metrics exclude the first 10 s of each 90 s flight (filter convergence)
+# The estimators of the study. The EKF with coefficient-offset states (ekf_offsets, ekf_offsets_amae)
+# is left out to keep this study, the main job of `make demo`, under 10 s on 2 cores; add it here to
+# see it remove the model error, or run configs/sweeps/robust_study.yaml (docs/method.md 6.3).
+estimators: [direct, ekf, ekf_amae]
 design:
   type: oat
 factors:
