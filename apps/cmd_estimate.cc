@@ -12,8 +12,10 @@
 #include "core/common/error.h"
 #include "core/estimation/default_configs.h"
 #include "core/estimation/estimates_csv.h"
+#include "core/estimation/nis_consistency.h"
 #include "core/estimation/run_estimators.h"
 #include "core/math/types.h"
+#include "core/metrics/metrics.h"
 #include "core/ulog/load_flight_log.h"
 
 namespace aerosens::cli {
@@ -28,7 +30,7 @@ struct EstimateArgs {
 };
 
 void PrintSeriesSummary(const char* name, const EstimateSeries& s) {
-  std::printf("%-9s %-11s", name, s.status.c_str());
+  std::printf("%-16s %-11s", name, s.status.c_str());
   if (s.size() > 0 && s.status != "unavailable") {
     double wn = 0.0, we = 0.0, wd = 0.0;
     for (std::size_t i = 0; i < s.size(); ++i) {
@@ -77,6 +79,34 @@ int RunEstimate(const EstimateArgs& args) {
   PrintSeriesSummary("ekf", e.ekf);
   PrintSeriesSummary("ekf_amae", e.ekf_amae);
   PrintSeriesSummary("direct", e.direct);
+  PrintSeriesSummary("ekf_offsets", e.ekf_offsets);
+  PrintSeriesSummary("ekf_offsets_amae", e.ekf_offsets_amae);
+  if (e.ekf_offsets.status == "ok" && e.ekf_offsets.size() > 0) {
+    // The offsets at the end of the log, with their sigma against the prior's (a real log has no
+    // truth: whether the flight taught the filter an offset is the sigma ratio).
+    std::printf("offsets   ");
+    for (const OffsetSeries& o : e.offsets) {
+      std::printf(" %s %.5g +- %.2g (sigma / prior %.3f)", o.name.c_str(), o.value.back(),
+                  o.sigma.back(), o.sigma.back() / o.prior_sigma);
+    }
+    std::printf(" at t = %.2f s\n", e.ekf_offsets.t.back());
+  }
+  for (const auto& [name, diag] :
+       {std::pair<const char*, const EkfDiagnostics*>{"ekf", &e.ekf_diagnostics},
+        {"ekf_offsets", &e.ekf_offsets_diagnostics}}) {
+    const EstimateSeries& series = diag == &e.ekf_diagnostics ? e.ekf : e.ekf_offsets;
+    if (series.status != "ok") continue;
+    const double settling_s = MetricsOptions{}.settling_time_s;
+    const NisConsistency c = AssessNisConsistency(series.t, diag->nis, series.t.front() + settling_s,
+                                                  NisConsistencyOptions{});
+    std::printf("%-16s consistency %s (NIS ratios after the first %.0f s:", name, c.verdict.c_str(),
+                settling_s);
+    for (int s = 0; s < kNumEkfSensors; ++s) {
+      std::printf(" %s %.2f", EkfSensorName(static_cast<EkfSensor>(s)),
+                  c.ratio[static_cast<std::size_t>(s)]);
+    }
+    std::printf(")\n");
+  }
   std::printf("ekf NIS    ");
   for (int s = 0; s < kNumEkfSensors; ++s) {
     std::printf("%s %.2f  ", EkfSensorName(static_cast<EkfSensor>(s)),
