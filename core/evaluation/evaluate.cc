@@ -75,7 +75,10 @@ RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft,
   SetNisConsistency(consistency, &r.estimators["ekf"]);
   SetNisConsistency(consistency, &r.estimators["ekf_amae"]);
   const std::array<double, kNumParams> truth_params = TruthParameters(log);
-  for (auto& [name, m] : r.estimators) SetLiftErrorShare(truth_params, estimator_aircraft, &m);
+  for (auto& [name, m] : r.estimators) {
+    const EstimatorInfo* info = FindEstimator(name);
+    if (info != nullptr && info->uses_model) SetLiftErrorShare(truth_params, estimator_aircraft, &m);
+  }
   if (e.ekf_offsets.status == "ok") {
     const NisConsistency offsets_consistency =
         AssessNisConsistency(e.ekf_offsets.t, e.ekf_offsets_diagnostics.nis, t_settled,
