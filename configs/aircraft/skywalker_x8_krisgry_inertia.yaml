@@ -1,7 +1,7 @@
 # Skywalker X8 as published with Gryte et al., ICUAS 2018 (companion code krisgry/x8, x8_param.mat),
 # with the pitch coefficients adjusted to flight experience as in that code, the quadratic drag terms,
 # and the Aerosonde-style propeller model (Beard & McLain). Lateral zero terms are zero by symmetry there.
-# Inertia: the rough estimate of krisgry/x8 (Jxz > Jy is implausible; X8_REFERENCE.md).
+# Inertia: the rough estimate of krisgry/x8 (Jxz > Jy is implausible for this airframe).
 # The published trim (krisgry/x8 simX8.m) for this set: V = 18 m/s, h = 200 m with rho = 1.2250 kg/m^3,
 # elevator 0.0370 rad, throttle 0.1219, theta = alpha = 0.0308 rad.
 format_version: 1

@@ -1,11 +1,12 @@
-# The study's flying wing (METHOD.md §2): geometry and mass of the study platform, the wind-tunnel
+# The study's flying wing (docs/method.md §2): geometry and mass of the study platform, the wind-tunnel
 # coefficients the study tabulates (Skywalker X8 data), and the damping derivatives and inertia that the
 # study leaves open, taken from the published Skywalker X8 model.
 # Sources:
-#   [M]  shared/METHOD.md §2 (coefficient table and geometry of Cheng et al.)
+#   [M]  Cheng, Ma, Fu, Tao, Guo, "Onboard Wind Estimation for Small UAVs Equipped with Low-Cost
+#        Sensors: An Aerodynamic Model-Integrated Filtering Approach": coefficient table and geometry
 #   [G]  Gryte et al., "Aerodynamic modeling of the Skywalker X8 fixed-wing UAV", ICUAS 2018,
 #        companion code krisgry/x8, x8_param.mat (damping derivatives)
-#   [F]  rukleiven/fcat, skywalker8.py (NTNU): inertia (X8_REFERENCE.md prefers these over [G])
+#   [F]  rukleiven/fcat, skywalker8.py (NTNU): inertia (preferred over [G], whose Jxz > Jy is implausible)
 format_version: 1
 name: study_flying_wing
 mass_kg: 4.00            # [M]
@@ -19,7 +20,7 @@ geometry:                # [M]
   b_m: 2.10
   cbar_m: 0.42
 propulsion:
-  model: linear          # T = T_p delta_p (METHOD.md §2)
+  model: linear          # T = T_p delta_p (docs/method.md §2)
   # T_p is left open by the source. 10 N puts the 16.8 m/s trim throttle near 0.4 (drag about 4 N),
   # leaving headroom for the autopilot in climbs and gusts.
   T_p_N: 10.0

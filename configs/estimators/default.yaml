@@ -1,9 +1,9 @@
 # Default wind-estimator settings (docs/method.md explains every value; keys in docs/config-reference.md).
-# EKF of METHOD.md §6, AMAE of §7, direct calculation of §8.
+# EKF of docs/method.md §6, AMAE of §7, direct calculation of §8.
 format_version: 1
 name: default
 ekf:
-  # R: 1-sigma of each observation row = the sensor sigmas of METHOD.md §3.
+  # R: 1-sigma of each observation row = the sensor sigmas of docs/method.md §3.
   measurement_noise:
     gnss_vn_m_s: 0.3
     gnss_ve_m_s: 0.3

@@ -8,7 +8,7 @@
 format_version: 1
 name: trust_airspeed
 ekf:
-  # R: 1-sigma of each observation row = the sensor sigmas of METHOD.md §3.
+  # R: 1-sigma of each observation row = the sensor sigmas of docs/method.md §3.
   measurement_noise:
     gnss_vn_m_s: 0.3
     gnss_ve_m_s: 0.3

@@ -3,7 +3,8 @@
 # amounts of the refit study: CL0 +0.10, CLalpha -1.0 per rad, CD0 +0.008. Everything else is the study
 # aircraft. `aerosens fit configs/identification/refit_study.yaml` starts from this file.
 # Sources of the unchanged values:
-#   [M]  shared/METHOD.md §2 (coefficient table and geometry of Cheng et al.)
+#   [M]  Cheng, Ma, Fu, Tao, Guo, "Onboard Wind Estimation for Small UAVs Equipped with Low-Cost
+#        Sensors: An Aerodynamic Model-Integrated Filtering Approach": coefficient table and geometry
 #   [G]  Gryte et al., "Aerodynamic modeling of the Skywalker X8 fixed-wing UAV", ICUAS 2018,
 #        companion code krisgry/x8, x8_param.mat (damping derivatives)
 #   [F]  rukleiven/fcat, skywalker8.py (NTNU): inertia
@@ -20,7 +21,7 @@ geometry:                # [M]
   b_m: 2.10
   cbar_m: 0.42
 propulsion:
-  model: linear          # T = T_p delta_p (METHOD.md §2)
+  model: linear          # T = T_p delta_p (docs/method.md §2)
   # T_p is left open by the source. 10 N puts the 16.8 m/s trim throttle near 0.4 (drag about 4 N),
   # leaving headroom for the autopilot in climbs and gusts.
   T_p_N: 10.0

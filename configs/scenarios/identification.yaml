@@ -16,8 +16,8 @@
 format_version: 1
 name: identification
 description: 120 s of identification maneuvers (3-2-1-1, doublets, multisines, two orbits) in steady wind and turbulence
-aircraft: ../aircraft/study_flying_wing.yaml   # truth model (METHOD.md §2)
-sensors: ../sensors/low_cost.yaml              # METHOD.md §3 noise and rates (vanes logged)
+aircraft: ../aircraft/study_flying_wing.yaml   # truth model (docs/method.md §2)
+sensors: ../sensors/low_cost.yaml              # docs/method.md §3 noise and rates (vanes logged)
 estimator: ../estimators/default.yaml
 
 sim:

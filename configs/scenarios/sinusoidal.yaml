@@ -1,29 +1,29 @@
 # Sinusoidally changing wind scenario
-# Simulated flight of shared/METHOD.md §4: level flight at 16.8 m/s and 50 m for 90 s, held by the
+# Simulated flight of docs/method.md §4: level flight at 16.8 m/s and 50 m for 90 s, held by the
 # autopilot (airspeed by throttle, altitude by elevator, heading by aileron) from a trimmed state,
-# integrated with RK4 at 1 kHz. Wind: W = (5 + 2 sin(0.1 t), 5 + 2 cos(0.1 t), -1 + 0.5 sin(0.1 t)) m/s (METHOD.md §5) plus Dryden turbulence.
+# integrated with RK4 at 1 kHz. Wind: W = (5 + 2 sin(0.1 t), 5 + 2 cos(0.1 t), -1 + 0.5 sin(0.1 t)) m/s (docs/method.md §5) plus Dryden turbulence.
 # Keys, units and defaults: docs/simulator.md.
 format_version: 1
 name: sinusoidal
-aircraft: ../aircraft/study_flying_wing.yaml   # truth model (METHOD.md §2)
-sensors: ../sensors/low_cost.yaml              # METHOD.md §3 noise and rates
-estimator: ../estimators/default.yaml          # EKF / AMAE / direct settings (METHOD.md §6-8)
+aircraft: ../aircraft/study_flying_wing.yaml   # truth model (docs/method.md §2)
+sensors: ../sensors/low_cost.yaml              # docs/method.md §3 noise and rates
+estimator: ../estimators/default.yaml          # EKF / AMAE / direct settings (docs/method.md §6-8)
 
 sim:
-  duration_s: 90          # METHOD.md §5: 90 s runs
-  dt_s: 0.001             # METHOD.md §4: fixed-step RK4 at 1 kHz
-  airspeed_m_s: 16.8      # METHOD.md §4
-  altitude_m: 50          # METHOD.md §4
+  duration_s: 90          # docs/method.md §5: 90 s runs
+  dt_s: 0.001             # docs/method.md §4: fixed-step RK4 at 1 kHz
+  airspeed_m_s: 16.8      # docs/method.md §4
+  altitude_m: 50          # docs/method.md §4
   heading_deg: 0
 
 wind:
   profile:
-    type: sinusoidal        # METHOD.md §5: north sin, east cos, down sin of 0.1 t + phi0
+    type: sinusoidal        # docs/method.md §5: north sin, east cos, down sin of 0.1 t + phi0
     mean_ned_m_s: [5.0, 5.0, -1.0]
     amplitude_ned_m_s: [2.0, 2.0, 0.5]
     omega_rad_s: 0.1
     phase_deg: 0            # phi0, left open by the source: default 0
-  # Dryden turbulence, MIL-F-8785C low-altitude form (METHOD.md §5). W20 = 2.2 m/s gives at 50 m
+  # Dryden turbulence, MIL-F-8785C low-altitude form (docs/method.md §5). W20 = 2.2 m/s gives at 50 m
   # sigma_u = sigma_v = 0.351 m/s, sigma_w = 0.220 m/s, L_u = L_v = 202.3 m, L_w = 50 m: the study's
   # disturbance, a mean absolute gust of about 0.5 m/s (the wind model's default; calibration table in
   # docs/wind-model.md, "Default intensity").

@@ -1,5 +1,5 @@
 # Morris screening of every aerodynamic coefficient of the estimator's model (the 27 of the linear
-# form of METHOD.md §2 that configs/aircraft/study_flying_wing.yaml uses), each with a relative error of
+# form of docs/method.md §2 that configs/aircraft/study_flying_wing.yaml uses), each with a relative error of
 # -20 % to +20 % in the estimator's copy only (the truth flies the nominal model), in steady wind.
 # Morris (1991) elementary effects on r = 10 trajectories of p = 4 levels (Delta = 2/3 of the range),
 # 2 seeds per point: 10 x 28 = 280 points, 560 runs. morris.csv ranks the coefficients by mu* (mean

@@ -1,4 +1,4 @@
-# The study of shared/METHOD.md §10 (Cheng et al.): the four wind scenarios of §5 flown with the nominal
+# The study of docs/method.md §10 (Cheng et al.): the four wind scenarios of §5 flown with the nominal
 # model, then the model-error study in the steady scenario, where the estimator's copy of one
 # coefficient differs from the truth model's by a fixed error (the truth always flies the nominal model):
 #   CL0      -0.15 to +0.15 in steps of 0.03
@@ -11,7 +11,7 @@
 # Run: aerosens sweep configs/sweeps/study.yaml -o out/study    (keys: docs/sweeps.md)
 format_version: 1
 name: cheng_model_error_study
-description: METHOD.md §10 - four scenarios with the nominal model; CL0, CLalpha and CD0 errors in steady wind
+description: docs/method.md §10 - four scenarios with the nominal model; CL0, CLalpha and CD0 errors in steady wind
 seed: 2024
 replications: 16
 settling_time_s: 10          # s, metrics exclude the first 10 s of each 90 s flight (filter convergence)

@@ -8,7 +8,7 @@
 #
 # Control surfaces: deflection_rad = max_deflection * (raw - center) / half_range, signed so that the
 # result follows the aero model (core/aircraft/aero_model.h): delta_e > 0 gives a nose-down moment
-# (Cmde < 0), delta_a > 0 a right-wing-down rolling moment (Clda > 0). Elevons are mixed as METHOD.md §2,
+# (Cmde < 0), delta_a > 0 a right-wing-down rolling moment (Clda > 0). Elevons are mixed as docs/method.md §2,
 # delta_a = (delta_R - delta_L) / 2, delta_e = (delta_R + delta_L) / 2. With those coefficient signs the
 # formula's delta_R is the surface whose trailing-edge-down deflection rolls right and pitches down,
 # which physically is the LEFT elevon (and delta_L the right one): so PX4's left elevon feeds `right`
