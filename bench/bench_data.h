@@ -1,4 +1,4 @@
-// Inputs shared by the benchmarks of aerosens_bench: the steady scenario of METHOD.md §5
+// Inputs shared by the benchmarks of aerosens_bench: the steady scenario of docs/method.md §5
 // (configs/scenarios/steady.yaml, 90 s at 1 kHz, INS and airspeed at 100 Hz, GNSS at 10 Hz)
 // simulated once with seed 1, and the per-step filter inputs taken from its log, so that the filter
 // benchmarks time the filter and not the log look-ups.

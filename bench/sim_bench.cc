@@ -1,4 +1,4 @@
-// Benchmarks of the truth simulation (core/sim/simulator.h): the steady scenario of METHOD.md §5,
+// Benchmarks of the truth simulation (core/sim/simulator.h): the steady scenario of docs/method.md §5,
 // 90 s at 1 kHz with RK4, Dryden turbulence, autopilot and the sensor suite writing the log.
 // "items" are integration steps; minor_faults_per_run counts the pages the run touches for the
 // first time.

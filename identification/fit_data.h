@@ -1,7 +1,7 @@
 // The samples an aerodynamic fit runs on, prepared from a FlightLog: one sample per (strided) INS
 // epoch with the ground velocity and attitude (flight-path reconstruction or interpolation), the
 // gyro rates, the measured specific force, the controls, the airspeed and the vanes interpolated to
-// the INS time. Frames and units as in METHOD.md §1 (NED, body axes, radians, m/s, m/s^2).
+// the INS time. Frames and units as in docs/method.md §1 (NED, body axes, radians, m/s, m/s^2).
 //
 // Bad input handling: an empty required stream is an InputError naming its CSV columns; rows with a
 // non-finite value are skipped and counted per stream; a short log or one without excitation adds

@@ -57,7 +57,7 @@ struct ResidualOptions {
 
 // 1-sigma of each residual channel; every residual is divided by its sigma.
 struct SigmaOptions {
-  double accel_m_s2 = 0.1;            // m/s^2, each accelerometer axis (METHOD.md §3)
+  double accel_m_s2 = 0.1;            // m/s^2, each accelerometer axis (docs/method.md §3)
   double airspeed_m_s = 1.0;          // m/s
   double vane_rad = 1.0 * kDegToRad;  // rad (config key vane_deg)
   double moment_n_m = 0.05;           // N m, each body axis

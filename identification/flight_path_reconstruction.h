@@ -8,13 +8,13 @@
 //
 // Two extended Kalman filters with Rauch-Tung-Striebel smoothing, run in sequence:
 //  1. attitude x = [psi, theta, phi, b_p, b_q, b_r]: deta/dt = T(eta) (omega_meas - b) (Euler-rate
-//     matrix, METHOD.md §2), midpoint integration between INS epochs; measured eta (yaw innovation
+//     matrix, docs/method.md §2), midpoint integration between INS epochs; measured eta (yaw innovation
 //     wrapped); b a random walk.
 //  2. velocity x = [v_n, v_e, v_d, b_x, b_y, b_z]: dv/dt = R_ned_body (a_meas - b) + [0, 0, g] with
 //  the
 //     smoothed attitude; GNSS velocity applied at the first INS epoch at or after its timestamp
 //     (extrapolated over the gap with the current acceleration); b a random walk.
-// Units: rad, rad/s, m/s, m/s^2; NED and body axes as in METHOD.md §1.
+// Units: rad, rad/s, m/s, m/s^2; NED and body axes as in docs/method.md §1.
 #pragma once
 
 #include <vector>

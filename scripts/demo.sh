@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `make demo`: the main job on the shipped configs. Runs the study of METHOD.md §10
+# `make demo`: the main job on the shipped configs. Runs the study of docs/method.md §10
 # (configs/sweeps/study.yaml: four scenarios, CL0/CLalpha/CD0 error levels, 16 seeds) and its report.
 # Usage: scripts/demo.sh AEROSENS_BINARY OUTPUT_DIR
 set -euo pipefail

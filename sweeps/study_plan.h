@@ -1,4 +1,4 @@
-// The run list of a study: a deterministic, enumerable function of the spec (DESIGN.md), so that a
+// The run list of a study: a deterministic, enumerable function of the spec, so that a
 // sweep can be resumed, split into shards and merged.
 //
 // Design points are numbered point_id = 0..P-1 in design order; replications r = 0..R-1; the run

@@ -1,4 +1,4 @@
-// Aerodynamic and propulsive forces and moments of the flying wing (METHOD.md §2, X8_REFERENCE.md),
+// Aerodynamic and propulsive forces and moments of the flying wing (docs/method.md §2; Gryte et al. 2018),
 // templated on the scalar type T (double, or ceres::Jet for exact Jacobians and fitting).
 //
 // Inputs: air-relative velocity in body axes v_air_body = [u, v, w] (m/s), body rates omega = [p, q, r]
@@ -25,7 +25,7 @@ struct Controls {
   T delta_p = T(0);  // throttle, 0..1
 };
 
-// Elevon mixing (METHOD.md §2): delta_a = (delta_R - delta_L) / 2, delta_e = (delta_R + delta_L) / 2.
+// Elevon mixing (docs/method.md §2): delta_a = (delta_R - delta_L) / 2, delta_e = (delta_R + delta_L) / 2.
 inline void ElevonsToAileronElevator(double delta_left, double delta_right, double* delta_a, double* delta_e) {
   *delta_a = 0.5 * (delta_right - delta_left);
   *delta_e = 0.5 * (delta_right + delta_left);

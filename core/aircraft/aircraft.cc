@@ -73,7 +73,7 @@ Aircraft ParseAircraft(const ConfigNode& node) {
     const std::string name(kParamNames[static_cast<std::size_t>(i)]);
     if (ParamUsedInForm(i, ac.form)) {
       if (i == kCDalpha2 && !coef.Has(name)) {
-        ac.params[i] = 0.0;  // METHOD.md §2: optional, default 0
+        ac.params[i] = 0.0;  // docs/method.md §2: optional, default 0
       } else {
         ac.params[i] = coef.RequireDouble(name);
       }

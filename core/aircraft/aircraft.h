@@ -15,7 +15,7 @@
 namespace aerosens {
 
 enum class PropulsionModel {
-  kLinear,     // T = T_p * delta_p (METHOD.md §2)
+  kLinear,     // T = T_p * delta_p (docs/method.md §2)
   kAerosonde,  // T = 0.5 rho S_prop C_prop V_d (V_d - V), V_d = V + delta_p (k_motor - V) (Beard & McLain)
 };
 

@@ -1,5 +1,5 @@
-// The named parameters of the aircraft model: the aerodynamic coefficients of METHOD.md §2 (and the
-// X8 quadratic drag terms of X8_REFERENCE.md) plus the thrust figure T_p. Every parameter is
+// The named parameters of the aircraft model: the aerodynamic coefficients of docs/method.md §2 (and the
+// X8 quadratic drag terms of Gryte et al. 2018) plus the thrust figure T_p. Every parameter is
 // addressable by its name, so that sweeps and identification can set any of them.
 //
 // ModelParameters<T> is templated on the scalar so that Ceres jets can flow through the model when
@@ -60,7 +60,7 @@ inline constexpr std::array<std::string_view, kNumParams> kParamUnits = {
     "N"};
 // clang-format on
 
-// The two forms of the aerodynamic model (X8_REFERENCE.md): `linear` is METHOD.md §2 (with the optional
+// The two forms of the aerodynamic model (Gryte et al. 2018): `linear` is docs/method.md §2 (with the optional
 // CDalpha2 term); `quadratic` adds CDbeta, CDbeta2 and CDde2 as in the Skywalker X8 code.
 enum class ModelForm { kLinear, kQuadratic };
 

@@ -22,7 +22,7 @@ class JobError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Exit codes shared by every command (DESIGN.md: 0 success, 1 failed job, 2 bad usage or input).
+// Exit codes shared by every command (0 success, 1 failed job, 2 bad usage or input).
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitJobFailed = 1;
 inline constexpr int kExitBadInput = 2;

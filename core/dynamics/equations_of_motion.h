@@ -1,4 +1,4 @@
-// Rigid-body equations of motion of METHOD.md §2, templated on the scalar type and shared by the
+// Rigid-body equations of motion of docs/method.md §2, templated on the scalar type and shared by the
 // simulator (RK4 on the truth state) and the EKF (forward-Euler prediction and its Jacobian).
 //
 //   m dV/dt = F + R_body_ned [0, 0, m g] - omega x (m V)       (translational, body axes)

@@ -1,4 +1,4 @@
-// AMAE: adaptive moving-average smoothing of the wind estimates (METHOD.md §7).
+// AMAE: adaptive moving-average smoothing of the wind estimates (docs/method.md §7).
 //
 // For each wind component, two trailing windows of T1 > T2 seconds give the means y1 (long) and
 // y2 (short) of the raw estimates x_hat; with fixed weights a1, a2, a3 > 0 (a1 + a2 + a3 = 1), a

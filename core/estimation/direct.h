@@ -1,4 +1,4 @@
-// The direct wind calculation with flow-angle vanes (METHOD.md §8), the baseline the EKF is
+// The direct wind calculation with flow-angle vanes (docs/method.md §8), the baseline the EKF is
 // compared with:
 //   V_b = V [cos(alpha) cos(beta), sin(beta), sin(alpha) cos(beta)]
 //   W   = V_g - R_ned_body(psi, theta, phi) V_b

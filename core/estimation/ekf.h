@@ -1,4 +1,4 @@
-// The aerodynamic-model extended Kalman filter of METHOD.md §6 (state, observations and frames in
+// The aerodynamic-model extended Kalman filter of docs/method.md §6 (state, observations and frames in
 // core/estimation/ekf_model.h), with K offset states (EkfT<K>; Ekf = EkfT<0> is the plain filter).
 // The offsets are random walks (d offset/dt = 0, Q = q^2 dt) that enter the model's coefficients;
 // their columns of F and of the accelerometer rows are the only additions, so EkfT<0> runs exactly
@@ -9,7 +9,7 @@
 //   Euler,
 //                          sub-stepped when dt exceeds max_prediction_step_s)
 //   BeginUpdate(u_k):      fixes the linearisation point x^- of this step's observations
-//                          (METHOD.md §6: h and H = dh/dx are evaluated at x^-)
+//                          (docs/method.md §6: h and H = dh/dx are evaluated at x^-)
 //   Fuse*(...):            the rows of each sensor that has a new sample. Rows are processed one at
 //   a
 //                          time (R is diagonal), each with the innovation z_j - h_j(x^-) - H_j (x -

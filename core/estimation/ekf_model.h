@@ -1,4 +1,4 @@
-// Process and observation models of the aerodynamic-model EKF (METHOD.md §6) with exact Jacobians.
+// Process and observation models of the aerodynamic-model EKF (docs/method.md §6) with exact Jacobians.
 //
 // State x (12 + K):  [u, v, w]     m/s    air-relative velocity, body axes
 //                [p, q, r]     rad/s  body rates
@@ -177,7 +177,7 @@ Eigen::Matrix<T, N, 1> ProcessDerivative(const EkfModelConstants& k,
   return d;
 }
 
-// z = h(x, u) of METHOD.md §6 through the shared templated model.
+// z = h(x, u) of docs/method.md §6 through the shared templated model.
 template <typename T, int N>
 ObsVectorT<T> Observation(const EkfModelConstants& k, const Eigen::Matrix<T, N, 1>& x,
                           const Controls<double>& u) {

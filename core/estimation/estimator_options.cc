@@ -82,11 +82,11 @@ void ParseAmae(const ConfigNode& node, AmaeOptions* o) {
   node.CheckNoUnknownKeys();
   if (!(o->long_window_s > o->short_window_s)) {
     node.Fail("long_window_s",
-              "long_window_s must be greater than short_window_s (T1 > T2, METHOD.md §7)");
+              "long_window_s must be greater than short_window_s (T1 > T2, docs/method.md §7)");
   }
   if (std::abs(o->weight_long + o->weight_short + o->weight_raw - 1.0) > 1e-9) {
     node.Fail("weight_raw",
-              "the AMAE weights must sum to 1 (METHOD.md §7); weight_long + weight_short + "
+              "the AMAE weights must sum to 1 (docs/method.md §7); weight_long + weight_short + "
               "weight_raw = " +
                   std::to_string(o->weight_long + o->weight_short + o->weight_raw));
   }

@@ -34,7 +34,7 @@ inline constexpr int kEstimatorFormatVersion = 1;
 
 struct EkfOptions {
   // Measurement noise, 1-sigma, one per observation row [Vn, Ve, Vd, p, q, r, psi, theta, phi, ax,
-  // ay, az, V] (METHOD.md §6). Defaults: the sensor sigmas of METHOD.md §3.
+  // ay, az, V] (docs/method.md §6). Defaults: the sensor sigmas of docs/method.md §3.
   Vec3d sigma_gnss_velocity_m_s = Vec3d::Constant(0.3);         // m/s
   Vec3d sigma_rate_rad_s = Vec3d::Constant(0.5 * kDegToRad);    // rad/s
   Vec3d sigma_attitude_rad = Vec3d::Constant(1.0 * kDegToRad);  // rad, [psi, theta, phi]

@@ -1,4 +1,4 @@
-// Runs the wind estimators of aerosens on a flight log: the aerodynamic-model EKF (METHOD.md §6),
+// Runs the wind estimators of aerosens on a flight log: the aerodynamic-model EKF (docs/method.md §6),
 // its AMAE-smoothed output (§7), the direct calculation with vanes (§8), and the EKF with
 // coefficient-offset states with its AMAE output (docs/method.md §6.2; a separate filter, so the
 // plain EKF's results do not depend on it). The log may be simulated or real; truth columns are

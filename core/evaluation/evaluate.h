@@ -1,4 +1,4 @@
-// The single-run evaluation that `aerosens run` and the sweep engine share (DESIGN.md): estimators
+// The single-run evaluation that `aerosens run` and the sweep engine share: estimators
 // on a flight log with truth, then the metrics of each estimator.
 //
 // Sweeps call Simulate once per (scenario, truth model, seed) and EvaluateLog once per estimator

@@ -1,11 +1,11 @@
-// FlightLog: the one currency between the simulator, the estimators and identification (DESIGN.md).
+// FlightLog: the one currency between the simulator, the estimators and identification.
 //
 // A struct of arrays: every sensor stream keeps its own timestamps (seconds from the start of the log)
 // and rate; each stream's Columns() lists all its vectors, timestamps first, for code that treats
 // them alike (clear, reserve, drop rows). Truth and the wind profile are optional (absent in a real
 // flight); vanes are optional (logged by the simulator for the direct-calculation baseline; the EKF
 // never reads them). GNSS may be irregular or have dropouts. All angles in radians, velocities in m/s, specific force in m/s^2,
-// frames as in METHOD.md §1. The CSV form is documented in docs/file-formats.md.
+// frames as in docs/method.md §1. The CSV form is documented in docs/file-formats.md.
 #pragma once
 
 #include <array>

@@ -1,8 +1,8 @@
-// Rotations between the NED, body and wind frames (METHOD.md §1), templated on the scalar type so that
+// Rotations between the NED, body and wind frames (docs/method.md §1), templated on the scalar type so that
 // Ceres jets flow through them.
 //
 // Euler angles eta = [psi, theta, phi] (yaw, pitch, roll) in the aerospace 3-2-1 sequence.
-// R_ned_body rotates body-axis vectors into NED: v_ned = R_ned_body * v_body (METHOD.md's R_gb).
+// R_ned_body rotates body-axis vectors into NED: v_ned = R_ned_body * v_body (docs/method.md's R_gb).
 // R_body_wind rotates wind-axis vectors into body axes: v_body = R_body_wind * v_wind
 // (Beard & McLain, "Small Unmanned Aircraft", eq. 2.4-2.7).
 #pragma once

@@ -1,4 +1,4 @@
-// Accuracy metrics of one wind estimator on one run (METHOD.md §9).
+// Accuracy metrics of one wind estimator on one run (docs/method.md §9).
 //
 // Errors are estimate minus truth at the estimator's sample times; the truth is interpolated
 // linearly in time (exact at the simulator's INS times, where truth is logged). Definitions (NED

@@ -1,4 +1,4 @@
-// Sensor models of the simulated low-cost avionics (METHOD.md §3): INS (gyro rates, attitude,
+// Sensor models of the simulated low-cost avionics (docs/method.md §3): INS (gyro rates, attitude,
 // accelerometer specific force), GNSS ground velocity, scalar airspeed and optional alpha/beta
 // vanes.
 //
@@ -61,7 +61,7 @@ struct AirspeedOptions {
 };
 
 struct VaneOptions {
-  bool enabled = false;                // logged only when true (baseline only; METHOD.md §3)
+  bool enabled = false;                // logged only when true (baseline only; docs/method.md §3)
   double rate_hz = 100.0;              // Hz
   double noise_rad = 1.0 * kDegToRad;  // rad, 1-sigma, each of alpha, beta
   double alpha_bias_rad = 0.0;         // rad
@@ -77,7 +77,7 @@ struct SensorOptions {
 };
 
 // Reads the schema of configs/sensors/*.yaml from a mapping (a file's root or an inline `sensors:`
-// block). Every key is optional with the METHOD.md §3 default; unknown keys, wrong types and
+// block). Every key is optional with the docs/method.md §3 default; unknown keys, wrong types and
 // out-of-range values are InputErrors naming file:line and key path.
 SensorOptions ParseSensorOptions(const ConfigNode& node);
 SensorOptions LoadSensorOptions(const std::filesystem::path& path);
@@ -86,7 +86,7 @@ SensorOptions LoadSensorOptions(const std::filesystem::path& path);
 // ("sensors.gnss.rate_hz") when the rate is not an integer divisor of 1 / sim_dt_s.
 std::int64_t SensorDivisor(double rate_hz, double sim_dt_s, const char* key);
 
-// The true state at one simulation step, in the frames and units of METHOD.md §1.
+// The true state at one simulation step, in the frames and units of docs/method.md §1.
 struct TruthSample {
   double t = 0.0;                             // s (the suite stamps samples with step * sim_dt_s)
   Vec3d position_ned = Vec3d::Zero();         // m

@@ -1,4 +1,4 @@
-// Autopilot of the simulated flight (METHOD.md §4): holds airspeed with the throttle, altitude with
+// Autopilot of the simulated flight (docs/method.md §4): holds airspeed with the throttle, altitude with
 // the elevator through a pitch loop, and heading with the aileron through a roll loop, starting
 // from the trim. It measures the TRUE state (it is part of the truth simulation, not of the
 // estimator).
@@ -12,7 +12,7 @@
 // with e_psi wrapped to (-pi, pi], hdot the climb rate (m/s), s_e = sign(Cmde) so that a positive
 // pitch demand raises the nose, s_a = sign(Clda). Excitation offsets (maneuvers.h) are added after
 // the loops; the result is clamped: throttle to [0, 1], elevons delta_e -+ delta_a to +-elevon_max
-// (METHOD.md §2 mixing; the elevator keeps priority). Integrators stop while their output
+// (docs/method.md §2 mixing; the elevator keeps priority). Integrators stop while their output
 // saturates.
 #pragma once
 

@@ -1,5 +1,5 @@
 // A simulation scenario: the truth aircraft, sensors, wind, flight condition, autopilot gains and
-// maneuvers of one simulated flight (METHOD.md §4-5), read from one YAML file of configs/scenarios/
+// maneuvers of one simulated flight (docs/method.md §4-5), read from one YAML file of configs/scenarios/
 // (keys in docs/simulator.md).
 //
 // `aircraft:` and `sensors:` are each either a path (relative to the scenario file) or an inline

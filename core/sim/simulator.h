@@ -1,4 +1,4 @@
-// The truth simulation of one scenario (METHOD.md §4): trim, then fixed-step RK4 integration of the
+// The truth simulation of one scenario (docs/method.md §4): trim, then fixed-step RK4 integration of the
 // truth dynamics (truth_dynamics.h) through the scenario's wind, with the autopilot and maneuvers
 // in the loop and the sensor suite sampling every step into a FlightLog.
 //

@@ -1,4 +1,4 @@
-// Truth state of the simulator and its rigid-body dynamics (METHOD.md §2), integrated with a
+// Truth state of the simulator and its rigid-body dynamics (docs/method.md §2), integrated with a
 // fixed-step classical Runge-Kutta scheme (RK4).
 //
 // State (13 numbers, TruthIndex):

@@ -10,7 +10,7 @@
 // metadata).
 //
 // Control surfaces: deflection_rad = max_deflection * (raw - center) / half_range, in the aero
-// model's sign convention (core/aircraft/aero_model.h). Mixing "elevons" (flying wing, METHOD.md
+// model's sign convention (core/aircraft/aero_model.h). Mixing "elevons" (flying wing, docs/method.md
 // §2): delta_a = (delta_R - delta_L) / 2, delta_e = (delta_R + delta_L) / 2; mixing "separate":
 // delta_a from one aileron channel (or (right - left) / 2 of two), delta_e from the elevator.
 // Throttle: delta_p = clamp((raw - min) / (max - min), 0, 1).

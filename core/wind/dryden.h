@@ -1,8 +1,8 @@
 // Dryden continuous turbulence, low-altitude form of MIL-F-8785C (and the MIL-HDBK-1797 variant),
-// as gust velocities [u_g, v_g, w_g] in m/s added to the profile wind in NED (METHOD.md §5: W =
+// as gust velocities [u_g, v_g, w_g] in m/s added to the profile wind in NED (docs/method.md §5: W =
 // W_profile + [u_g, v_g, w_g]; u_g on north, v_g on east, w_g on down).
 //
-// Spectra (shared/X8_REFERENCE.md; V = airspeed, omega = temporal frequency in rad/s), one-sided so
+// Spectra (MIL-F-8785C and MIL-HDBK-1797; V = airspeed, omega = temporal frequency in rad/s), one-sided so
 // that the variance is the integral over omega in [0, inf):
 //   Phi_u(omega) = sigma_u^2 (2 L_u / (pi V)) / (1 + (L_u omega / V)^2)                 (H_u, 1st
 //   order) Phi_v(omega) = sigma_v^2 (L_v / (pi V)) (1 + 3 (L_v omega / V)^2) / (1 + (L_v omega /

@@ -1,5 +1,5 @@
 // The wind a simulated aircraft flies through: a deterministic profile plus optional Dryden
-// turbulence, W(t) = W_profile(t) + [u_g, v_g, w_g] in NED, m/s (METHOD.md §5). Sampled on the
+// turbulence, W(t) = W_profile(t) + [u_g, v_g, w_g] in NED, m/s (docs/method.md §5). Sampled on the
 // simulator's fixed step grid t = k dt.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Deterministic wind profiles W_profile(t): the four scenarios of METHOD.md §5 plus a
+// Deterministic wind profiles W_profile(t): the four scenarios of docs/method.md §5 plus a
 // piecewise-linear table. Wind is the velocity of the air over the ground in NED axes (north, east,
 // down), m/s; a negative down component is an updraft. Time t is in seconds from the start of the
 // run.
@@ -9,7 +9,7 @@
 //   sinusoidal  W = mean_ned + amplitude_ned .* [sin(a), cos(a), sin(a)],  a = omega t + phase
 //   table       linear interpolation between [t, wn, we, wd] points, constant outside their range
 //
-// Every number is a config value; the defaults are METHOD.md §5's (docs/wind-model.md lists the
+// Every number is a config value; the defaults are docs/method.md §5's (docs/wind-model.md lists the
 // keys).
 #pragma once
 
@@ -54,7 +54,7 @@ struct WindProfileOptions {
   Vec3d sinusoidal_mean_ned{5.0, 5.0, -1.0};      // m/s
   Vec3d sinusoidal_amplitude_ned{2.0, 2.0, 0.5};  // m/s
   double sinusoidal_omega_rad_s = 0.1;            // rad/s
-  double sinusoidal_phase_rad = 0.0;              // rad (config key phase_deg, METHOD.md phi0)
+  double sinusoidal_phase_rad = 0.0;              // rad (config key phase_deg, docs/method.md phi0)
 
   // table: at least one point, times strictly increasing
   std::vector<WindTablePoint> table;

@@ -90,7 +90,7 @@ TEST(Fit, RecoversPiecewiseLinearWindAndBiases) {
   // corners.
   so.dt_s = 1.0 / 64.0;
   so.samples = 6401;
-  // Ramp of the METHOD.md linear scenario shape between 20 s and 60 s.
+  // Ramp of the docs/method.md linear scenario shape between 20 s and 60 s.
   const auto wind = [](double t) {
     const double s = std::clamp((t - 20.0) / 40.0, 0.0, 1.0);
     return Vec3d(2.0 + 6.0 * s, 2.0 + 3.0 * s, -1.0 - 1.5 * s);

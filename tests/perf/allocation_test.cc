@@ -1,4 +1,4 @@
-// Zero heap allocations per estimator step after construction (issue 6; DESIGN.md: no heap
+// Zero heap allocations per estimator step after construction (issue 6: no heap
 // allocation inside per-step loops). This binary links the counting global operator new and delete
 // of tests/core/sim/allocation_counter.cc (so it is a test binary of its own), flies the steady
 // scenario for 20 s, and counts the allocations of whole EKF steps (Predict, BeginUpdate, every

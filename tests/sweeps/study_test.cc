@@ -34,7 +34,7 @@ fs::path Dir(const std::string& name) {
 
 void Write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
-// A 20 s steady-wind flight of the study aircraft (METHOD.md §4-5).
+// A 20 s steady-wind flight of the study aircraft (docs/method.md §4-5).
 fs::path ShortScenario(const fs::path& dir) {
   const fs::path p = dir / "scenario.yaml";
   Write(p,
@@ -142,7 +142,7 @@ TEST(Study, RealRunsWithCoefficientAndPathFactors) {
     EXPECT_EQ(low.true_alpha, nominal.true_alpha);
     EXPECT_EQ(high.true_alpha, nominal.true_alpha);
     // A larger CL0 in the estimator's model explains the measured lift with a smaller alpha
-    // (METHOD.md §6: the accelerometer ties alpha to the lift model).
+    // (docs/method.md §6: the accelerometer ties alpha to the lift model).
     EXPECT_LT(high.mean_alpha, nominal.mean_alpha);
     EXPECT_GT(low.mean_alpha, nominal.mean_alpha);
     // The nominal model is closer to the true alpha than either wrong one.

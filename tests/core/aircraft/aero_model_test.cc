@@ -1,6 +1,6 @@
-// Aerodynamic model against values computed by hand (an independent Python evaluation of the METHOD.md
+// Aerodynamic model against values computed by hand (an independent Python evaluation of the docs/method.md
 // §2 formulas, numbers pasted below) and against the published Skywalker X8 trim point
-// (X8_REFERENCE.md, krisgry/x8 simX8.m).
+// (Gryte et al. 2018, krisgry/x8 simX8.m).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// AMAE (METHOD.md §7) against a brute-force reference that recomputes both trailing means from the
+// AMAE (docs/method.md §7) against a brute-force reference that recomputes both trailing means from the
 // raw samples at every step, and the properties of its weights.
 #include "core/estimation/amae.h"
 
@@ -67,7 +67,7 @@ TEST(Amae, WeightsSumToOneAndStayInRange) {
     EXPECT_LE(w.w_short, 1.0 - o.weight_raw + 1e-15);
     EXPECT_EQ(w.w_raw, o.weight_raw);
   }
-  // Agreement favours the long window, strong disagreement the short one (METHOD.md §7).
+  // Agreement favours the long window, strong disagreement the short one (docs/method.md §7).
   const AmaeWeights agree = ComputeAmaeWeights(o, 3.0, 3.0);
   EXPECT_NEAR(agree.w_long, o.weight_long + o.weight_short, 1e-15);
   EXPECT_NEAR(agree.w_short, 0.0, 1e-15);

@@ -1,4 +1,4 @@
-// The direct calculation (METHOD.md §8) is exact on noiseless data: a log built so that the wind
+// The direct calculation (docs/method.md §8) is exact on noiseless data: a log built so that the wind
 // triangle V_g = R V_b + W holds exactly, with the ground velocity linear in time so that linear
 // interpolation of 10 Hz GNSS is exact at the 100 Hz INS times.
 #include "core/estimation/direct.h"

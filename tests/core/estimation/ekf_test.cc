@@ -1,5 +1,5 @@
 // The EKF update and prediction against independent dense-matrix references: the sequential Joseph
-// update equals the batch update K = P H^T (H P H^T + R)^-1 of METHOD.md §6, the NIS equals
+// update equals the batch update K = P H^T (H P H^T + R)^-1 of docs/method.md §6, the NIS equals
 // y^T S^-1 y, sub-stepping equals repeated prediction, and the wind noise coupling leaves the
 // ground velocity untouched. Plus health handling: yaw wrap, non-finite inputs and divergence. The
 // same references for the filter with offset states (EkfT<2>), and its reduction to the plain

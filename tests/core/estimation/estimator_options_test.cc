@@ -66,7 +66,7 @@ TEST(EstimatorOptions, DefaultYamlBuiltInCopyAndInClassDefaultsAgree) {
   ExpectSame(file, EstimatorOptions{});
   ExpectSame(DefaultEstimatorOptions(), file);
   EXPECT_EQ(ValidateEstimatorOptions(file), "");
-  // R defaults are the METHOD.md §3 sensor sigmas.
+  // R defaults are the docs/method.md §3 sensor sigmas.
   EXPECT_DOUBLE_EQ(file.ekf.sigma_rate_rad_s(1), 0.5 * kDegToRad);
   EXPECT_DOUBLE_EQ(file.ekf.sigma_attitude_rad(0), 1.0 * kDegToRad);
   EXPECT_DOUBLE_EQ(file.ekf.sigma_gnss_velocity_m_s(2), 0.3);

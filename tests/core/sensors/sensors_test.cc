@@ -1,4 +1,4 @@
-// Tests of the sensor models: noise statistics against the configured sigmas (METHOD.md §3), sample
+// Tests of the sensor models: noise statistics against the configured sigmas (docs/method.md §3), sample
 // times of each stream, bias and scale factor, GNSS dropout and jitter, determinism, and the config
 // file.
 #include "core/sensors/sensors.h"

@@ -1,5 +1,5 @@
 // Truth dynamics, RK4, trim and maneuvers against independent references: conservation laws and the
-// analytic torque-free motion of a rigid body, the published Skywalker X8 trim (X8_REFERENCE.md,
+// analytic torque-free motion of a rigid body, the published Skywalker X8 trim (Gryte et al. 2018,
 // krisgry/x8 simX8.m), force balances evaluated directly with the aerodynamic model, and maneuver
 // shapes from their definitions.
 #include <gtest/gtest.h>
@@ -200,7 +200,7 @@ TEST(Trim, StudyAircraftIsAnEquilibrium) {
   EXPECT_NEAR(euler(0), heading, 1e-12);
   EXPECT_NEAR(euler(2), t.phi_rad, 1e-12);
   EXPECT_NEAR(-t.state(kTruthPd), 50.0, 1e-12);
-  // Lift about equals weight: C_L ~ m g / (qbar S) = 0.304 at 50 m (METHOD.md §2 numbers).
+  // Lift about equals weight: C_L ~ m g / (qbar S) = 0.304 at 50 m (docs/method.md §2 numbers).
   const double qbar_s = 0.5 * IsaDensity(50.0) * 16.8 * 16.8 * 0.75;
   const auto fm = ComputeForcesMoments(ac, ac.params, t.v_air_body, Vec3d::Zero().eval(),
                                        t.controls, t.density_kg_m3);
@@ -216,7 +216,7 @@ TEST(Trim, StudyAircraftIsAnEquilibrium) {
 
 TEST(Trim, SkywalkerX8ReproducesThePublishedTrim) {
   // krisgry/x8 simX8.m: V = 18 m/s, h = 200 m, rho = 1.2250, g = 9.81: theta 0.0308, elevator
-  // 0.0370, aileron 0, throttle 0.1219, u = 17.9914 m/s, w = 0.5551 m/s (X8_REFERENCE.md).
+  // 0.0370, aileron 0, throttle 0.1219, u = 17.9914 m/s, w = 0.5551 m/s (Gryte et al. 2018).
   const Aircraft ac = LoadAircraft(Config("aircraft/skywalker_x8.yaml"));
   TrimOptions opt;
   opt.density_kg_m3 = 1.2250;

@@ -60,7 +60,7 @@ TEST(Simulator, HoldsTrimInSteadyWindWithoutTurbulence) {
   EXPECT_EQ(summary.max_gust_m_s, 0.0);
   EXPECT_EQ(summary.num_steps, 90000);
 
-  // Wind triangle in the logged truth: d(position)/dt = R(euler) [u, v, w] + wind (METHOD.md §1).
+  // Wind triangle in the logged truth: d(position)/dt = R(euler) [u, v, w] + wind (docs/method.md §1).
   const TruthStream& tr = log.truth;
   for (std::size_t i = 100; i + 1 < tr.size(); i += 997) {
     const double dt = tr.t[i + 1] - tr.t[i - 1];
@@ -237,7 +237,7 @@ TEST_P(ShippedScenario, FlightSurvivesDefaultTurbulence) {
   // The linear profile's updraft grows to 2.5 m/s, steeper than the glide angle: the airspeed rises
   // with the throttle at idle, so only a loose bound holds for every profile.
   EXPECT_LT(d.airspeed_m_s, 4.0);
-  // The study's disturbance: mean gust magnitude about 0.5 m/s (METHOD.md §5).
+  // The study's disturbance: mean gust magnitude about 0.5 m/s (docs/method.md §5).
   EXPECT_GT(summary.mean_gust_m_s, 0.3);
   EXPECT_LT(summary.mean_gust_m_s, 0.9);
   // Summary against the logged truth (100 Hz samples of the 1 kHz run).

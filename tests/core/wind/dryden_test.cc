@@ -1,5 +1,5 @@
 // Dryden turbulence against independent references: the published low-altitude length scales and
-// intensities (X8_REFERENCE.md), the variance sigma^2, the Dryden correlation functions at coarse
+// intensities (MIL-F-8785C), the variance sigma^2, the Dryden correlation functions at coarse
 // steps (exact discretisation), and a Welch estimate of the sample PSD against |H(j omega)|^2
 // written here from the transfer functions.
 #include "core/wind/dryden.h"
@@ -22,7 +22,7 @@ namespace {
 constexpr double kPiTest = 3.14159265358979323846;
 constexpr double kKnot = 1852.0 / 3600.0;   // m/s
 constexpr double kLightW20 = 15.0 * kKnot;  // MIL-F-8785C "light": W20 = 15 kt
-constexpr double kAirspeed = 16.8;          // m/s (METHOD.md §4)
+constexpr double kAirspeed = 16.8;          // m/s (docs/method.md §4)
 constexpr double kAltitude = 50.0;          // m
 
 DrydenOptions Light(DrydenSpec spec = DrydenSpec::kMilF8785C) {
@@ -315,7 +315,7 @@ TEST(Dryden, SamplePsdMatchesTransferFunction1797Vertical) {
 }
 
 TEST(Dryden, DefaultIntensityReproducesStudyDisturbance) {
-  // Study (METHOD.md §5): mean absolute gust about 0.5 m/s, peaks rarely above 1 m/s, at 16.8 m/s,
+  // Study (docs/method.md §5): mean absolute gust about 0.5 m/s, peaks rarely above 1 m/s, at 16.8 m/s,
   // 50 m.
   const DrydenOptions o;
   const double dt = 0.01;

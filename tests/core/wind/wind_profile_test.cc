@@ -1,4 +1,4 @@
-// Wind profiles against the METHOD.md §5 formulas, written out again here independently of the
+// Wind profiles against the docs/method.md §5 formulas, written out again here independently of the
 // code, plus the table profile and the strict config parser.
 #include "core/wind/wind_profile.h"
 
@@ -63,7 +63,7 @@ TEST(WindProfile, AbruptMatchesMethod) {
     const double s = 1.0 / (1.0 + std::exp(-0.7 * (t - 35.0)));
     ExpectVecNear(EvaluateWindProfile(o, t), 2.0 + 5.0 * s, 2.0 + 5.0 * s, -1.0 - s);
   }
-  // METHOD.md: within 3% of the end values outside 30..60 s.
+  // docs/method.md: within 3% of the end values outside 30..60 s.
   EXPECT_NEAR(EvaluateWindProfile(o, 30.0).x(), 2.0, 0.03 * 5.0);
   EXPECT_NEAR(EvaluateWindProfile(o, 60.0).x(), 7.0, 0.03 * 5.0);
 }
