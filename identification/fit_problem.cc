@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/aircraft/parameters.h"
+#include "core/math/rotations.h"
 
 namespace aerosens {
 namespace {
@@ -171,7 +172,7 @@ void FitProblem::InitialWind() {
           (cl - ac.params[kCL0] - ac.params[kCLde] * s.controls.delta_e) / ac.params[kCLalpha],
           -0.3, 0.3);
     }
-    const Vec3d v_body(v * std::cos(alpha), 0.0, v * std::sin(alpha));
+    const Vec3d v_body = AirVelocityBody(v, alpha, 0.0);
     const Vec3d w = s.v_ground_ned - r_ned_body * v_body;
     std::size_t j = 0;
     double lambda = 0.0;

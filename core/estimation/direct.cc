@@ -68,9 +68,7 @@ void RunDirectInto(const FlightLog& log, const Aircraft& ac, const DirectOptions
         !v_ground.allFinite() || !euler.allFinite()) {
       continue;
     }
-    const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta),
-                 sb = std::sin(beta);
-    const Vec3d v_air_body = v * Vec3d(ca * cb, sb, sa * cb);
+    const Vec3d v_air_body = AirVelocityBody(v, alpha, beta);
     const Vec3d wind = v_ground - RotationNedFromBody(euler(0), euler(1), euler(2)) * v_air_body;
     out.t.push_back(t);
     out.wn.push_back(wind(0));

@@ -11,6 +11,7 @@
 #include "core/common/error.h"
 #include "core/estimation/amae.h"
 #include "core/estimation/direct.h"
+#include "core/math/rotations.h"
 
 namespace aerosens {
 namespace {
@@ -262,8 +263,7 @@ void RunEkfT(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& o
             ? AlphaFromLift(aircraft, rho, airspeed_init, ins.q[k0], ins.az[k0], u_prev)
             : 0.0;
     StateVec x0;
-    x0.template segment<3>(State::kU) =
-        airspeed_init * Vec3d(std::cos(alpha0), 0.0, std::sin(alpha0));
+    x0.template segment<3>(State::kU) = AirVelocityBody(airspeed_init, alpha0, 0.0);
     x0.template segment<3>(State::kP) = Vec3d(ins.p[k0], ins.q[k0], ins.r[k0]);
     x0.template segment<3>(State::kPsi) = Vec3d(WrapPi(ins.psi[k0]), ins.theta[k0], ins.phi[k0]);
     const Mat3d r = RotationNedFromBody(x0(State::kPsi), x0(State::kTheta), x0(State::kPhi));

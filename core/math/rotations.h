@@ -138,4 +138,14 @@ AirData<T> ComputeAirData(const Vec3<T>& v_air_body) {
   return a;
 }
 
+// Air-relative body velocity of airspeed V, angle of attack alpha and sideslip beta (the inverse of
+// ComputeAirData): V_b = V [cos(alpha) cos(beta), sin(beta), sin(alpha) cos(beta)].
+template <typename T>
+Vec3<T> AirVelocityBody(const T& airspeed, const T& alpha, const T& beta) {
+  using std::cos;
+  using std::sin;
+  const T ca = cos(alpha), sa = sin(alpha), cb = cos(beta), sb = sin(beta);
+  return Vec3<T>(airspeed * (ca * cb), airspeed * sb, airspeed * (sa * cb));
+}
+
 }  // namespace aerosens

@@ -25,9 +25,7 @@ struct TrimPoint {
 TrimPoint PointFromUnknowns(const Vec6& z, double airspeed, double altitude, double heading,
                             double gamma) {
   TrimPoint pt;
-  const double ca = std::cos(z(kZAlpha)), sa = std::sin(z(kZAlpha));
-  const double cb = std::cos(z(kZBeta)), sb = std::sin(z(kZBeta));
-  pt.v_air_body = airspeed * Vec3d(ca * cb, sb, sa * cb);
+  pt.v_air_body = AirVelocityBody(airspeed, z(kZAlpha), z(kZBeta));
   const double phi = z(kZPhi);
   // u sin(theta) - b cos(theta) = V sin(gamma), b = sin(phi) v + cos(phi) w.
   const double b = std::sin(phi) * pt.v_air_body(1) + std::cos(phi) * pt.v_air_body(2);

@@ -1,2 +1,2 @@
 # tests/core/math
-aerosens_add_test(test_core_math SOURCES random_test.cc)
+aerosens_add_test(test_core_math SOURCES random_test.cc rotations_test.cc)
