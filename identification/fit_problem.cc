@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "core/aircraft/aero_model.h"
 #include "core/aircraft/parameters.h"
 #include "core/math/rotations.h"
 
@@ -165,12 +166,13 @@ void FitProblem::InitialWind() {
     double v = s.airspeed_m_s > 1.0 ? s.airspeed_m_s / scale_ : s.v_ground_ned.norm();
     v = std::max(v, 1.0);
     const double qbar_s = 0.5 * data_.density_kg_m3 * v * v * ac.wing_area_m2;
-    const double cl = -(s.specific_force_body(2) - bias_(2)) * ac.mass_kg / qbar_s;
+    const double cl =
+        LiftCoefficientFromSpecificForce(ac, qbar_s, s.specific_force_body(2) - bias_(2));
     double alpha = 0.05;
     if (ac.params[kCLalpha] > 0.5) {
-      alpha = std::clamp(
-          (cl - ac.params[kCL0] - ac.params[kCLde] * s.controls.delta_e) / ac.params[kCLalpha],
-          -0.3, 0.3);
+      // Without the pitch-rate term (q_hat = 0).
+      alpha =
+          std::clamp(AlphaFromLiftCoefficient(ac.params, cl, 0.0, s.controls.delta_e), -0.3, 0.3);
     }
     const Vec3d v_body = AirVelocityBody(v, alpha, 0.0);
     const Vec3d w = s.v_ground_ned - r_ned_body * v_body;

@@ -72,6 +72,23 @@ AeroCoefficientsAt<T> EvaluateCoefficients(const Aircraft& ac, const ModelParame
   return k;
 }
 
+// The lift equation of EvaluateCoefficients solved for the angle of attack: the alpha at which
+// C_L = CL0 + CLalpha alpha + CLq q_hat + CLde delta_e equals `cl`. q_hat = q c / (2 V) is the
+// argument of the pitch-rate term; 0 leaves that term out. CLalpha must be nonzero (callers check
+// that the slope is usable and limit the result).
+template <typename T>
+T AlphaFromLiftCoefficient(const ModelParameters<T>& c, const T& cl, const T& q_hat,
+                           const T& delta_e) {
+  return (cl - c[kCL0] - c[kCLq] * q_hat - c[kCLde] * delta_e) / c[kCLalpha];
+}
+
+// Lift coefficient that carries the body-z specific force a_z (m/s^2, negative when lifting) at
+// qbar S = qbar_s (N): C_L = -m a_z / (qbar S), the components of drag and side force along body z
+// neglected.
+inline double LiftCoefficientFromSpecificForce(const Aircraft& ac, double qbar_s, double a_z) {
+  return -ac.mass_kg * a_z / qbar_s;
+}
+
 // Thrust in N along body x.
 template <typename T>
 T Thrust(const Aircraft& ac, const ModelParameters<T>& c, const T& airspeed, const T& delta_p, const T& rho) {

@@ -82,10 +82,9 @@ double AlphaFromLift(const Aircraft& ac, double rho, double airspeed, double q_r
   const double qbar_s = 0.5 * rho * airspeed * airspeed * ac.wing_area_m2;
   const double cl_alpha = ac.params[kCLalpha];
   if (!(qbar_s > 0.0) || std::abs(cl_alpha) < 1e-6 || !std::isfinite(az)) return 0.0;
-  const double cl = -ac.mass_kg * az / qbar_s;
+  const double cl = LiftCoefficientFromSpecificForce(ac, qbar_s, az);
   const double q_hat = q_rad_s * ac.chord_m / (2.0 * airspeed);
-  const double alpha =
-      (cl - ac.params[kCL0] - ac.params[kCLq] * q_hat - ac.params[kCLde] * u.delta_e) / cl_alpha;
+  const double alpha = AlphaFromLiftCoefficient(ac.params, cl, q_hat, u.delta_e);
   return std::clamp(alpha, -10.0 * kDegToRad, 15.0 * kDegToRad);
 }
 

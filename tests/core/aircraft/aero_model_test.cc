@@ -73,5 +73,33 @@ TEST(AeroModel, SkywalkerX8PublishedTrimPointIsAnEquilibrium) {
   EXPECT_NEAR(fm.air.alpha * 180.0 / kPi, 1.767, 0.002);
 }
 
+// AlphaFromLiftCoefficient inverts the lift equation of EvaluateCoefficients: at the alpha it
+// returns for the model's C_L the model gives the same C_L, with the pitch-rate term (q != 0) and
+// without it (q = 0, q_hat = 0). LiftCoefficientFromSpecificForce is the inverse of the lift force
+// -qbar S C_L / m along body z at alpha = beta = 0.
+TEST(AeroModel, AlphaFromLiftCoefficientInvertsTheLiftModel) {
+  for (const char* file : {"aircraft/study_flying_wing.yaml", "aircraft/skywalker_x8.yaml"}) {
+    const Aircraft ac = LoadAircraft(Config(file));
+    for (const double q : {0.0, 0.35, -0.2}) {
+      for (const double alpha : {-0.1, 0.02, 0.15}) {
+        const double v = 19.0, de = 0.04;
+        const AirData<double> air{v, alpha, 0.0};
+        const Controls<double> u{0.0, de, 0.5};
+        const double cl = EvaluateCoefficients(ac, ac.params, air, Vec3d(0.0, q, 0.0), u).CL;
+        const double q_hat = q * ac.chord_m / (2.0 * v);
+        EXPECT_NEAR(AlphaFromLiftCoefficient(ac.params, cl, q_hat, de), alpha, 1e-14)
+            << file << " q " << q;
+      }
+    }
+    const double rho = 1.2, v = 20.0;
+    const Controls<double> u{0.0, 0.0, 0.0};
+    const Vec3d v_air(v, 0.0, 0.0), omega(0.0, 0.0, 0.0);
+    const auto fm = ComputeForcesMoments(ac, ac.params, v_air, omega, u, rho);
+    const double qbar_s = 0.5 * rho * v * v * ac.wing_area_m2;
+    EXPECT_NEAR(LiftCoefficientFromSpecificForce(ac, qbar_s, fm.force_body(2) / ac.mass_kg),
+                fm.coef.CL, 1e-14);
+  }
+}
+
 }  // namespace
 }  // namespace aerosens
