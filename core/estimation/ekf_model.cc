@@ -152,8 +152,8 @@ void EkfModelT<K>::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega,
   d_f_wind.row(1) = d_qbar_s * fm.coef.CC + qbar_s * dc_dz.row(2);
   d_f_wind.row(2) = -(d_qbar_s * fm.coef.CL + qbar_s * dc_dz.row(0));
 
-  Mat3d r_bw, dr_da, dr_db;
-  r_bw << ca * cb, -ca * sb, -sa, sb, cb, 0.0, sa * cb, -sa * sb, ca;
+  const Mat3d r_bw = RotationBodyFromWindCosSin(ca, sa, cb, sb);
+  Mat3d dr_da, dr_db;
   dr_da << -sa * cb, sa * sb, -ca, 0.0, 0.0, 0.0, ca * cb, -ca * sb, -sa;
   dr_db << -ca * sb, -ca * cb, 0.0, cb, -sb, 0.0, -sa * sb, -sa * cb, 0.0;
 
