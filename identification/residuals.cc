@@ -32,10 +32,8 @@ double MeasuredChannel(const FitSample& s, const MassProperties& mp, int channel
       return s.alpha_vane_rad;
     case kChBeta:
       return s.beta_vane_rad;
-    default: {
-      const Vec3d m = mp.inertia * s.omega_dot_body + s.omega_body.cross(mp.inertia * s.omega_body);
-      return m(channel - kChMomentL);
-    }
+    default:
+      return MeasuredMoment(s, mp)(channel - kChMomentL);
   }
 }
 

@@ -63,6 +63,12 @@ struct ChannelSet {
 // Channels of `options` that `data` supports (vanes in auto mode only when the log has them).
 ChannelSet SelectChannels(const FitOptions& options, const FitData& data);
 
+// The moment the rigid body needs for the sample's measured rates and their derivative, N m:
+// M = J omega_dot + omega x J omega (the measured side of the moment residuals).
+inline Vec3d MeasuredMoment(const FitSample& s, const MassProperties& mp) {
+  return mp.inertia * s.omega_dot_body + s.omega_body.cross(mp.inertia * s.omega_body);
+}
+
 // The measured value of a channel (physical units).
 double MeasuredChannel(const FitSample& s, const MassProperties& mp, int channel);
 
@@ -114,10 +120,8 @@ class SampleResidual {
         rho_(rho),
         layout_(layout),
         channels_(channels),
-        knot_weight_(knot_weight) {
-    const Vec3d omega = s_->omega_body;
-    moment_measured_ = mp_->inertia * s_->omega_dot_body + omega.cross(mp_->inertia * omega);
-  }
+        knot_weight_(knot_weight),
+        moment_measured_(MeasuredMoment(*sample, *mp)) {}
 
   template <typename T>
   bool operator()(T const* const* p, T* residual) const {
@@ -157,23 +161,9 @@ class SampleResidual {
   }
 
  private:
+  // MeasuredChannel, with the moments computed once per sample.
   double Measured(int ch) const {
-    switch (ch) {
-      case kChAx:
-        return s_->specific_force_body(0);
-      case kChAy:
-        return s_->specific_force_body(1);
-      case kChAz:
-        return s_->specific_force_body(2);
-      case kChAirspeed:
-        return s_->airspeed_m_s;
-      case kChAlpha:
-        return s_->alpha_vane_rad;
-      case kChBeta:
-        return s_->beta_vane_rad;
-      default:
-        return moment_measured_(ch - kChMomentL);
-    }
+    return ch >= kChMomentL ? moment_measured_(ch - kChMomentL) : MeasuredChannel(*s_, *mp_, ch);
   }
 
   const Aircraft* prior_;
