@@ -5,7 +5,6 @@
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -22,6 +21,7 @@
 #include "core/common/atomic_file.h"
 #include "core/common/csv.h"
 #include "core/common/error.h"
+#include "core/common/host_name.h"
 #include "core/common/json.h"
 #include "core/common/version.h"
 #include "sweeps/progress.h"
@@ -42,12 +42,6 @@ std::string UtcNow() {
   gmtime_r(&t, &tm);
   char buf[32];
   std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-std::string HostName() {
-  char buf[256] = {};
-  if (::gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
   return buf;
 }
 

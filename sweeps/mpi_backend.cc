@@ -2,7 +2,6 @@
 
 #include <mpi.h>
 #include <pthread.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -18,6 +17,7 @@
 #include <thread>
 
 #include "core/common/error.h"
+#include "core/common/host_name.h"
 
 namespace aerosens::sweeps::mpi {
 namespace {
@@ -38,12 +38,6 @@ constexpr int kHelloBytes = 160;  // identity hash, host, threads
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 void Sleep(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
-
-std::string HostName() {
-  char buf[256] = {};
-  if (::gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
-  return buf;
-}
 
 // Byte-buffer serialisation of the messages.
 class Writer {

@@ -1,1 +1,2 @@
-target_sources(aerosens_core PRIVATE allocator_tuning.cc atomic_file.cc csv.cc json.cc read_file.cc)
+target_sources(aerosens_core PRIVATE allocator_tuning.cc atomic_file.cc csv.cc host_name.cc json.cc
+                                     read_file.cc)
