@@ -40,46 +40,44 @@ std::array<double, kNumParams> TruthParameters(const FlightLog& log) {
 }
 
 RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft,
-                      const EstimatorOptions& options, const MetricsOptions& requested_metrics,
-                      Estimates* estimates_out) {
+                      const EstimatorOptions& estimator_options,
+                      const MetricsOptions& metrics_options, Estimates* estimates) {
   if (!log.has_truth()) {
     throw InputError(
         "evaluation needs a flight log with truth columns; this log has none (use `aerosens "
         "estimate`)");
   }
   Estimates local;
-  Estimates& e = estimates_out ? *estimates_out : local;
-  RunEstimatorsInto(log, estimator_aircraft, options, &e);
+  Estimates& e = estimates ? *estimates : local;
+  RunEstimatorsInto(log, estimator_aircraft, estimator_options, &e);
   const double t0 = log.ins.t.front();
   // A scenario's metrics_start_s (a calibration block) moves the start of the metrics further.
-  MetricsOptions metrics_options = requested_metrics;
+  MetricsOptions metrics = metrics_options;
   if (auto it = log.metadata.find("metrics_start_s"); it != log.metadata.end()) {
     const std::optional<double> start = ParseDouble(it->second);
     if (!start || !std::isfinite(*start) || *start < 0.0) {
       throw InputError("flight log metadata metrics_start_s: '" + it->second +
                        "' is not a non-negative number");
     }
-    metrics_options.settling_time_s = std::max(metrics_options.settling_time_s, *start - t0);
+    metrics.settling_time_s = std::max(metrics.settling_time_s, *start - t0);
   }
   RunResult r;
-  r.estimators["direct"] = ComputeWindMetrics(e.direct, log.truth, t0, metrics_options);
-  r.estimators["ekf"] = ComputeWindMetrics(e.ekf, log.truth, t0, metrics_options);
-  r.estimators["ekf_amae"] = ComputeWindMetrics(e.ekf_amae, log.truth, t0, metrics_options);
-  r.estimators["ekf_offsets"] = ComputeWindMetrics(e.ekf_offsets, log.truth, t0, metrics_options);
-  r.estimators["ekf_offsets_amae"] =
-      ComputeWindMetrics(e.ekf_offsets_amae, log.truth, t0, metrics_options);
+  r.estimators["direct"] = ComputeWindMetrics(e.direct, log.truth, t0, metrics);
+  r.estimators["ekf"] = ComputeWindMetrics(e.ekf, log.truth, t0, metrics);
+  r.estimators["ekf_amae"] = ComputeWindMetrics(e.ekf_amae, log.truth, t0, metrics);
+  r.estimators["ekf_offsets"] = ComputeWindMetrics(e.ekf_offsets, log.truth, t0, metrics);
+  r.estimators["ekf_offsets_amae"] = ComputeWindMetrics(e.ekf_offsets_amae, log.truth, t0, metrics);
   // The verdict and the offsets belong to a filter: its AMAE-smoothed output shares them.
-  const double t_settled = t0 + metrics_options.settling_time_s;
-  const NisConsistency consistency = AssessNisConsistency(
-      e.ekf.t, e.ekf_diagnostics.nis, t_settled, metrics_options.consistency);
+  const double t_settled = t0 + metrics.settling_time_s;
+  const NisConsistency consistency =
+      AssessNisConsistency(e.ekf.t, e.ekf_diagnostics.nis, t_settled, metrics.consistency);
   SetNisConsistency(consistency, &r.estimators["ekf"]);
   SetNisConsistency(consistency, &r.estimators["ekf_amae"]);
   const std::array<double, kNumParams> truth_params = TruthParameters(log);
   for (auto& [name, m] : r.estimators) SetLiftErrorShare(truth_params, estimator_aircraft, &m);
   if (e.ekf_offsets.status == "ok") {
-    const NisConsistency offsets_consistency =
-        AssessNisConsistency(e.ekf_offsets.t, e.ekf_offsets_diagnostics.nis, t_settled,
-                             metrics_options.consistency);
+    const NisConsistency offsets_consistency = AssessNisConsistency(
+        e.ekf_offsets.t, e.ekf_offsets_diagnostics.nis, t_settled, metrics.consistency);
     const std::vector<OffsetSummary> offsets = SummariseOffsets(e, t_settled);
     for (const char* name : {"ekf_offsets", "ekf_offsets_amae"}) {
       SetNisConsistency(offsets_consistency, &r.estimators[name]);

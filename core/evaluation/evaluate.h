@@ -40,7 +40,7 @@ std::array<double, kNumParams> TruthParameters(const FlightLog& log);
 // metrics_start_s (a scenario's calibration block) when that is later.
 // `estimates` (optional) receives the estimator time series; its buffers are reused, so a caller
 // evaluating many logs (a sweep thread) should pass the same object each time.
-RunResult EvaluateLog(const FlightLog& log_with_truth, const Aircraft& estimator_aircraft,
+RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft,
                       const EstimatorOptions& estimator_options,
                       const MetricsOptions& metrics_options, Estimates* estimates = nullptr);
 
