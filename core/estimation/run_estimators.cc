@@ -11,6 +11,7 @@
 #include "core/common/error.h"
 #include "core/estimation/amae.h"
 #include "core/estimation/direct.h"
+#include "core/math/rotations.h"
 
 namespace aerosens {
 namespace {
@@ -81,10 +82,9 @@ double AlphaFromLift(const Aircraft& ac, double rho, double airspeed, double q_r
   const double qbar_s = 0.5 * rho * airspeed * airspeed * ac.wing_area_m2;
   const double cl_alpha = ac.params[kCLalpha];
   if (!(qbar_s > 0.0) || std::abs(cl_alpha) < 1e-6 || !std::isfinite(az)) return 0.0;
-  const double cl = -ac.mass_kg * az / qbar_s;
+  const double cl = LiftCoefficientFromSpecificForce(ac, qbar_s, az);
   const double q_hat = q_rad_s * ac.chord_m / (2.0 * airspeed);
-  const double alpha =
-      (cl - ac.params[kCL0] - ac.params[kCLq] * q_hat - ac.params[kCLde] * u.delta_e) / cl_alpha;
+  const double alpha = AlphaFromLiftCoefficient(ac.params, cl, q_hat, u.delta_e);
   return std::clamp(alpha, -10.0 * kDegToRad, 15.0 * kDegToRad);
 }
 
@@ -262,8 +262,7 @@ void RunEkfT(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& o
             ? AlphaFromLift(aircraft, rho, airspeed_init, ins.q[k0], ins.az[k0], u_prev)
             : 0.0;
     StateVec x0;
-    x0.template segment<3>(State::kU) =
-        airspeed_init * Vec3d(std::cos(alpha0), 0.0, std::sin(alpha0));
+    x0.template segment<3>(State::kU) = AirVelocityBody(airspeed_init, alpha0, 0.0);
     x0.template segment<3>(State::kP) = Vec3d(ins.p[k0], ins.q[k0], ins.r[k0]);
     x0.template segment<3>(State::kPsi) = Vec3d(WrapPi(ins.psi[k0]), ins.theta[k0], ins.phi[k0]);
     const Mat3d r = RotationNedFromBody(x0(State::kPsi), x0(State::kTheta), x0(State::kPhi));
