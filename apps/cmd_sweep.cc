@@ -17,6 +17,7 @@
 #include <string>
 
 #include "apps/command.h"
+#include "core/common/directory_lock.h"
 #include "core/common/error.h"
 #include "sweeps/analysis.h"
 #include "sweeps/engine.h"
@@ -78,6 +79,9 @@ void PrintResult(const SweepArgs& args, const sweeps::StudyPlan& plan,
                 options.shard.count);
     return;
   }
+  // The sweep released DIR/.lock when it finished; the analysis files are written under it again, so
+  // that a `--resume` started meanwhile is refused rather than racing with them (or this is).
+  const DirectoryLock lock(dir);
   const sweeps::AnalysisSummary a = sweeps::AnalyzeStudy(dir);
   std::printf("analysis      ");
   for (std::size_t i = 0; i < a.files.size(); ++i)

@@ -21,6 +21,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/csv.h"
+#include "core/common/directory_lock.h"
 #include "core/common/error.h"
 #include "core/common/json.h"
 #include "core/common/version.h"
@@ -478,6 +479,8 @@ void RunPulledGroups(int threads, const std::function<bool(WorkGroup*)>& next,
 // SweepSession
 
 struct SweepSession::State {
+  // Declared first so that it is released last, after results.csv and study.json are closed.
+  std::unique_ptr<DirectoryLock> lock;
   std::map<std::string, std::string> identity;
   std::string start_time;
   std::chrono::steady_clock::time_point t_start;
@@ -508,6 +511,9 @@ SweepSession::SweepSession(const StudyPlan& plan, const StudyProvenance& provena
     throw InputError(dir_.string() + ": cannot create the results directory" +
                      (ec ? ": " + ec.message() : ""));
   }
+  // Before anything is read or written: a second sweep (new, --resume, another shard's command
+  // given the same -o, or an MPI rank 0) into this directory would interleave its rows with ours.
+  st.lock = std::make_unique<DirectoryLock>(dir_);
   const bool has_results = std::filesystem::exists(results_path);
   const bool has_study = std::filesystem::exists(study_json);
   if (!options.resume && (has_results || has_study)) {

@@ -7,11 +7,13 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 
 #include "core/common/atomic_file.h"
 #include "core/common/csv.h"
+#include "core/common/directory_lock.h"
 #include "core/common/error.h"
 #include "core/common/read_file.h"
 #include "core/common/json.h"
@@ -205,12 +207,33 @@ std::string ShardName(int index, int count) {
 
 MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path& out) {
   if (shard_dirs.empty()) throw InputError("merge: no shard directories given");
+  // OUT does not exist yet, so it is locked through a file beside it (removed at the end), taken
+  // before the existence check so that of two merges into OUT one is refused naming the other.
+  fs::path target = fs::absolute(out).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();  // "OUT/"
+  const fs::path parent = target.parent_path();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  DirectoryLock out_lock(out, parent / ("." + target.filename().string() + ".lock"),
+                         DirectoryLock::Mode::kExclusive);
+  struct RemoveLockFile {
+    DirectoryLock& lock;
+    ~RemoveLockFile() { lock.RemoveFileAndRelease(); }
+  } remove_lock_file{out_lock};
   if (fs::exists(out)) {
     throw InputError(out.string() +
                      " already exists; merge writes a new directory (choose another -o)");
   }
   std::vector<Shard> shards;
-  for (const fs::path& d : shard_dirs) shards.push_back(ReadShard(d));
+  // A shard directory a sweep is still writing is refused (its results would be cut short); the
+  // shared locks let several merges read the same shards at once.
+  std::vector<std::unique_ptr<DirectoryLock>> shard_locks;
+  for (const fs::path& d : shard_dirs) {
+    if (fs::is_directory(d)) {
+      shard_locks.push_back(std::make_unique<DirectoryLock>(d, DirectoryLock::Mode::kShared));
+    }
+    shards.push_back(ReadShard(d));
+  }
   const Shard& first = shards.front();
   for (std::size_t i = 1; i < shards.size(); ++i) CheckSameStudy(first, shards[i]);
   const int count = first.count;
@@ -408,10 +431,6 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
   j.EndObject();
 
   // Written into a temporary directory beside OUT, renamed into place when everything is there.
-  const fs::path target = fs::absolute(out).lexically_normal();
-  const fs::path parent = target.parent_path();
-  std::error_code ec;
-  fs::create_directories(parent, ec);
   const fs::path tmp =
       parent / ("." + target.filename().string() + ".merge-tmp." + std::to_string(::getpid()));
   fs::remove_all(tmp, ec);

@@ -1,1 +1,1 @@
-target_sources(aerosens_core PRIVATE allocator_tuning.cc atomic_file.cc csv.cc json.cc read_file.cc)
+target_sources(aerosens_core PRIVATE allocator_tuning.cc atomic_file.cc csv.cc directory_lock.cc json.cc read_file.cc)

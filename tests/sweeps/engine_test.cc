@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <sstream>
+#include <thread>
 
 #include "core/common/error.h"
 #include "sweeps/result_store.h"
@@ -140,6 +142,49 @@ TEST(Engine, FailuresAreRecordedAndTheSweepGoesOn) {
 
 // A child process runs the sweep and SIGKILLs itself after 12 of its 28 evaluations; a resume
 // completes it.
+TEST(Engine, SecondSweepIntoADirectoryInUseIsRefusedNamingTheHolder) {
+  const StudyPlan plan = fake::FakePlan();
+  const fs::path dir = TempDir("locked");
+  fake::FakeCounters counters;
+  RunFunctions blocking = fake::FakeFunctions(plan, &counters);
+  // The first sweep's first evaluation waits until the second sweep has been tried.
+  std::promise<void> started, tried;
+  std::shared_future<void> tried_future = tried.get_future().share();
+  std::atomic<bool> first_call{true};
+  const auto evaluate = blocking.evaluate;
+  blocking.evaluate = [&, evaluate](const FlightLog& truth, std::size_t point, std::uint64_t seed) {
+    if (first_call.exchange(false)) {
+      started.set_value();
+      tried_future.wait();
+    }
+    return evaluate(truth, point, seed);
+  };
+  EngineOptions options;
+  options.threads = 1;
+  std::thread first(
+      [&] { RunSweep(plan, blocking, fake::FakeProvenance(), options, dir); });
+  started.get_future().wait();
+  const std::string partial = ReadFile(dir / "results.csv");
+  for (const bool resume : {false, true}) {
+    try {
+      RunFake(plan, dir, 1, true, resume);
+      ADD_FAILURE() << "a second sweep into a directory in use must fail (resume " << resume << ")";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(dir.string() + " is in use by pid " +
+                                           std::to_string(::getpid())),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  // The refused sweeps changed nothing; the first one finishes normally.
+  EXPECT_EQ(ReadFile(dir / "results.csv"), partial);
+  tried.set_value();
+  first.join();
+  EXPECT_EQ(YAML::LoadFile((dir / "study.json").string())["status"].as<std::string>(), "complete");
+  // Released at the end: resuming the complete study works and runs nothing.
+  EXPECT_EQ(RunFake(plan, dir, 1, true, true).runs_executed, 0u);
+}
+
 TEST(Engine, ResumeAfterKillMinus9EqualsAnUninterruptedRun) {
   const StudyPlan plan = fake::FakePlan();
   const fs::path reference = TempDir("ref"), dir = TempDir("killed");

@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/common/directory_lock.h"
 #include "core/common/error.h"
 #include "sweeps/analysis.h"
 #include "sweeps/merge.h"
@@ -247,6 +248,31 @@ TEST_F(MergeRefusal, DuplicateRunsInOneShardAndAnExistingOutput) {
   } catch (const InputError& err) {
     EXPECT_NE(std::string(err.what()).find("already exists"), std::string::npos) << err.what();
   }
+}
+
+TEST_F(MergeRefusal, ShardOrOutputInUseByAnotherProcess) {
+  const std::string pid = std::to_string(::getpid());
+  {
+    // As while `aerosens sweep --shard 2/3` is still writing shard 2.
+    DirectoryLock writer(shards_[1]);
+    const std::string e = MergeError(shards_, out_);
+    EXPECT_NE(e.find(shards_[1].string() + " is in use by pid " + pid), std::string::npos) << e;
+    EXPECT_FALSE(fs::exists(out_));
+  }
+  {
+    // As while another merge writes the same output.
+    const fs::path lock_file = out_.parent_path() / ("." + out_.filename().string() + ".lock");
+    DirectoryLock other_merge(out_, lock_file, DirectoryLock::Mode::kExclusive);
+    const std::string e = MergeError(shards_, out_);
+    EXPECT_NE(e.find(out_.string() + " is in use by pid " + pid), std::string::npos) << e;
+    EXPECT_FALSE(fs::exists(out_));
+  }
+  // Free again: the merge succeeds, leaves no lock file beside OUT and none in it, and the shards'
+  // lock files do not disturb it.
+  EXPECT_EQ(MergeShards(shards_, out_).runs_total, plan_.num_runs());
+  EXPECT_FALSE(fs::exists(out_.parent_path() / ("." + out_.filename().string() + ".lock")));
+  EXPECT_FALSE(fs::exists(out_ / ".lock"));
+  EXPECT_TRUE(fs::exists(shards_[0] / ".lock"));
 }
 
 TEST_F(MergeRefusal, ResumingAShardNeedsItsOwnShardOption) {

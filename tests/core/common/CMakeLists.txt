@@ -1,2 +1,2 @@
 # tests/core/common: CSV and JSON utilities, atomic file writes, whole-file reads, exit codes.
-aerosens_add_test(test_core_common SOURCES csv_test.cc json_test.cc atomic_file_test.cc read_file_test.cc)
+aerosens_add_test(test_core_common SOURCES csv_test.cc json_test.cc atomic_file_test.cc directory_lock_test.cc read_file_test.cc)
