@@ -4,6 +4,7 @@
 
 #include "core/common/csv.h"
 #include "core/common/error.h"
+#include "core/config/config_node.h"
 
 namespace aerosens::sweeps {
 namespace {
@@ -69,6 +70,7 @@ YAML::Node LoadTree(const std::filesystem::path& path) {
     YAML::Node root = YAML::LoadFile(path.string());
     if (!root.IsMap())
       throw InputError(path.string() + ":1: expected a YAML mapping at the top level");
+    ConfigNode::CheckNoDuplicateKeys(root, path.string());
     return root;
   } catch (const YAML::ParserException& e) {
     throw InputError(path.string() + ":" + std::to_string(e.mark.line + 1) +

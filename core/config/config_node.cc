@@ -1,12 +1,44 @@
 #include "core/config/config_node.h"
 
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <sstream>
 
 #include "core/common/error.h"
 
 namespace aerosens {
+
+namespace {
+
+void CheckDuplicates(const YAML::Node& node, const std::string& file, const std::string& path) {
+  if (node.IsMap()) {
+    std::map<std::string, int> first_line;  // key -> 1-based line of its first occurrence
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) continue;  // complex keys: not used by any config
+      const std::string key = kv.first.Scalar();
+      const std::string key_path = path.empty() ? key : path + "." + key;
+      const int line = kv.first.Mark().line + 1;
+      const auto [it, inserted] = first_line.emplace(key, line);
+      if (!inserted) {
+        throw InputError(file + ":" + std::to_string(line) + ": key '" + key_path +
+                         "' appears twice (first at line " + std::to_string(it->second) +
+                         "); remove one of them");
+      }
+      CheckDuplicates(kv.second, file, key_path);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      CheckDuplicates(node[i], file, path + "[" + std::to_string(i) + "]");
+    }
+  }
+}
+
+}  // namespace
+
+void ConfigNode::CheckNoDuplicateKeys(const YAML::Node& root, const std::string& file) {
+  CheckDuplicates(root, file, "");
+}
 
 ConfigNode ConfigNode::LoadFile(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) {
@@ -17,6 +49,7 @@ ConfigNode ConfigNode::LoadFile(const std::filesystem::path& path) {
     if (!root.IsMap()) {
       throw InputError(path.string() + ":1: expected a YAML mapping (key: value) at the top level");
     }
+    CheckNoDuplicateKeys(root, path.string());
     return ConfigNode(root, std::make_shared<const std::string>(path.string()), "");
   } catch (const YAML::ParserException& e) {
     throw InputError(path.string() + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
@@ -31,6 +64,7 @@ ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& or
     if (!root.IsMap()) {
       throw InputError(origin + ":1: expected a YAML mapping (key: value) at the top level");
     }
+    CheckNoDuplicateKeys(root, origin);
     return ConfigNode(root, std::make_shared<const std::string>(origin), "");
   } catch (const YAML::ParserException& e) {
     throw InputError(origin + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);

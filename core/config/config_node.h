@@ -29,6 +29,12 @@ class ConfigNode {
 
   ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string key_path);
 
+  // Throws an InputError naming `file`, both lines and the key path when a mapping anywhere in
+  // `root` has the same key twice ("x.yaml:12: key 'ekf.q' appears twice (first at line 11)").
+  // yaml-cpp keeps both entries and lookups return the first, so the second would be silently
+  // ignored. LoadFile and LoadString call it; so must any other loader of a config file.
+  static void CheckNoDuplicateKeys(const YAML::Node& root, const std::string& file);
+
   const std::string& file() const { return *file_; }
   const std::string& key_path() const { return key_path_; }
   // The directory of the file, for resolving relative paths inside a config.

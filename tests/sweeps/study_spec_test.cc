@@ -2,7 +2,10 @@
 #include "sweeps/study_spec.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "core/common/error.h"
@@ -11,6 +14,8 @@
 
 namespace aerosens::sweeps {
 namespace {
+
+namespace fs = std::filesystem;
 
 const std::string kScenario = std::string(AEROSENS_SOURCE_DIR) + "/configs/scenarios/steady.yaml";
 
@@ -144,6 +149,22 @@ TEST(ConfigTree, GetAndSetNumbersByPath) {
   const YAML::Node scenario = LoadScenarioTree(kScenario);
   EXPECT_TRUE(scenario["aircraft"].IsMap());
   EXPECT_EQ(GetNumber(scenario, "sensors.ins.accel_noise_m_s2", "x"), 0.1);
+}
+
+TEST(ConfigTree, DuplicateKeyInASweptConfigIsRefused) {
+  // The sweep loads scenario trees itself (to set factor values) and must refuse what ConfigNode
+  // refuses: a factor set on the first `dt_s` would be silently overridden otherwise.
+  const fs::path p = fs::temp_directory_path() /
+                     ("aerosens_config_tree_dup_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(p) << "name: x\nsim:\n  dt_s: 0.001\n  dt_s: 0.002\n";
+  try {
+    LoadTree(p);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              p.string() + ":4: key 'sim.dt_s' appears twice (first at line 3); remove one of them");
+  }
+  fs::remove(p);
 }
 
 }  // namespace

@@ -143,6 +143,20 @@ TEST(ConfigNodeTest, SequencesCarryIndexedKeyPaths) {
             "s.yaml:3: key 'points[1].t_s': expected a number, got 'bad'");
 }
 
+TEST(ConfigNodeTest, DuplicateKeysAreRefusedNamingBothLines) {
+  EXPECT_EQ(ErrorOf([] { ConfigNode::LoadString("a: 1\nb: 2\na: 3\n", "d.yaml"); }),
+            "d.yaml:3: key 'a' appears twice (first at line 1); remove one of them");
+  EXPECT_EQ(ErrorOf([] {
+              ConfigNode::LoadString("x:\n  y:\n    z: 1\n    w: 2\n    z: 3\n", "d.yaml");
+            }),
+            "d.yaml:5: key 'x.y.z' appears twice (first at line 3); remove one of them");
+  EXPECT_EQ(ErrorOf([] { ConfigNode::LoadString("l:\n  - {a: 1, a: 2}\n", "d.yaml"); }),
+            "d.yaml:2: key 'l[0].a' appears twice (first at line 2); remove one of them");
+  // The same key in different mappings is fine.
+  EXPECT_EQ(ErrorOf([] { ConfigNode::LoadString("a: {k: 1}\nb: {k: 2}\n", "d.yaml"); }),
+            "no InputError");
+}
+
 TEST(ConfigNodeTest, FileErrors) {
   EXPECT_EQ(ErrorOf([] { ConfigNode::LoadFile("/nonexistent/a.yaml"); }),
             "/nonexistent/a.yaml: file not found");
