@@ -9,9 +9,15 @@
 namespace aerosens {
 namespace {
 
+// A file path key (an input, or the fitted aircraft file written).
 std::filesystem::path Resolve(const ConfigNode& node, const std::string& key) {
+  return node.ResolveFilePath(key, node.RequireString(key));
+}
+
+// A directory path key (output.report_dir).
+std::filesystem::path ResolveDirectory(const ConfigNode& node, const std::string& key) {
   const std::string value = node.RequireString(key);
-  if (value.empty()) node.Fail(key, "expected a file path, got an empty string");
+  if (value.empty()) node.Fail(key, "expected a directory path, got an empty string");
   const std::filesystem::path p(value);
   return p.is_absolute() ? p.lexically_normal() : (node.directory() / p).lexically_normal();
 }
@@ -52,7 +58,7 @@ FitJob ParseFitJob(const ConfigNode& node) {
   if (node.Has("truth_aircraft")) job.truth_aircraft = Resolve(node, "truth_aircraft");
   if (auto out = node.OptionalChild("output")) {
     if (out->Has("fitted")) job.fitted = Resolve(*out, "fitted");
-    if (out->Has("report_dir")) job.report_dir = Resolve(*out, "report_dir");
+    if (out->Has("report_dir")) job.report_dir = ResolveDirectory(*out, "report_dir");
     out->Read("plots", &job.plots);
     out->Read("name", &job.fitted_name);
     out->CheckNoUnknownKeys();

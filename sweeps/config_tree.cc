@@ -1,5 +1,6 @@
 #include "sweeps/config_tree.h"
 
+#include <memory>
 #include <vector>
 
 #include "core/common/csv.h"
@@ -66,6 +67,8 @@ double ToNumber(const YAML::Node& node, const std::string& path, const std::stri
 
 YAML::Node LoadTree(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw InputError(path.string() + ": file not found");
+  if (std::filesystem::is_directory(path))
+    throw InputError(path.string() + ": is a directory; expected a YAML file");
   try {
     YAML::Node root = YAML::LoadFile(path.string());
     if (!root.IsMap())
@@ -82,12 +85,11 @@ YAML::Node LoadTree(const std::filesystem::path& path) {
 
 YAML::Node LoadScenarioTree(const std::filesystem::path& path) {
   YAML::Node root = LoadTree(path);
+  const ConfigNode scenario(root, std::make_shared<const std::string>(path.string()), "");
   for (const char* key : {"aircraft", "sensors"}) {
     YAML::Node child = root[key];
     if (child.IsDefined() && child.IsScalar()) {
-      std::filesystem::path sub(child.Scalar());
-      if (!sub.is_absolute()) sub = path.parent_path() / sub;
-      root[key] = LoadTree(sub.lexically_normal());
+      root[key] = LoadTree(scenario.ResolveFilePath(key, child.Scalar()));
     }
   }
   return root;

@@ -16,17 +16,9 @@
 namespace aerosens::sweeps {
 namespace {
 
-std::filesystem::path Resolve(const ConfigNode& node, const std::string& key,
-                              const std::string& value) {
-  if (value.empty()) node.Fail(key, "expected a file path, got an empty string");
-  const std::filesystem::path p(value);
-  if (p.is_absolute()) return p.lexically_normal();
-  return (node.directory() / p).lexically_normal();
-}
-
 std::filesystem::path ReadPath(const ConfigNode& node, const std::string& key) {
   if (!node.Has(key)) return {};
-  const std::filesystem::path p = Resolve(node, key, node.RequireString(key));
+  const std::filesystem::path p = node.ResolveFilePath(key, node.RequireString(key));
   if (!std::filesystem::exists(p)) node.Fail(key, "file not found: " + p.string());
   return p;
 }
@@ -170,7 +162,7 @@ FactorSpec ReadFactor(const ConfigNode& node, DesignType design) {
     f.mode = FactorMode::kValue;
     const ConfigNode list = node.Child("scenarios");
     for (const ConfigNode& item : list.Items()) {
-      const std::filesystem::path p = Resolve(list, "", item.AsString());
+      const std::filesystem::path p = item.ResolveFilePath("", item.AsString());
       if (!std::filesystem::exists(p)) item.Fail("", "scenario file not found: " + p.string());
       f.scenario_files.push_back(p);
     }

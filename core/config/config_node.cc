@@ -44,6 +44,9 @@ ConfigNode ConfigNode::LoadFile(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) {
     throw InputError(path.string() + ": file not found");
   }
+  if (std::filesystem::is_directory(path)) {
+    throw InputError(path.string() + ": is a directory; expected a YAML file");
+  }
   try {
     YAML::Node root = YAML::LoadFile(path.string());
     if (!root.IsMap()) {
@@ -287,6 +290,18 @@ double ConfigNode::AsDouble() const {
 }
 
 std::string ConfigNode::AsString() const { return Convert<std::string>(node_, "", "a string"); }
+
+std::filesystem::path ConfigNode::ResolveFilePath(const std::string& key,
+                                                  const std::string& value) const {
+  if (value.empty()) Fail(key, "expected a file path, got an empty string");
+  const std::filesystem::path given(value);
+  const std::filesystem::path p =
+      (given.is_absolute() ? given : directory() / given).lexically_normal();
+  if (std::filesystem::is_directory(p)) {
+    Fail(key, "'" + value + "' is a directory (" + p.string() + "); expected a file");
+  }
+  return p;
+}
 
 void ConfigNode::CheckNoUnknownKeys() const {
   if (!node_.IsMap()) return;

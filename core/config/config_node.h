@@ -82,6 +82,12 @@ class ConfigNode {
   double AsDouble() const;
   std::string AsString() const;
 
+  // The file path `value` given at `key` (key "" for this node itself, e.g. a list item), resolved
+  // against directory(). InputError at the key when it is empty or names an existing directory:
+  // every path key of a config names a file, and a directory would otherwise fail later, far from
+  // the key (or be read as an empty file). A missing file is left to the caller.
+  std::filesystem::path ResolveFilePath(const std::string& key, const std::string& value) const;
+
   // Throws an InputError naming any key that was not read or allowed, with the allowed keys.
   void CheckNoUnknownKeys() const;
 

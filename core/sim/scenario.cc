@@ -12,27 +12,19 @@ namespace {
 
 constexpr double kMaxDtS = 0.02;
 
-std::filesystem::path ResolvePath(const ConfigNode& parent, const std::string& key,
-                                  const std::string& value) {
-  if (value.empty()) parent.Fail(key, "expected a file path, got an empty string");
-  const std::filesystem::path p(value);
-  if (p.is_absolute()) return p.lexically_normal();
-  return (parent.directory() / p).lexically_normal();
-}
-
 // `key` is either a path to a file of the schema (relative to the scenario) or an inline mapping.
 template <typename Parse, typename Load>
 auto ReadPathOrInline(const ConfigNode& node, const std::string& key, Parse parse, Load load) {
   const ConfigNode child = node.Child(key);
   if (child.IsMap()) return parse(child);
   if (!child.IsScalar()) node.Fail(key, "expected a file path or an inline mapping");
-  return load(ResolvePath(node, key, child.AsString()));
+  return load(node.ResolveFilePath(key, child.AsString()));
 }
 
 std::string OptionalPath(const ConfigNode& node, const std::string& key) {
   if (!node.Has(key)) return "";
   const std::string value = node.RequireString(key);
-  return ResolvePath(node, key, value).string();
+  return node.ResolveFilePath(key, value).string();
 }
 
 }  // namespace

@@ -28,6 +28,18 @@ rc=$?
 grep -q "bad_prior.yaml:[0-9]*: key 'mass_kg'" "$work/bad.err" || fail "bad prior: $(cat "$work/bad.err")"
 [ ! -e "$work/bad.yaml" ] || fail "bad prior: a fitted file was written"
 
+# A directory where the prior file is expected: exit 2 naming the key and line, not an internal error.
+cat > "$work/dir_prior.yaml" <<YAML
+format_version: 1
+log: {simulate: {scenario: $src/configs/scenarios/identification.yaml}}
+prior: $src/configs/aircraft
+free: [CL0]
+YAML
+"$bin" fit "$work/dir_prior.yaml" -o "$work/dir_prior_out.yaml" 2> "$work/dir_prior.err"
+rc=$?
+[ $rc -eq 2 ] || fail "directory prior: exit $rc, expected 2: $(cat "$work/dir_prior.err")"
+grep -q "dir_prior.yaml:3: key 'prior': '$src/configs/aircraft' is a directory" "$work/dir_prior.err" || fail "directory prior: $(cat "$work/dir_prior.err")"
+
 # A log with a missing column: exit 2 naming the column.
 cat > "$work/missing.csv" <<'CSV'
 # aerosens flight log

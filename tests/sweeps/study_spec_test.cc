@@ -151,6 +151,35 @@ TEST(ConfigTree, GetAndSetNumbersByPath) {
   EXPECT_EQ(GetNumber(scenario, "sensors.ins.accel_noise_m_s2", "x"), 0.1);
 }
 
+TEST(StudySpec, DirectoryWhereAFileIsExpectedNamesTheKeyAndLine) {
+  const std::string configs = std::string(AEROSENS_SOURCE_DIR) + "/configs";
+  EXPECT_EQ(ErrorOf("estimator_aircraft: " + configs + "/aircraft\n"),
+            "study.yaml:3: key 'estimator_aircraft': '" + configs + "/aircraft' is a directory (" +
+                configs + "/aircraft); expected a file");
+  try {
+    ParseStudySpec(ConfigNode::LoadString("name: t\nscenario: " + configs + "/scenarios/\n",
+                                          "study.yaml"));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "study.yaml:2: key 'scenario': '" + configs +
+                                         "/scenarios/' is a directory (" + configs +
+                                         "/scenarios/); expected a file");
+  }
+  // A scenario tree (the sweep's own loader) whose aircraft is a directory.
+  const fs::path p = fs::temp_directory_path() /
+                     ("aerosens_config_tree_dir_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(p) << "name: x\naircraft: " << configs << "/aircraft\n";
+  try {
+    LoadScenarioTree(p);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), p.string() + ":2: key 'aircraft': '" + configs +
+                                         "/aircraft' is a directory (" + configs +
+                                         "/aircraft); expected a file");
+  }
+  fs::remove(p);
+}
+
 TEST(ConfigTree, DuplicateKeyInASweptConfigIsRefused) {
   // The sweep loads scenario trees itself (to set factor values) and must refuse what ConfigNode
   // refuses: a factor set on the first `dt_s` would be silently overridden otherwise.

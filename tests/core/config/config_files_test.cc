@@ -108,5 +108,40 @@ TEST_F(ConfigFilesTest, DuplicateKeyInAFileAScenarioPointsAtNamesThatFile) {
                 ":4: key 'ins.rate_hz' appears twice (first at line 3); remove one of them");
 }
 
+TEST_F(ConfigFilesTest, DirectoryWhereAScenarioExpectsAFileNamesTheKeyAndLine) {
+  // `aircraft: ../aircraft` and the like, for every path key of a scenario.
+  fs::create_directories(dir_ / "aircraft");
+  const std::string base = Scenario("");
+  const struct {
+    std::string key, replaced;
+    int line;
+  } cases[] = {{"aircraft", "aircraft: " + (kConfigs / "aircraft" / "study_flying_wing.yaml").string(), 3},
+               {"sensors", "sensors: " + (kConfigs / "sensors" / "low_cost.yaml").string(), 4}};
+  for (const auto& c : cases) {
+    std::string text = base;
+    text.replace(text.find(c.replaced), c.replaced.size(), c.key + ": ./aircraft/");
+    const fs::path p = Write(c.key + "_dir.yaml", text);
+    EXPECT_EQ(ErrorOf([&] { LoadScenario(p); }),
+              p.string() + ":" + std::to_string(c.line) + ": key '" + c.key +
+                  "': './aircraft/' is a directory (" + (dir_ / "aircraft/").string() +
+                  "); expected a file")
+        << c.key;
+  }
+  for (const std::string key : {"estimator", "estimator_aircraft"}) {
+    const fs::path p = Write(key + "_dir.yaml", base + key + ": aircraft\n");  // line 11
+    EXPECT_EQ(ErrorOf([&] { LoadScenario(p); }),
+              p.string() + ":11: key '" + key + "': 'aircraft' is a directory (" +
+                  (dir_ / "aircraft").string() + "); expected a file");
+  }
+}
+
+TEST_F(ConfigFilesTest, DirectoryGivenAsAConfigFileIsAnInputError) {
+  // On the command line (no key to name): the path itself.
+  EXPECT_EQ(ErrorOf([&] { LoadScenario(dir_); }),
+            dir_.string() + ": is a directory; expected a YAML file");
+  EXPECT_EQ(ErrorOf([&] { LoadEstimatorOptions(dir_); }),
+            dir_.string() + ": is a directory; expected a YAML file");
+}
+
 }  // namespace
 }  // namespace aerosens
