@@ -153,7 +153,9 @@ void AddFitCommand(CLI::App& root, Commands& commands) {
   app->add_option("--prior", args->prior, "Prior aircraft YAML (overrides the config's prior)");
   app->add_option("--free", args->free,
                   "Comma-separated coefficients to fit, e.g. CL0,CLalpha,CD0 (overrides 'free')");
-  app->add_option("--seed", args->seed, "Seed of a simulated log (overrides log.simulate.seed)");
+  // -1 (not given) is only the default: a negative --seed is refused, not taken for "not given".
+  app->add_option("--seed", args->seed, "Seed of a simulated log (overrides log.simulate.seed)")
+      ->check(NonNegativeSeed());
   app->add_option("--report-dir", args->report_dir,
                   "Directory of fit_report.md (default: the fitted file's directory)");
   app->add_flag("--no-plots", args->no_plots, "Do not run gnuplot");

@@ -212,7 +212,8 @@ void AddRunCommand(CLI::App& root, Commands& commands) {
          "else the truth model)")
       ->check(CLI::ExistingFile);
   app->add_option("--seed", args->seed, "Random seed of turbulence and sensor noise")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(NonNegativeSeed());
   app->add_option(
       "--error", args->errors,
       "Model error of the estimator's copy only: NAME=VALUE (absolute, e.g. CL0=+0.05) or "

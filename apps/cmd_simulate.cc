@@ -73,7 +73,8 @@ void AddSimulateCommand(CLI::App& root, Commands& commands) {
   app->add_option("-o,--output", args->output,
                   "Flight log CSV to write (default: <scenario name>.csv)");
   app->add_option("--seed", args->seed, "Random seed of turbulence and sensor noise")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(NonNegativeSeed());
   commands.push_back({app, [args] { return RunSimulate(*args); }});
 }
 

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace aerosens::cli {
@@ -17,6 +18,19 @@ struct Command {
 };
 
 using Commands = std::vector<Command>;
+
+// The check of every --seed option: a non-negative integer written in decimal digits. CLI11 would
+// otherwise read -1 into an unsigned seed as 2^64-1, and `fit` took a negative seed for "not given".
+inline CLI::Validator NonNegativeSeed() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+          return "expected a non-negative integer seed, got '" + text + "'";
+        }
+        return "";
+      },
+      "SEED>=0", "NonNegativeSeed");
+}
 
 // One per subcommand file (apps/cmd_*.cc), called in this order by main.cc.
 void AddSimulateCommand(CLI::App& root, Commands& commands);

@@ -1,0 +1,5 @@
+# tests/apps: command-line checks common to several commands.
+add_test(NAME apps_seed_cli
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/seed_cli_test.sh $<TARGET_FILE:aerosens> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/seed_cli_work)
+set_tests_properties(apps_seed_cli PROPERTIES TIMEOUT 120)
