@@ -1,5 +1,5 @@
 // Tests of core/common/read_file.h: the bytes come back unchanged (binary: NUL, CR LF, no newline
-// at the end), and a file that cannot be opened is an InputError naming it.
+// at the end), and a file that cannot be opened, or a directory, is an InputError naming it.
 #include "core/common/read_file.h"
 
 #include <gtest/gtest.h>
@@ -35,6 +35,17 @@ TEST(ReadFileText, MissingFileIsAnInputErrorNamingIt) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), p.string() + ": cannot read file");
+  }
+}
+
+TEST(ReadFileText, DirectoryIsAnInputErrorNamingIt) {
+  // An ifstream opens a directory; reading it then threw "basic_filebuf::underflow" (exit 1).
+  const fs::path dir = fs::temp_directory_path();
+  try {
+    ReadFileText(dir);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.string() + ": is a directory, not a file");
   }
 }
 
