@@ -1,9 +1,11 @@
 #include "sweeps/config_tree.h"
 
+#include <memory>
 #include <vector>
 
 #include "core/common/csv.h"
 #include "core/common/error.h"
+#include "core/config/config_node.h"
 
 namespace aerosens::sweeps {
 namespace {
@@ -65,10 +67,13 @@ double ToNumber(const YAML::Node& node, const std::string& path, const std::stri
 
 YAML::Node LoadTree(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw InputError(path.string() + ": file not found");
+  if (std::filesystem::is_directory(path))
+    throw InputError(path.string() + ": is a directory; expected a YAML file");
   try {
     YAML::Node root = YAML::LoadFile(path.string());
     if (!root.IsMap())
       throw InputError(path.string() + ":1: expected a YAML mapping at the top level");
+    ConfigNode::CheckNoDuplicateKeys(root, path.string());
     return root;
   } catch (const YAML::ParserException& e) {
     throw InputError(path.string() + ":" + std::to_string(e.mark.line + 1) +
@@ -80,12 +85,11 @@ YAML::Node LoadTree(const std::filesystem::path& path) {
 
 YAML::Node LoadScenarioTree(const std::filesystem::path& path) {
   YAML::Node root = LoadTree(path);
+  const ConfigNode scenario(root, std::make_shared<const std::string>(path.string()), "");
   for (const char* key : {"aircraft", "sensors"}) {
     YAML::Node child = root[key];
     if (child.IsDefined() && child.IsScalar()) {
-      std::filesystem::path sub(child.Scalar());
-      if (!sub.is_absolute()) sub = path.parent_path() / sub;
-      root[key] = LoadTree(sub.lexically_normal());
+      root[key] = LoadTree(scenario.ResolveFilePath(key, child.Scalar()));
     }
   }
   return root;

@@ -29,6 +29,12 @@ class ConfigNode {
 
   ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string key_path);
 
+  // Throws an InputError naming `file`, both lines and the key path when a mapping anywhere in
+  // `root` has the same key twice ("x.yaml:12: key 'ekf.q' appears twice (first at line 11)").
+  // yaml-cpp keeps both entries and lookups return the first, so the second would be silently
+  // ignored. LoadFile and LoadString call it; so must any other loader of a config file.
+  static void CheckNoDuplicateKeys(const YAML::Node& root, const std::string& file);
+
   const std::string& file() const { return *file_; }
   const std::string& key_path() const { return key_path_; }
   // The directory of the file, for resolving relative paths inside a config.
@@ -75,6 +81,12 @@ class ConfigNode {
   // Value of this node itself (for sequence items that are scalars).
   double AsDouble() const;
   std::string AsString() const;
+
+  // The file path `value` given at `key` (key "" for this node itself, e.g. a list item), resolved
+  // against directory(). InputError at the key when it is empty or names an existing directory:
+  // every path key of a config names a file, and a directory would otherwise fail later, far from
+  // the key (or be read as an empty file). A missing file is left to the caller.
+  std::filesystem::path ResolveFilePath(const std::string& key, const std::string& value) const;
 
   // Throws an InputError naming any key that was not read or allowed, with the allowed keys.
   void CheckNoUnknownKeys() const;
