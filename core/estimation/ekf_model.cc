@@ -223,9 +223,8 @@ void EkfModelT<K>::OffsetDerivatives(const Vec3d& v_air_body, const AeroLineariz
 }
 
 template <int K>
-void EkfModelT<K>::Process(const StateVec& x, const Controls<double>& u, const EulerTrig& trig,
-                           DynamicVector* f, DynamicMatrix* a, AeroLinearization* aero,
-                           OffsetColumns* b) const {
+void EkfModelT<K>::LinearizeAeroAt(const StateVec& x, const Controls<double>& u,
+                                   AeroLinearization* aero) const {
   const Vec3d v_air = x.template segment<3>(State::kU);
   const Vec3d omega = x.template segment<3>(State::kP);
   if constexpr (K == 0) {
@@ -234,6 +233,15 @@ void EkfModelT<K>::Process(const StateVec& x, const Controls<double>& u, const E
     ModelParameters<double> c;
     LinearizeAero(v_air, omega, u, Parameters(x, &c), aero);
   }
+}
+
+template <int K>
+void EkfModelT<K>::Process(const StateVec& x, const Controls<double>& u, const EulerTrig& trig,
+                           DynamicVector* f, DynamicMatrix* a, AeroLinearization* aero,
+                           OffsetColumns* b) const {
+  const Vec3d v_air = x.template segment<3>(State::kU);
+  const Vec3d omega = x.template segment<3>(State::kP);
+  LinearizeAeroAt(x, u, aero);
   const double g = k_.gravity_m_s2;
   const double sth = trig.s_theta, cth = trig.c_theta, sph = trig.s_phi, cph = trig.c_phi;
   const double tth = sth / cth;
@@ -292,20 +300,13 @@ void EkfModelT<K>::Process(const StateVec& x, const Controls<double>& u, const E
 template <int K>
 void EkfModelT<K>::Accelerometer(const StateVec& x, const Controls<double>& u, Vec3d* a, Mat36* h,
                                  AeroLinearization* aero, AccelOffsetColumns* h_offsets) const {
-  const Vec3d v_air = x.template segment<3>(State::kU);
-  const Vec3d omega = x.template segment<3>(State::kP);
-  if constexpr (K == 0) {
-    LinearizeAero(v_air, omega, u, aero);
-  } else {
-    ModelParameters<double> c;
-    LinearizeAero(v_air, omega, u, Parameters(x, &c), aero);
-  }
+  LinearizeAeroAt(x, u, aero);
   const double inv_m = 1.0 / k_.mass.mass_kg;
   *a = aero->fm.force_body * inv_m;
   *h = aero->d_force * inv_m;
   if constexpr (K > 0) {
     Eigen::Matrix<double, 3, K> d_moment;
-    OffsetDerivatives(v_air, *aero, h_offsets, &d_moment);
+    OffsetDerivatives(x.template segment<3>(State::kU), *aero, h_offsets, &d_moment);
     *h_offsets *= inv_m;
   }
 }

@@ -268,6 +268,8 @@ class EkfModelT {
                  StateMat* f_jac) const;
 
  private:
+  // LinearizeAero at x's air velocity and rates with the parameters of x (offsets added when K > 0).
+  void LinearizeAeroAt(const StateVec& x, const Controls<double>& u, AeroLinearization* aero) const;
   // d(force_body)/d(offsets) and d(moment_body)/d(offsets) at v_air_body, whose aerodynamics are
   // `aero`.
   void OffsetDerivatives(const Vec3d& v_air_body, const AeroLinearization& aero,

@@ -1,5 +1,6 @@
 #include "core/estimation/nis_consistency.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -20,31 +21,41 @@ NisConsistency AssessNisConsistency(const std::vector<double>& t,
   c.inconsistent.fill(false);
   std::string failing;
   bool any_data = false;
-  std::vector<double> samples;
   for (int g = 0; g < kNumEkfSensors; ++g) {
     const std::vector<double>& series = nis[static_cast<std::size_t>(g)];
     const double rows = kEkfSensorRows[static_cast<std::size_t>(g)];
-    samples.clear();
-    for (std::size_t k = 0; k < t.size() && k < series.size(); ++k) {
-      if (t[k] >= t_start_s - 1e-9 && std::isfinite(series[k])) samples.push_back(series[k] / rows);
+    const std::size_t steps = std::min(t.size(), series.size());
+    const auto used = [&](std::size_t k) {
+      return t[k] >= t_start_s - 1e-9 && std::isfinite(series[k]);
+    };
+    // Pass 1: the number of fusions used and their mean ratio.
+    std::size_t n = 0;
+    double sum = 0.0;
+    for (std::size_t k = 0; k < steps; ++k) {
+      if (!used(k)) continue;
+      sum += series[k] / rows;
+      ++n;
     }
-    const std::size_t n = samples.size();
     const std::size_t batches = static_cast<std::size_t>(options.batches);
     if (n == 0) continue;
     any_data = true;
-    double sum = 0.0;
-    for (double v : samples) sum += v;
     const double ratio = sum / static_cast<double>(n);
     c.ratio[static_cast<std::size_t>(g)] = ratio;
     if (n < 2 * batches) continue;  // too few fusions for a standard error: no verdict
-    // Batch b holds samples [b n / B, (b + 1) n / B).
-    double sum_sq = 0.0;
-    for (std::size_t b = 0; b < batches; ++b) {
-      const std::size_t lo = b * n / batches, hi = (b + 1) * n / batches;
-      double s = 0.0;
-      for (std::size_t i = lo; i < hi; ++i) s += samples[i];
-      const double d = s / static_cast<double>(hi - lo) - ratio;
-      sum_sq += d * d;
+    // Pass 2: batch b holds the used fusions [b n / B, (b + 1) n / B).
+    double sum_sq = 0.0, batch_sum = 0.0;
+    std::size_t i = 0, b = 0, hi = n / batches;
+    for (std::size_t k = 0; k < steps; ++k) {
+      if (!used(k)) continue;
+      batch_sum += series[k] / rows;
+      if (++i == hi) {
+        const std::size_t lo = b * n / batches;
+        const double d = batch_sum / static_cast<double>(hi - lo) - ratio;
+        sum_sq += d * d;
+        batch_sum = 0.0;
+        ++b;
+        hi = (b + 1) * n / batches;
+      }
     }
     const double se =
         std::sqrt(sum_sq / static_cast<double>(batches - 1) / static_cast<double>(batches));

@@ -3,7 +3,7 @@
 // checked in as tests/data/golden/results.golden.csv and compared here value for value (numbers bit
 // for bit, NaN equal to NaN; text exactly). A refactoring must leave it unchanged. A deliberate change
 // of results regenerates the file in the same commit, with the reason in the commit message:
-//   AEROSENS_UPDATE_GOLDEN=1 ctest --test-dir build/release -R GoldenStudy
+//   AEROSENS_UPDATE_GOLDEN=1 ctest --test-dir build/release -R GoldenStudy   (fails after rewriting)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -78,9 +78,13 @@ TEST(GoldenStudy, ResultsEqualTheCheckedInFile) {
   const Table actual = ReadWithoutWallMs(dir / "results.csv");
 
   const fs::path golden_path = kGoldenDir / "results.golden.csv";
+  // Update mode rewrites the file and fails, so that a run with the variable set can never pass as
+  // a comparison: review the diff, commit it with the reason, and run again without the variable.
   if (const char* update = std::getenv("AEROSENS_UPDATE_GOLDEN"); update && *update == '1') {
     WriteTable(actual, golden_path);
-    GTEST_SKIP() << "rewrote " << golden_path << ": review the diff and commit it with the reason";
+    FAIL() << "rewrote " << golden_path
+           << " (AEROSENS_UPDATE_GOLDEN=1): review the diff, commit it with the reason, and run "
+              "again without the variable";
   }
   ASSERT_TRUE(fs::exists(golden_path)) << golden_path;
   const Table golden = ReadWithoutWallMs(golden_path);
