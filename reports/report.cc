@@ -437,116 +437,130 @@ void ReportBuilder::Oat() {
                 (info->mode.empty() ? std::string("value") : info->mode) + "; " +
                 EscapeMarkdown(info->domain) + ".");
     }
-    for (const auto& estimator : s_.info.estimators) {
-      std::vector<const OatStatsRow*> rows;
-      for (const auto& r : s_.oat) {
-        if (r.factor == factor && r.estimator == estimator) rows.push_back(&r);
-      }
-      if (rows.empty()) continue;
-      // True means: one row when they do not change with the level (the truth model is unchanged).
-      bool truth_constant = true;
-      for (const auto& m : truths) {
-        if (!Has(m)) continue;
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (const auto* r : rows) {
-          const double v = r->metrics.at(m).mean;
-          if (!std::isfinite(v)) continue;
-          lo = std::min(lo, v);
-          hi = std::max(hi, v);
+    // One block per value of the design's across factors (a single unnamed one without them).
+    std::vector<std::string> contexts;
+    for (const auto& r : s_.oat) {
+      if (r.factor == factor && !Contains(contexts, r.context)) contexts.push_back(r.context);
+    }
+    for (const auto& context : contexts) {
+      if (!context.empty()) Heading(4, factor + " in " + context);
+      const std::string where = context.empty() ? "" : ", " + context;
+      const std::string suffix = context.empty() ? "" : "_" + context;
+      for (const auto& estimator : s_.info.estimators) {
+        std::vector<const OatStatsRow*> rows;
+        for (const auto& r : s_.oat) {
+          if (r.factor == factor && r.estimator == estimator && r.context == context)
+            rows.push_back(&r);
         }
-        if (hi > lo && hi - lo > 1e-9 * std::max(std::abs(lo), std::abs(hi)))
-          truth_constant = false;
-      }
-      Table t(EstimatorLabel(estimator) + ": " + quantity +
-              " against the wind-estimation error (means over " + std::to_string(seeds) +
-              " seeds)");
-      t.AddColumn(numeric ? quantity : "level", unit,
-                  NumberFormat{NumberFormat::Style::kGeneral, 4, true});
-      for (std::size_t i = 0; i < estimated.size(); ++i) {
-        if (Has(estimated[i])) {
-          const MetricDescription d = DescribeMetric(estimated[i]);
-          t.AddColumn(d.label, d.unit, MetricFormat(estimated[i]));
+        if (rows.empty()) continue;
+        // True means: one row when they do not change with the level (the truth model is
+        // unchanged).
+        bool truth_constant = true;
+        for (const auto& m : truths) {
+          if (!Has(m)) continue;
+          double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+          for (const auto* r : rows) {
+            const double v = r->metrics.at(m).mean;
+            if (!std::isfinite(v)) continue;
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+          }
+          if (hi > lo && hi - lo > 1e-9 * std::max(std::abs(lo), std::abs(hi)))
+            truth_constant = false;
         }
-        if (!truth_constant && Has(truths[i])) {
-          const MetricDescription d = DescribeMetric(truths[i]);
-          t.AddColumn(d.label, d.unit, MetricFormat(truths[i]));
-        }
-      }
-      for (const auto& m : errors) {
-        if (Has(m)) t.AddColumn(DescribeMetric(m).label, DescribeMetric(m).unit, MetricFormat(m));
-      }
-      t.AddColumn("ok runs", "", NumberFormat::Integer());
-      t.AddColumn("failed", "", NumberFormat::Integer());
-      std::vector<double> level_values;
-      for (const auto* r : rows) level_values.push_back(numeric ? *ParseDouble(r->level) : kNaN);
-      level_values = SnapLevels(level_values);
-      for (std::size_t k = 0; k < rows.size(); ++k) {
-        const OatStatsRow& r = *rows[k];
-        std::vector<TableCell> cells;
-        if (numeric) {
-          cells.push_back(level_values[k]);
-        } else {
-          cells.push_back(r.level);
-        }
+        Table t(EstimatorLabel(estimator) + ": " + quantity +
+                " against the wind-estimation error (means over " + std::to_string(seeds) +
+                " seeds" + where + ")");
+        t.AddColumn(numeric ? quantity : "level", unit,
+                    NumberFormat{NumberFormat::Style::kGeneral, 4, true});
         for (std::size_t i = 0; i < estimated.size(); ++i) {
-          if (Has(estimated[i])) cells.push_back(r.metrics.at(estimated[i]).mean);
-          if (!truth_constant && Has(truths[i])) cells.push_back(r.metrics.at(truths[i]).mean);
+          if (Has(estimated[i])) {
+            const MetricDescription d = DescribeMetric(estimated[i]);
+            t.AddColumn(d.label, d.unit, MetricFormat(estimated[i]));
+          }
+          if (!truth_constant && Has(truths[i])) {
+            const MetricDescription d = DescribeMetric(truths[i]);
+            t.AddColumn(d.label, d.unit, MetricFormat(truths[i]));
+          }
         }
         for (const auto& m : errors) {
-          if (Has(m)) cells.push_back(r.metrics.at(m).mean);
+          if (Has(m)) t.AddColumn(DescribeMetric(m).label, DescribeMetric(m).unit, MetricFormat(m));
         }
-        cells.push_back(static_cast<double>(r.n_ok));
-        cells.push_back(static_cast<double>(r.n_failed));
-        t.AddRow(std::move(cells));
-      }
-      bool any_truth = false;
-      for (const auto& m : truths) any_truth = any_truth || Has(m);
-      if (truth_constant && any_truth) {
-        std::vector<TableCell> cells = {TableCell("true")};
-        for (std::size_t i = 0; i < estimated.size(); ++i) {
-          if (!Has(estimated[i])) continue;
-          cells.push_back(Has(truths[i]) ? TableCell(rows.front()->metrics.at(truths[i]).mean)
-                                         : TableCell());
+        t.AddColumn("ok runs", "", NumberFormat::Integer());
+        t.AddColumn("failed", "", NumberFormat::Integer());
+        std::vector<double> level_values;
+        for (const auto* r : rows) level_values.push_back(numeric ? *ParseDouble(r->level) : kNaN);
+        level_values = SnapLevels(level_values);
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+          const OatStatsRow& r = *rows[k];
+          std::vector<TableCell> cells;
+          if (numeric) {
+            cells.push_back(level_values[k]);
+          } else {
+            cells.push_back(r.level);
+          }
+          for (std::size_t i = 0; i < estimated.size(); ++i) {
+            if (Has(estimated[i])) cells.push_back(r.metrics.at(estimated[i]).mean);
+            if (!truth_constant && Has(truths[i])) cells.push_back(r.metrics.at(truths[i]).mean);
+          }
+          for (const auto& m : errors) {
+            if (Has(m)) cells.push_back(r.metrics.at(m).mean);
+          }
+          cells.push_back(static_cast<double>(r.n_ok));
+          cells.push_back(static_cast<double>(r.n_failed));
+          t.AddRow(std::move(cells));
         }
-        for (const auto& m : errors) {
-          if (Has(m)) cells.emplace_back();
+        bool any_truth = false;
+        for (const auto& m : truths) any_truth = any_truth || Has(m);
+        if (truth_constant && any_truth) {
+          std::vector<TableCell> cells = {TableCell("true")};
+          for (std::size_t i = 0; i < estimated.size(); ++i) {
+            if (!Has(estimated[i])) continue;
+            cells.push_back(Has(truths[i]) ? TableCell(rows.front()->metrics.at(truths[i]).mean)
+                                           : TableCell());
+          }
+          for (const auto& m : errors) {
+            if (Has(m)) cells.emplace_back();
+          }
+          cells.emplace_back();
+          cells.emplace_back();
+          t.AddRow(std::move(cells));
         }
-        cells.emplace_back();
-        cells.emplace_back();
-        t.AddRow(std::move(cells));
-      }
-      EmitTable(t, "oat_" + factor + "_" + estimator);
+        EmitTable(t, "oat_" + factor + suffix + "_" + estimator);
 
-      if (!Has("rmse_vertical") || !Has("rmse_hspeed")) continue;
-      OatFigureData fd;
-      fd.title = EstimatorLabel(estimator) + ": " + quantity + " (means over " +
-                 std::to_string(seeds) + " seeds)";
-      fd.factor = quantity;
-      fd.factor_unit = unit;
-      // Drag factors are judged by the estimated C_D, all others by the estimated angle of attack.
-      const bool drag = factor.find("CD") != std::string::npos;
-      const std::string line = drag ? "mean_CD" : "mean_alpha_deg";
-      const std::string line_true = drag ? "true_mean_CD" : "true_mean_alpha_deg";
-      fd.line_quantity = drag ? "mean C_D" : "mean alpha";
-      fd.line_unit = drag ? "" : "deg";
-      for (std::size_t k = 0; k < rows.size(); ++k) {
-        const OatStatsRow& r = *rows[k];
-        fd.levels.push_back(numeric ? level_values[k] : static_cast<double>(k));
-        if (!numeric) fd.level_labels.push_back(r.level);
-        const MetricStats& v = r.metrics.at("rmse_vertical");
-        const MetricStats& h = r.metrics.at("rmse_hspeed");
-        fd.rmse_vertical_m_s.push_back(v.mean);
-        fd.rmse_vertical_ci_m_s.push_back(0.5 * (v.ci_high - v.ci_low));
-        fd.rmse_hspeed_m_s.push_back(h.mean);
-        fd.rmse_hspeed_ci_m_s.push_back(0.5 * (h.ci_high - h.ci_low));
-        if (Has(line)) fd.line_estimated.push_back(r.metrics.at(line).mean);
-        if (Has(line_true)) fd.line_true.push_back(r.metrics.at(line_true).mean);
+        if (!Has("rmse_vertical") || !Has("rmse_hspeed")) continue;
+        OatFigureData fd;
+        fd.title = EstimatorLabel(estimator) + ": " + quantity + " (means over " +
+                   std::to_string(seeds) + " seeds" + where + ")";
+        fd.factor = quantity;
+        fd.factor_unit = unit;
+        // Drag factors are judged by the estimated C_D, all others by the estimated angle of
+        // attack.
+        const bool drag = factor.find("CD") != std::string::npos;
+        const std::string line = drag ? "mean_CD" : "mean_alpha_deg";
+        const std::string line_true = drag ? "true_mean_CD" : "true_mean_alpha_deg";
+        fd.line_quantity = drag ? "mean C_D" : "mean alpha";
+        fd.line_unit = drag ? "" : "deg";
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+          const OatStatsRow& r = *rows[k];
+          fd.levels.push_back(numeric ? level_values[k] : static_cast<double>(k));
+          if (!numeric) fd.level_labels.push_back(r.level);
+          const MetricStats& v = r.metrics.at("rmse_vertical");
+          const MetricStats& h = r.metrics.at("rmse_hspeed");
+          fd.rmse_vertical_m_s.push_back(v.mean);
+          fd.rmse_vertical_ci_m_s.push_back(0.5 * (v.ci_high - v.ci_low));
+          fd.rmse_hspeed_m_s.push_back(h.mean);
+          fd.rmse_hspeed_ci_m_s.push_back(0.5 * (h.ci_high - h.ci_low));
+          if (Has(line)) fd.line_estimated.push_back(r.metrics.at(line).mean);
+          if (Has(line_true)) fd.line_true.push_back(r.metrics.at(line_true).mean);
+        }
+        EmitFigure("oat_" + factor + suffix + "_" + estimator,
+                   EstimatorLabel(estimator) + where +
+                       ": vertical and horizontal-speed RMSE per level of " + quantity +
+                       " (bars, " + Ci() + " over seeds) and the " + fd.line_quantity +
+                       " estimated against its true value (lines, right axis).",
+                   [&](const std::filesystem::path& stem) { return BuildOatFigure(fd, stem); });
       }
-      EmitFigure("oat_" + factor + "_" + estimator,
-                 EstimatorLabel(estimator) + ": vertical and horizontal-speed RMSE per level of " +
-                     quantity + " (bars, " + Ci() + " over seeds) and the " + fd.line_quantity +
-                     " estimated against its true value (lines, right axis).",
-                 [&](const std::filesystem::path& stem) { return BuildOatFigure(fd, stem); });
     }
   }
 }
@@ -556,48 +570,59 @@ void ReportBuilder::Tornado() {
   Paragraph(
       "For each metric, the smallest and largest mean over each factor's levels (the nominal level "
       "included) and their range; factors are ranked by the range.");
+  std::vector<std::string> contexts;
+  for (const auto& r : s_.tornado) {
+    if (!Contains(contexts, r.context)) contexts.push_back(r.context);
+  }
   for (const auto& estimator : s_.info.estimators) {
-    for (const auto& metric : headline_) {
-      std::vector<const TornadoRow*> rows;
-      for (const auto& r : s_.tornado) {
-        if (r.estimator == estimator && r.metric == metric) rows.push_back(&r);
+    for (const auto& context : contexts) {
+      const std::string where = context.empty() ? "" : " in " + context;
+      const std::string suffix = context.empty() ? "" : "_" + context;
+      for (const auto& metric : headline_) {
+        std::vector<const TornadoRow*> rows;
+        for (const auto& r : s_.tornado) {
+          if (r.estimator == estimator && r.metric == metric && r.context == context)
+            rows.push_back(&r);
+        }
+        if (rows.empty()) continue;
+        std::stable_sort(rows.begin(), rows.end(), [](const TornadoRow* a, const TornadoRow* b) {
+          return a->rank < b->rank;
+        });
+        const MetricDescription d = DescribeMetric(metric);
+        Heading(3, EstimatorLabel(estimator) + ": " + d.label + where);
+        Table t(EstimatorLabel(estimator) + ": factors ranked by their effect on " + d.label +
+                where);
+        t.AddColumn("rank", "", NumberFormat::Integer());
+        t.AddColumn("factor");
+        t.AddColumn("all nominal", d.unit, MetricFormat(metric));
+        t.AddColumn("min", d.unit, MetricFormat(metric));
+        t.AddColumn("level at min");
+        t.AddColumn("max", d.unit, MetricFormat(metric));
+        t.AddColumn("level at max");
+        t.AddColumn("range", d.unit, MetricFormat(metric));
+        TornadoFigureData fd;
+        fd.title = EstimatorLabel(estimator) + ": effect of each factor on " + d.label + where;
+        fd.metric = d.label;
+        fd.metric_unit = d.unit;
+        fd.baseline = rows.front()->nominal_mean;
+        for (const TornadoRow* r : rows) {
+          const std::map<std::string, std::string> labels = OatLevelLabels(r->factor);
+          auto level = [&](const std::string& text) {
+            const auto it = labels.find(text);
+            return it == labels.end() ? text : it->second;
+          };
+          t.AddRow({static_cast<double>(r->rank), r->factor, r->nominal_mean, r->min_mean,
+                    level(r->level_at_min), r->max_mean, level(r->level_at_max), r->range});
+          fd.bars.push_back({r->factor, r->min_mean, r->max_mean, level(r->level_at_min),
+                             level(r->level_at_max)});
+        }
+        EmitTable(t, "tornado_" + estimator + suffix + "_" + metric);
+        EmitFigure(
+            "tornado_" + estimator + suffix + "_" + metric,
+            EstimatorLabel(estimator) + ": range of " + d.label + where +
+                " over each factor's levels, the levels at the ends; dashed: every factor nominal.",
+            [&](const std::filesystem::path& stem) { return BuildTornadoFigure(fd, stem); });
       }
-      if (rows.empty()) continue;
-      std::stable_sort(rows.begin(), rows.end(),
-                       [](const TornadoRow* a, const TornadoRow* b) { return a->rank < b->rank; });
-      const MetricDescription d = DescribeMetric(metric);
-      Heading(3, EstimatorLabel(estimator) + ": " + d.label);
-      Table t(EstimatorLabel(estimator) + ": factors ranked by their effect on " + d.label);
-      t.AddColumn("rank", "", NumberFormat::Integer());
-      t.AddColumn("factor");
-      t.AddColumn("all nominal", d.unit, MetricFormat(metric));
-      t.AddColumn("min", d.unit, MetricFormat(metric));
-      t.AddColumn("level at min");
-      t.AddColumn("max", d.unit, MetricFormat(metric));
-      t.AddColumn("level at max");
-      t.AddColumn("range", d.unit, MetricFormat(metric));
-      TornadoFigureData fd;
-      fd.title = EstimatorLabel(estimator) + ": effect of each factor on " + d.label;
-      fd.metric = d.label;
-      fd.metric_unit = d.unit;
-      fd.baseline = rows.front()->nominal_mean;
-      for (const TornadoRow* r : rows) {
-        const std::map<std::string, std::string> labels = OatLevelLabels(r->factor);
-        auto level = [&](const std::string& text) {
-          const auto it = labels.find(text);
-          return it == labels.end() ? text : it->second;
-        };
-        t.AddRow({static_cast<double>(r->rank), r->factor, r->nominal_mean, r->min_mean,
-                  level(r->level_at_min), r->max_mean, level(r->level_at_max), r->range});
-        fd.bars.push_back(
-            {r->factor, r->min_mean, r->max_mean, level(r->level_at_min), level(r->level_at_max)});
-      }
-      EmitTable(t, "tornado_" + estimator + "_" + metric);
-      EmitFigure(
-          "tornado_" + estimator + "_" + metric,
-          EstimatorLabel(estimator) + ": range of " + d.label +
-              " over each factor's levels, the levels at the ends; dashed: every factor nominal.",
-          [&](const std::filesystem::path& stem) { return BuildTornadoFigure(fd, stem); });
     }
   }
 }
@@ -942,9 +967,10 @@ std::string FactorUnit(const StudyFactorInfo& factor) {
     key = key.substr(0, bracket);
   const std::string last = key.substr(key.rfind('.') == std::string::npos ? 0 : key.rfind('.') + 1);
   static const std::vector<std::pair<std::string, std::string>> kSuffixes = {
-      {"_m_s2", "m/s^2"}, {"_rad_s", "rad/s"}, {"_deg_s", "deg/s"}, {"_kg_m2", "kg m^2"},
-      {"_m_s", "m/s"},    {"_deg", "deg"},     {"_rad", "rad"},     {"_m2", "m^2"},
-      {"_kgm2", "kg m^2"}, {"_kg", "kg"},      {"_hz", "Hz"},       {"_m", "m"},         {"_s", "s"}};
+      {"_m_s2", "m/s^2"},  {"_rad_s", "rad/s"}, {"_deg_s", "deg/s"}, {"_kg_m2", "kg m^2"},
+      {"_m_s", "m/s"},     {"_deg", "deg"},     {"_rad", "rad"},     {"_m2", "m^2"},
+      {"_kgm2", "kg m^2"}, {"_kg", "kg"},       {"_hz", "Hz"},       {"_m", "m"},
+      {"_s", "s"}};
   for (const auto& [suffix, unit] : kSuffixes) {
     if (EndsWith(last, suffix)) return unit;
   }

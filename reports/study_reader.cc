@@ -159,10 +159,12 @@ std::vector<OatStatsRow> ReadOatCsv(const std::filesystem::path& path, const Stu
                     c_scenario = csv->RequireColumn("scenario"),
                     c_est = csv->RequireColumn("estimator"), c_runs = csv->RequireColumn("n_runs"),
                     c_ok = csv->RequireColumn("n_ok"), c_failed = csv->RequireColumn("n_failed");
+  const std::optional<std::size_t> c_context = csv->FindColumn("context");  // since across
   const auto stats = StatsColumns(*csv, info.metrics);
   std::vector<OatStatsRow> rows;
   while (csv->Next()) {
     OatStatsRow r;
+    if (c_context) r.context = csv->Cell(*c_context);
     r.factor = csv->Cell(c_factor);
     r.level = csv->Cell(c_level);
     r.point_id = csv->Int64(c_point);
@@ -188,9 +190,11 @@ std::vector<TornadoRow> ReadTornadoCsv(const std::filesystem::path& path, const 
                     c_lmin = csv->RequireColumn("level_at_min"),
                     c_lmax = csv->RequireColumn("level_at_max"),
                     c_range = csv->RequireColumn("range");
+  const std::optional<std::size_t> c_context = csv->FindColumn("context");
   std::vector<TornadoRow> rows;
   while (csv->Next()) {
     TornadoRow r;
+    if (c_context) r.context = csv->Cell(*c_context);
     r.estimator = csv->Cell(c_est);
     CheckEstimator(*csv, c_est, info);
     r.metric = csv->Cell(c_metric);

@@ -70,6 +70,7 @@ struct PointStats {
 
 // One row of oat.csv.
 struct OatStatsRow {
+  std::string context;  // the block's across-factor values ("" for a design without across)
   std::string factor;
   std::string level;  // as text: a number, or a scenario name for a scenario choice factor
   std::int64_t point_id = 0;
@@ -82,6 +83,7 @@ struct OatStatsRow {
 // One row of tornado.csv.
 struct TornadoRow {
   std::string estimator, metric;
+  std::string context;  // as in OatStatsRow
   std::int64_t rank = 0;
   std::string factor;
   double nominal_mean = 0.0, min_mean = 0.0, max_mean = 0.0;

@@ -194,61 +194,107 @@ std::string SummaryCsv(const StudyData& d) {
 }
 
 struct OatRow {
+  std::string context;  // the across factors' values of the block ("" without across factors)
   std::string factor;
   std::string level_text;
   double level = 0;
   std::size_t point = 0;
+  std::size_t nominal = 0;  // the block's nominal point
 };
+
+// The blocks of an OAT design: their nominal points (tag step = block index) and labels naming
+// the values in which the nominal points differ (the scenario name, `factor=value` otherwise).
+struct OatBlocks {
+  std::vector<std::size_t> nominal;
+  std::vector<std::string> label;
+};
+
+OatBlocks FindOatBlocks(const StudyData& d) {
+  OatBlocks b;
+  for (std::size_t p = 0; p < d.points.size(); ++p) {
+    if (d.points[p].tag.block == "nominal") b.nominal.push_back(p);
+  }
+  b.label.assign(b.nominal.size(), "");
+  if (b.nominal.size() < 2) return b;
+  const PointInfo& first = d.points[b.nominal[0]];
+  auto append = [](std::string* label, const std::string& text) {
+    *label += (label->empty() ? "" : " ") + text;
+  };
+  bool scenario_differs = false;
+  for (std::size_t n : b.nominal) scenario_differs |= d.points[n].scenario != first.scenario;
+  if (scenario_differs) {
+    for (std::size_t k = 0; k < b.nominal.size(); ++k)
+      append(&b.label[k], d.points[b.nominal[k]].scenario);
+  }
+  for (std::size_t f = 0; f < d.factors.size(); ++f) {
+    bool differs = false;
+    for (std::size_t n : b.nominal) differs |= d.points[n].values[f] != first.values[f];
+    if (!differs) continue;
+    for (std::size_t k = 0; k < b.nominal.size(); ++k) {
+      append(&b.label[k], d.factors[f] + "=" + FormatDouble(d.points[b.nominal[k]].values[f]));
+    }
+  }
+  return b;
+}
 
 std::vector<OatRow> OatRows(const StudyData& d) {
   std::vector<OatRow> rows;
-  if (d.points.empty()) return rows;
-  const std::size_t nominal = 0;  // MakeOatDesign puts the nominal point first
-  for (const std::string& name : d.all_factors) {
-    std::vector<OatRow> mine;
-    const bool is_choice = name == "scenario" &&
-                           std::find(d.factors.begin(), d.factors.end(), name) == d.factors.end();
-    std::size_t col = 0;
-    for (; col < d.factors.size() && d.factors[col] != name; ++col) {
-    }
-    auto row_of = [&](std::size_t p) {
-      OatRow r;
-      r.factor = name;
-      r.point = p;
-      if (is_choice) {
-        r.level_text = d.points[p].scenario;
-        r.level = static_cast<double>(mine.size());
-      } else {
-        r.level = d.points[p].values[col];
-        r.level_text = FormatDouble(r.level);
+  const OatBlocks blocks = FindOatBlocks(d);
+  for (std::size_t b = 0; b < blocks.nominal.size(); ++b) {
+    const std::size_t nominal = blocks.nominal[b];
+    for (const std::string& name : d.all_factors) {
+      std::vector<OatRow> mine;
+      const bool is_choice = name == "scenario" &&
+                             std::find(d.factors.begin(), d.factors.end(), name) == d.factors.end();
+      std::size_t col = 0;
+      for (; col < d.factors.size() && d.factors[col] != name; ++col) {
       }
-      return r;
-    };
-    mine.push_back(row_of(nominal));
-    for (std::size_t p = 1; p < d.points.size(); ++p) {
-      if (d.points[p].tag.block == "oat" && d.points[p].moved == name) mine.push_back(row_of(p));
+      auto row_of = [&](std::size_t p) {
+        OatRow r;
+        r.context = blocks.label[b];
+        r.factor = name;
+        r.point = p;
+        r.nominal = nominal;
+        if (is_choice) {
+          r.level_text = d.points[p].scenario;
+          r.level = static_cast<double>(mine.size());
+        } else {
+          r.level = d.points[p].values[col];
+          r.level_text = FormatDouble(r.level);
+        }
+        return r;
+      };
+      mine.push_back(row_of(nominal));
+      for (std::size_t p = 0; p < d.points.size(); ++p) {
+        const PointInfo& point = d.points[p];
+        if (point.tag.block == "oat" && point.moved == name &&
+            point.tag.step == static_cast<int>(b)) {
+          mine.push_back(row_of(p));
+        }
+      }
+      if (!is_choice) {
+        std::stable_sort(mine.begin(), mine.end(),
+                         [](const OatRow& a, const OatRow& b) { return a.level < b.level; });
+      }
+      rows.insert(rows.end(), mine.begin(), mine.end());
     }
-    if (!is_choice) {
-      std::stable_sort(mine.begin(), mine.end(),
-                       [](const OatRow& a, const OatRow& b) { return a.level < b.level; });
-    }
-    rows.insert(rows.end(), mine.begin(), mine.end());
   }
   return rows;
 }
 
 std::string OatCsv(const StudyData& d, const std::vector<OatRow>& rows) {
-  std::string out =
-      "factor,level,point_id,scenario,estimator,n_runs,n_ok,n_failed" + StatsHeader(d) + "\n";
+  std::string out = "context,factor,level,point_id,scenario,estimator,n_runs,n_ok,n_failed" +
+                    StatsHeader(d) + "\n";
   for (const OatRow& r : rows) {
     for (std::size_t e = 0; e < d.estimators.size(); ++e) {
       auto it = d.cells.find({r.point, e});
       const Cell* cell = it == d.cells.end() ? nullptr : &it->second;
       const std::size_t runs = cell ? cell->runs : 0, failed = cell ? cell->failed : 0;
-      std::string line = CsvQuote(r.factor) + "," + CsvQuote(r.level_text) + "," +
-                         std::to_string(r.point) + "," + CsvQuote(d.points[r.point].scenario) +
-                         "," + d.estimators[e] + "," + std::to_string(runs) + "," +
-                         std::to_string(runs - failed) + "," + std::to_string(failed);
+      std::string line = CsvQuote(r.context) + "," + CsvQuote(r.factor) + "," +
+                         CsvQuote(r.level_text) + "," + std::to_string(r.point) + "," +
+                         CsvQuote(d.points[r.point].scenario) + "," + d.estimators[e] + "," +
+                         std::to_string(runs) + "," + std::to_string(runs - failed) + "," +
+                         std::to_string(failed);
       AppendStats(d, cell, &line);
       out += line + "\n";
     }
@@ -256,51 +302,60 @@ std::string OatCsv(const StudyData& d, const std::vector<OatRow>& rows) {
   return out;
 }
 
+// Per estimator, metric and block: the factors ranked by the range of the metric's mean over
+// their levels.
 std::string TornadoCsv(const StudyData& d, const std::vector<OatRow>& rows) {
   struct Entry {
     std::string factor, lo_level, hi_level;
     double nominal, lo, hi;
   };
   std::string out =
-      "estimator,metric,rank,factor,nominal_mean,min_mean,max_mean,level_at_min,level_at_max,"
-      "range\n";
+      "estimator,metric,context,rank,factor,nominal_mean,min_mean,max_mean,level_at_min,"
+      "level_at_max,range\n";
   for (std::size_t e = 0; e < d.estimators.size(); ++e) {
     for (std::size_t m = 0; m < d.metrics.size(); ++m) {
-      std::vector<Entry> entries;
-      for (std::size_t i = 0; i < rows.size();) {
-        std::size_t j = i;
-        Entry en{rows[i].factor, "", "", PointMean(d, 0, e, m), kNaN, kNaN};
-        for (; j < rows.size() && rows[j].factor == rows[i].factor; ++j) {
-          const double v = PointMean(d, rows[j].point, e, m);
-          if (!std::isfinite(v)) continue;
-          if (!(v >= en.lo)) {
-            en.lo = v;
-            en.lo_level = rows[j].level_text;
+      for (std::size_t block_start = 0; block_start < rows.size();) {
+        std::size_t block_end = block_start;
+        while (block_end < rows.size() && rows[block_end].context == rows[block_start].context)
+          ++block_end;
+        std::vector<Entry> entries;
+        for (std::size_t i = block_start; i < block_end;) {
+          std::size_t j = i;
+          Entry en{rows[i].factor, "", "", PointMean(d, rows[i].nominal, e, m), kNaN, kNaN};
+          for (; j < block_end && rows[j].factor == rows[i].factor; ++j) {
+            const double v = PointMean(d, rows[j].point, e, m);
+            if (!std::isfinite(v)) continue;
+            if (!(v >= en.lo)) {
+              en.lo = v;
+              en.lo_level = rows[j].level_text;
+            }
+            if (!(v <= en.hi)) {
+              en.hi = v;
+              en.hi_level = rows[j].level_text;
+            }
           }
-          if (!(v <= en.hi)) {
-            en.hi = v;
-            en.hi_level = rows[j].level_text;
+          entries.push_back(en);
+          i = j;
+        }
+        std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+          const double ra = std::isfinite(a.hi - a.lo) ? a.hi - a.lo : -1.0;
+          const double rb = std::isfinite(b.hi - b.lo) ? b.hi - b.lo : -1.0;
+          return ra > rb;
+        });
+        for (std::size_t k = 0; k < entries.size(); ++k) {
+          const Entry& en = entries[k];
+          std::string line = d.estimators[e] + "," + d.metrics[m] + "," +
+                             CsvQuote(rows[block_start].context) + "," + std::to_string(k + 1) +
+                             "," + CsvQuote(en.factor);
+          for (double v : {en.nominal, en.lo, en.hi}) {
+            line += ",";
+            AppendDouble(v, &line);
           }
+          line += "," + CsvQuote(en.lo_level) + "," + CsvQuote(en.hi_level) + ",";
+          AppendDouble(en.hi - en.lo, &line);
+          out += line + "\n";
         }
-        entries.push_back(en);
-        i = j;
-      }
-      std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-        const double ra = std::isfinite(a.hi - a.lo) ? a.hi - a.lo : -1.0;
-        const double rb = std::isfinite(b.hi - b.lo) ? b.hi - b.lo : -1.0;
-        return ra > rb;
-      });
-      for (std::size_t k = 0; k < entries.size(); ++k) {
-        const Entry& en = entries[k];
-        std::string line = d.estimators[e] + "," + d.metrics[m] + "," + std::to_string(k + 1) +
-                           "," + CsvQuote(en.factor);
-        for (double v : {en.nominal, en.lo, en.hi}) {
-          line += ",";
-          AppendDouble(v, &line);
-        }
-        line += "," + CsvQuote(en.lo_level) + "," + CsvQuote(en.hi_level) + ",";
-        AppendDouble(en.hi - en.lo, &line);
-        out += line + "\n";
+        block_start = block_end;
       }
     }
   }

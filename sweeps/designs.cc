@@ -48,22 +48,40 @@ std::optional<DesignType> DesignTypeFromName(const std::string& name) {
 }
 
 Design MakeOatDesign(const std::vector<std::vector<double>>& levels,
-                     const std::vector<double>& nominal) {
+                     const std::vector<double>& nominal, const std::vector<bool>& across) {
   if (levels.size() != nominal.size())
     throw InputError("oat design: one nominal value per factor needed");
-  Design design;
-  design.num_factors = static_cast<int>(levels.size());
-  design.values.push_back(nominal);
-  design.tags.push_back({"nominal", 0, 0, -1});
+  if (!across.empty() && across.size() != levels.size())
+    throw InputError("oat design: one 'across' flag per factor needed");
+  auto is_across = [&](std::size_t f) { return !across.empty() && across[f]; };
   for (std::size_t f = 0; f < levels.size(); ++f) {
     if (levels[f].empty())
       throw InputError("oat design: factor " + std::to_string(f + 1) + " has no levels");
-    for (std::size_t l = 0; l < levels[f].size(); ++l) {
-      if (levels[f][l] == nominal[f]) continue;
-      std::vector<double> point = nominal;
-      point[f] = levels[f][l];
-      design.values.push_back(std::move(point));
-      design.tags.push_back({"oat", static_cast<int>(l), 0, static_cast<int>(f)});
+  }
+  // The contexts: every combination of the levels of the across factors (the first slowest),
+  // each one the nominal of its own one-at-a-time block.
+  std::vector<std::vector<double>> across_levels;
+  for (std::size_t f = 0; f < levels.size(); ++f) {
+    across_levels.push_back(is_across(f) ? levels[f] : std::vector<double>{nominal[f]});
+  }
+  Design contexts = MakeGridDesign(across_levels);
+  if (levels.empty()) contexts.values.assign(1, {});  // no factors: the nominal point alone
+  Design design;
+  design.num_factors = static_cast<int>(levels.size());
+  for (std::size_t c = 0; c < contexts.size(); ++c) {
+    const std::vector<double>& base = contexts.values[c];
+    const int context = static_cast<int>(c);
+    design.values.push_back(base);
+    design.tags.push_back({"nominal", 0, context, -1});
+    for (std::size_t f = 0; f < levels.size(); ++f) {
+      if (is_across(f)) continue;
+      for (std::size_t l = 0; l < levels[f].size(); ++l) {
+        if (levels[f][l] == nominal[f]) continue;
+        std::vector<double> point = base;
+        point[f] = levels[f][l];
+        design.values.push_back(std::move(point));
+        design.tags.push_back({"oat", static_cast<int>(l), context, static_cast<int>(f)});
+      }
     }
   }
   return design;

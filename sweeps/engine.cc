@@ -158,6 +158,11 @@ void WriteStudyJson(const StudyPlan& plan, const StudyProvenance& prov, const St
   j.Field("type", prov.design_type);
   j.Field("points", static_cast<std::uint64_t>(plan.num_points()));
   for (const auto& [k, v] : prov.design_parameters) j.Field(k, v);
+  if (!prov.design_across.empty()) {
+    j.Key("across").BeginArray(true);
+    for (const auto& name : prov.design_across) j.Value(name);
+    j.EndArray();
+  }
   j.EndObject();
   j.Key("factors").BeginArray();
   for (const auto& f : prov.factors) {

@@ -57,6 +57,7 @@ struct StudyProvenance {
   std::uint64_t study_seed = 0;
   std::string design_type;                          // "oat", ...
   std::map<std::string, double> design_parameters;  // samples, trajectories, ... as given
+  std::vector<std::string> design_across;           // oat: the factors crossed with the blocks
   struct Factor {
     std::string name, target, mode, domain;  // domain: levels or distribution as text
     double nominal = 0.0;

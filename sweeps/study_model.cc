@@ -1,5 +1,6 @@
 #include "sweeps/study_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -292,9 +293,15 @@ StudyPlan StudyModel::BuildPlan() {
     dists.push_back(f.distribution);
   }
   switch (spec_.design.type) {
-    case DesignType::kOat:
-      plan.design = MakeOatDesign(levels, nominal_);
+    case DesignType::kOat: {
+      std::vector<bool> across;
+      for (const FactorSpec& f : spec_.factors) {
+        across.push_back(std::find(spec_.design.across.begin(), spec_.design.across.end(),
+                                   f.name) != spec_.design.across.end());
+      }
+      plan.design = MakeOatDesign(levels, nominal_, across);
       break;
+    }
     case DesignType::kGrid:
       plan.design = MakeGridDesign(levels);
       break;
@@ -397,8 +404,8 @@ RunFunctions StudyModel::Functions() const {
   bool offsets_wanted = false;
   for (const std::string& e : spec->estimators)
     offsets_wanted = offsets_wanted || e == "ekf_offsets" || e == "ekf_offsets_amae";
-  fns.evaluate = [m, spec, estimator_config, offsets_wanted](
-                     const FlightLog& truth, std::size_t point, std::uint64_t) {
+  fns.evaluate = [m, spec, estimator_config, offsets_wanted](const FlightLog& truth,
+                                                             std::size_t point, std::uint64_t) {
     const std::shared_ptr<const EstimatorConfig> config =
         estimator_config(m->point_estimator.at(point));
     Aircraft aircraft = config->aircraft;
@@ -451,6 +458,8 @@ StudyProvenance StudyModel::Provenance() const {
           spec_.design.base == SaltelliBase::kSobolSequence ? 1 : 0;
       break;
     case DesignType::kOat:
+      p.design_across = spec_.design.across;
+      break;
     case DesignType::kGrid:
       break;
   }

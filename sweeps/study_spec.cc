@@ -109,9 +109,9 @@ Distribution ReadDistribution(const ConfigNode& factor) {
 }
 
 bool IsReservedColumn(const std::string& name) {
-  static const std::set<std::string> kFixed = {"run_id",    "point_id", "seed",    "scenario",
-                                               "estimator", "status",   "wall_ms", "reason",
-                                               "consistency"};
+  static const std::set<std::string> kFixed = {"run_id",   "point_id",  "seed",
+                                               "scenario", "estimator", "status",
+                                               "wall_ms",  "reason",    "consistency"};
   return kFixed.count(name) > 0 || MetricIndex(name).has_value();
 }
 
@@ -260,6 +260,11 @@ DesignSpec ReadDesign(const ConfigNode& root) {
       break;
     }
     case DesignType::kOat:
+      if (node.Has("across")) {
+        for (const ConfigNode& item : node.Child("across").Items())
+          d.across.push_back(item.AsString());
+      }
+      break;
     case DesignType::kGrid:
       break;
   }
@@ -385,6 +390,16 @@ StudySpec ParseStudySpec(const ConfigNode& root) {
     root.Fail(
         "scenario",
         "give the base scenario either as 'scenario' or as the first entry of the scenario factor");
+  }
+  if (!s.design.across.empty()) {
+    // Each name once, and a factor of this study.
+    const std::vector<ConfigNode> items = root.Child("design").Child("across").Items();
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string& name = s.design.across[i];
+      if (!names.count(name)) items[i].Fail("", "'" + name + "' is not a factor of this study");
+      if (!seen.insert(name).second) items[i].Fail("", "'" + name + "' listed twice");
+    }
   }
   if (s.factors.empty() && s.design.type != DesignType::kOat) {
     root.Fail("factors", "empty design: the " + DesignTypeName(s.design.type) +

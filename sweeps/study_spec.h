@@ -69,6 +69,7 @@ struct DesignSpec {
   int levels = 4;          // morris p (even)
   int base_samples = 256;  // sobol N
   SaltelliBase base = SaltelliBase::kSobolSequence;
+  std::vector<std::string> across;  // oat: factors crossed with the one-at-a-time blocks
 };
 
 struct AnalysisSpec {
@@ -86,8 +87,8 @@ struct StudySpec {
   std::filesystem::path estimator_aircraft;  // optional estimator aircraft override
   int replications = 1;                      // seeds per design point
   std::vector<std::uint64_t> explicit_seeds;  // `seeds:` (replaces the derived seeds when given)
-  std::vector<std::string> estimators;        // subset of direct, ekf, ekf_amae, in that order
-  std::vector<std::string> metrics;           // subset of kMetrics (core/metrics/metric_table.h), in that order
+  std::vector<std::string> estimators;        // subset of kEstimators, in that order
+  std::vector<std::string> metrics;           // subset of kMetrics (metric_table.h), in order
   double settling_time_s = 10.0;              // s, metrics exclude samples before it
   std::vector<FactorSpec> factors;
   DesignSpec design;

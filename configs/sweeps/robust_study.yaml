@@ -6,16 +6,14 @@
 #   CL0      -0.15 to +0.15 in steps of 0.03
 #   CLalpha  -1 to +4 in steps of 1 (per rad)
 #   CD0      -0.010 to +0.010 in steps of 0.002
-# The steady (level, unexcited) scenario is the second value of the scenario factor, at zero error
-# (an OAT design moves one factor at a time from the nominal point, the survey); the same coefficient
-# levels in the steady scenario are those of configs/sweeps/study.yaml (add ekf_offsets to its
-# estimators). 16 seeds per point, common random numbers.
-# 28 points, 448 runs; about a minute and a half on 2 cores.
+# The scenario factor is crossed with the others (`across: [scenario]`): every coefficient level is
+# flown in both scenarios, each against its own zero-error point. 16 seeds per point, common random
+# numbers. 2 x 26 points, 832 runs; about two minutes on 2 cores.
 # Run: aerosens sweep configs/sweeps/robust_study.yaml -o out/robust && aerosens report out/robust
 # Results and their reading: docs/method.md §6.3.
 format_version: 1
 name: robust_study
-description: coefficient errors of the estimator's model on the survey flight (and steady at zero error), plain EKF against the EKF with offset states
+description: coefficient errors of the estimator's model on the survey and the steady flight, plain EKF against the EKF with offset states
 seed: 2024
 replications: 16
 settling_time_s: 10
@@ -23,6 +21,7 @@ estimator: ../estimators/offsets_with_lift_slope.yaml
 estimators: [direct, ekf, ekf_amae, ekf_offsets]
 design:
   type: oat
+  across: [scenario]         # the one-at-a-time block in each scenario
 factors:
   - name: scenario
     scenarios:

@@ -192,7 +192,10 @@ Fixture OatFixture() {
   return f;
 }
 
-void WriteOatAnalysis(const Fixture& f, const fs::path& dir) {
+// contexts: the blocks of a design with `across` factors (each block gets the same rows); empty:
+// the files without a context column, as written before it existed.
+void WriteOatAnalysis(const Fixture& f, const fs::path& dir,
+                      const std::vector<std::string>& contexts = {}) {
   // oat.csv: per factor its levels in order, the nominal point among them.
   const std::vector<std::tuple<std::string, std::string, std::size_t>> rows = {
       {"CL0", "-0.1", 1},
@@ -200,32 +203,38 @@ void WriteOatAnalysis(const Fixture& f, const fs::path& dir) {
       {"CL0", "0.1", 2},
       {"scenario", "steady", 0},
       {"scenario", "updraft", 3}};
-  std::string oat =
-      "factor,level,point_id,scenario,estimator,n_runs,n_ok,n_failed" + f.StatsHeader() + "\n";
-  for (const auto& [factor, level, p] : rows) {
+  const std::vector<std::string> blocks =
+      contexts.empty() ? std::vector<std::string>{""} : contexts;
+  const std::string context_column = contexts.empty() ? "" : "context,";
+  std::string oat = context_column +
+                    "factor,level,point_id,scenario,estimator,n_runs,n_ok,n_failed" +
+                    f.StatsHeader() + "\n";
+  std::string tornado = "estimator,metric," + context_column +
+                        "rank,factor,nominal_mean,min_mean,max_mean,level_at_min,level_at_max,"
+                        "range\n";
+  for (const std::string& block : blocks) {
+    const std::string context_cell = contexts.empty() ? "" : block + ",";
+    for (const auto& [factor, level, p] : rows) {
+      for (std::size_t e = 0; e < f.estimators.size(); ++e) {
+        oat += context_cell + factor + "," + level + "," + std::to_string(p) + "," +
+               f.points[p].first + "," + f.estimators[e] + "," + std::to_string(f.seeds) + "," +
+               std::to_string(f.seeds - f.Failed(p, e)) + "," + std::to_string(f.Failed(p, e)) +
+               f.Stats(p, e) + "\n";
+      }
+    }
     for (std::size_t e = 0; e < f.estimators.size(); ++e) {
-      oat += factor + "," + level + "," + std::to_string(p) + "," + f.points[p].first + "," +
-             f.estimators[e] + "," + std::to_string(f.seeds) + "," +
-             std::to_string(f.seeds - f.Failed(p, e)) + "," + std::to_string(f.Failed(p, e)) +
-             f.Stats(p, e) + "\n";
+      for (std::size_t m = 0; m < f.metrics.size(); ++m) {
+        const double v0 = Value(m, f.metrics[m], 0, e), v2 = Value(m, f.metrics[m], 2, e),
+                     v3 = Value(m, f.metrics[m], 3, e);
+        const std::string head = f.estimators[e] + "," + f.metrics[m] + "," + context_cell;
+        tornado += head + "1,scenario," + FormatDouble(v0) + "," + FormatDouble(v0) + "," +
+                   FormatDouble(v3) + ",steady,updraft," + FormatDouble(v3 - v0) + "\n";
+        tornado += head + "2,CL0," + FormatDouble(v0) + "," + FormatDouble(v0) + "," +
+                   FormatDouble(v2) + ",0,0.1," + FormatDouble(v2 - v0) + "\n";
+      }
     }
   }
   Write(dir / "oat.csv", oat);
-  std::string tornado =
-      "estimator,metric,rank,factor,nominal_mean,min_mean,max_mean,level_at_min,level_at_max,"
-      "range\n";
-  for (std::size_t e = 0; e < f.estimators.size(); ++e) {
-    for (std::size_t m = 0; m < f.metrics.size(); ++m) {
-      const double v0 = Value(m, f.metrics[m], 0, e), v2 = Value(m, f.metrics[m], 2, e),
-                   v3 = Value(m, f.metrics[m], 3, e);
-      tornado += f.estimators[e] + "," + f.metrics[m] + ",1,scenario," + FormatDouble(v0) + "," +
-                 FormatDouble(v0) + "," + FormatDouble(v3) + ",steady,updraft," +
-                 FormatDouble(v3 - v0) + "\n";
-      tornado += f.estimators[e] + "," + f.metrics[m] + ",2,CL0," + FormatDouble(v0) + "," +
-                 FormatDouble(v0) + "," + FormatDouble(v2) + ",0,0.1," + FormatDouble(v2 - v0) +
-                 "\n";
-    }
-  }
   Write(dir / "tornado.csv", tornado);
 }
 
@@ -385,6 +394,35 @@ TEST_F(ReportTest, OatStudyReport) {
   for (const auto& entry : fs::directory_iterator(study_)) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
   }
+}
+
+TEST_F(ReportTest, OatAcrossBlocksGetATableAndRankingEach) {
+  // A design crossed with `across`: oat.csv and tornado.csv carry a context per block; the report
+  // gives each block its own tables and tornado rankings, named after the block.
+  const Fixture f = OatFixture();
+  f.WriteTo(study_);
+  WriteOatAnalysis(f, study_, {"survey", "steady"});
+  ReportOptions options;
+  options.figures = false;
+  const fs::path report = root_ / "report";
+  WriteReport(study_, report, options);
+  const std::string md = ReadAll(report / "report.md");
+  for (const char* heading :
+       {"#### CL0 in survey", "#### CL0 in steady", "### EKF: vertical RMSE in survey",
+        "### EKF: vertical RMSE in steady"}) {
+    EXPECT_NE(md.find(std::string(heading) + "\n"), std::string::npos) << heading;
+  }
+  for (const char* block : {"survey", "steady"}) {
+    const auto oat = CsvRows(report / "tables" / ("oat_CL0_" + std::string(block) + "_ekf.csv"));
+    ASSERT_EQ(oat.size(), 5u) << block;  // header, three levels, the true values
+    ExpectNear(oat[2][0], 0.0);
+    const auto tornado =
+        CsvRows(report / "tables" / ("tornado_ekf_" + std::string(block) + "_rmse_vertical.csv"));
+    ASSERT_EQ(tornado.size(), 3u) << block;
+    EXPECT_EQ(tornado[2][1], "CL0");
+  }
+  EXPECT_FALSE(fs::exists(report / "tables" / "oat_CL0_ekf.csv"));
+  CheckLinks(report);
 }
 
 TEST_F(ReportTest, ReplacesAnEarlierReportAndRefusesOtherDirectories) {

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "core/common/csv.h"
@@ -78,6 +79,54 @@ TEST(Analysis, OatSummaryCountsFailuresPerPoint) {
       EXPECT_NEAR(range, 2.0, 0.3);
     }
   }
+}
+
+TEST(Analysis, OatAcrossAFactorAnalysesEachBlockAgainstItsOwnNominal) {
+  // y is crossed: the block over x is repeated at y = 0, 1, 2. mean_alpha_deg = 2 y + noise, so
+  // each block's rows sit at their own y (never at the y = 0 of the first nominal point), and
+  // rmse_hspeed = |x| + noise ranks x first in each block's tornado, y not among its factors.
+  StudyPlan plan = fake::FakePlan();
+  plan.design = MakeOatDesign({{-2, -1, 0, 1, 2}, {0, 1, 2}}, {0, 0}, {false, true});
+  plan.point_scenario.assign(plan.design.size(), "fake_scenario");
+  plan.point_truth.clear();
+  for (const auto& x : plan.design.values)
+    plan.point_truth.push_back(static_cast<std::size_t>(x[0] + 2));
+  AddPlanIdentity(&plan);
+  fake::FakeCounters counters;
+  const fs::path dir = TempDir("oat_across");
+  RunSweep(plan, fake::FakeFunctions(plan, &counters), fake::FakeProvenance(), EngineOptions{},
+           dir);
+  AnalyzeStudy(dir);
+  auto oat = CsvReader::Open(dir / "oat.csv");
+  std::map<std::string, std::vector<std::string>> levels;  // context -> x levels (direct)
+  while (oat->Next()) {
+    if (oat->Cell(oat->RequireColumn("estimator")) != "direct") continue;
+    const std::string context = oat->Cell(oat->RequireColumn("context"));
+    EXPECT_EQ(oat->Cell(oat->RequireColumn("factor")), "x");
+    levels[context].push_back(oat->Cell(oat->RequireColumn("level")));
+    const double y = context == "y=0" ? 0 : context == "y=1" ? 1 : 2;
+    const double mean = oat->Double(oat->RequireColumn("mean_alpha_deg_mean"));
+    // The fake fails odd seeds at x = 2, y = 0: that mean may have no ok seed.
+    if (std::isnan(mean) && context == "y=0" && levels[context].back() == "2") continue;
+    EXPECT_NEAR(mean, 2 * y, 0.05) << context;
+  }
+  const std::vector<std::string> x_levels = {"-2", "-1", "0", "1", "2"};
+  EXPECT_EQ(levels, (std::map<std::string, std::vector<std::string>>{
+                        {"y=0", x_levels}, {"y=1", x_levels}, {"y=2", x_levels}}));
+  auto tornado = CsvReader::Open(dir / "tornado.csv");
+  std::set<std::string> contexts;
+  while (tornado->Next()) {
+    if (tornado->Cell(tornado->RequireColumn("metric")) != "mean_alpha_deg" ||
+        tornado->Cell(tornado->RequireColumn("estimator")) != "direct") {
+      continue;
+    }
+    const std::string context = tornado->Cell(tornado->RequireColumn("context"));
+    contexts.insert(context);
+    EXPECT_EQ(tornado->Cell(tornado->RequireColumn("factor")), "x");
+    const double y = context == "y=0" ? 0 : context == "y=1" ? 1 : 2;
+    EXPECT_NEAR(tornado->Double(tornado->RequireColumn("nominal_mean")), 2 * y, 0.05);
+  }
+  EXPECT_EQ(contexts, (std::set<std::string>{"y=0", "y=1", "y=2"}));
 }
 
 TEST(Analysis, SobolOnIshigamiReportsDroppedRows) {

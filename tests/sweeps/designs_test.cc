@@ -179,6 +179,31 @@ TEST(Oat, NominalPointThenEachFactorThroughItsLevels) {
   EXPECT_EQ(d.tags[3].factor, 1);
 }
 
+TEST(Oat, AcrossFactorRepeatsTheBlockAtEachOfItsLevels) {
+  // Factor 1 (a scenario choice 0, 1) is crossed: the one-at-a-time block over factor 0 is
+  // repeated in each scenario, its nominal point first; the block index is the tag's step.
+  const Design d = MakeOatDesign({{-1, 0, 1}, {0, 1}}, {0, 0}, {false, true});
+  ASSERT_EQ(d.size(), 6u);
+  const std::vector<std::vector<double>> expected = {{0, 0}, {-1, 0}, {1, 0},
+                                                     {0, 1}, {-1, 1}, {1, 1}};
+  EXPECT_EQ(d.values, expected);
+  for (std::size_t p = 0; p < 6; ++p) {
+    EXPECT_EQ(d.tags[p].block, p % 3 == 0 ? "nominal" : "oat") << p;
+    EXPECT_EQ(d.tags[p].step, static_cast<int>(p / 3)) << p;
+    EXPECT_EQ(d.tags[p].factor, p % 3 == 0 ? -1 : 0) << p;
+  }
+  // Two across factors: their full grid (first slowest) times the block of the third.
+  const Design g = MakeOatDesign({{1, 2}, {5}, {10, 20, 30}}, {1, 5, 10}, {true, false, true});
+  ASSERT_EQ(g.size(), 6u);  // 2 x 3 blocks, factor 1 has no level besides its nominal
+  EXPECT_EQ(g.values[1], (std::vector<double>{1, 5, 20}));
+  EXPECT_EQ(g.values[3], (std::vector<double>{2, 5, 10}));
+  EXPECT_EQ(g.tags[5].step, 5);
+  // Without across flags (or all false) the design is the plain one.
+  EXPECT_EQ(MakeOatDesign({{-1, 0, 1}, {5, 10}}, {0, 10}, {false, false}).values,
+            MakeOatDesign({{-1, 0, 1}, {5, 10}}, {0, 10}).values);
+  EXPECT_THROW(MakeOatDesign({{-1, 0, 1}}, {0}, {true, false}), InputError);
+}
+
 TEST(Grid, FullFactorialFirstFactorSlowest) {
   const Design d = MakeGridDesign({{1, 2}, {10, 20, 30}});
   ASSERT_EQ(d.size(), 6u);

@@ -36,13 +36,17 @@ TEST(ShippedConfigs, EveryScenarioEstimatorAndStudyLoads) {
 TEST(ShippedConfigs, RobustAndTuningStudiesHaveTheirDocumentedDesigns) {
   const StudyPlan robust =
       StudyModel(LoadStudySpec(kConfigs / "sweeps" / "robust_study.yaml")).BuildPlan();
-  // survey nominal, steady, 10 CL0, 5 CLalpha and 10 CD0 levels besides the nominal.
-  EXPECT_EQ(robust.num_points(), 27u);
+  // In each of the two scenarios: its nominal, 10 CL0, 5 CLalpha and 10 CD0 levels besides it.
+  EXPECT_EQ(robust.num_points(), 2u * 26u);
   EXPECT_EQ(robust.seeds.size(), 16u);
   EXPECT_EQ(robust.estimators,
             (std::vector<std::string>{"direct", "ekf", "ekf_amae", "ekf_offsets"}));
   EXPECT_EQ(robust.point_scenario.front(), "survey");
-  EXPECT_EQ(robust.point_scenario[1], "steady");
+  EXPECT_EQ(robust.point_scenario[25], "survey");
+  EXPECT_EQ(robust.point_scenario[26], "steady");
+  EXPECT_EQ(robust.design.tags[26].block, "nominal");
+  // The first CL0 level again, in the second scenario.
+  EXPECT_EQ(robust.design.values[27], (std::vector<double>{1, -0.15, 0, 0}));
   const StudyPlan tuning =
       StudyModel(LoadStudySpec(kConfigs / "sweeps" / "tuning_split.yaml")).BuildPlan();
   EXPECT_EQ(tuning.num_points(), 6u * 7u);

@@ -54,7 +54,8 @@ TEST(StudySpec, LevelsFromToStepAreTheWrittenDecimals) {
   EXPECT_EQ(s.factors[0].target, FactorTarget::kEstimatorCoefficient);
   EXPECT_EQ(s.factors[0].mode, FactorMode::kAbsolute);
   EXPECT_EQ(s.replications, 1);
-  EXPECT_EQ(s.estimators, (std::vector<std::string>{"direct", "ekf", "ekf_amae", "ekf_offsets", "ekf_offsets_amae"}));
+  EXPECT_EQ(s.estimators, (std::vector<std::string>{"direct", "ekf", "ekf_amae", "ekf_offsets",
+                                                    "ekf_offsets_amae"}));
 }
 
 TEST(StudySpec, FactorTargets) {
@@ -123,6 +124,19 @@ TEST(StudySpec, BadInputIsAClearError) {
           "design: {type: oat}\nfactors:\n  - {name: rmse_vertical, target: CL0, levels: [0]}\n")
           .find("fixed column"),
       std::string::npos);
+  // `across` names factors of the study, each once, and belongs to the oat design only.
+  const std::string across =
+      ErrorOf("design: {type: oat, across: [CD0]}\nfactors:\n  - {name: CL0, levels: [0, 1]}\n");
+  EXPECT_NE(across.find("study.yaml:3"), std::string::npos) << across;
+  EXPECT_NE(across.find("'CD0' is not a factor of this study"), std::string::npos) << across;
+  EXPECT_NE(ErrorOf("design: {type: oat, across: [CL0, CL0]}\nfactors:\n"
+                    "  - {name: CL0, levels: [0, 1]}\n")
+                .find("listed twice"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("design: {type: grid, across: [CL0]}\nfactors:\n"
+                    "  - {name: CL0, levels: [0, 1]}\n")
+                .find("across"),
+            std::string::npos);
   // Unknown estimator or metric names list the valid ones.
   EXPECT_NE(ErrorOf("design: {type: oat}\nestimators: [ukf]\n")
                 .find("valid names: direct, ekf, ekf_amae"),
@@ -157,8 +171,8 @@ TEST(StudySpec, DirectoryWhereAFileIsExpectedNamesTheKeyAndLine) {
             "study.yaml:3: key 'estimator_aircraft': '" + configs + "/aircraft' is a directory (" +
                 configs + "/aircraft); expected a file");
   try {
-    ParseStudySpec(ConfigNode::LoadString("name: t\nscenario: " + configs + "/scenarios/\n",
-                                          "study.yaml"));
+    ParseStudySpec(
+        ConfigNode::LoadString("name: t\nscenario: " + configs + "/scenarios/\n", "study.yaml"));
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "study.yaml:2: key 'scenario': '" + configs +
@@ -190,8 +204,9 @@ TEST(ConfigTree, DuplicateKeyInASweptConfigIsRefused) {
     LoadTree(p);
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              p.string() + ":4: key 'sim.dt_s' appears twice (first at line 3); remove one of them");
+    EXPECT_EQ(
+        std::string(e.what()),
+        p.string() + ":4: key 'sim.dt_s' appears twice (first at line 3); remove one of them");
   }
   fs::remove(p);
 }
