@@ -218,6 +218,107 @@ GnuplotFigure BuildOatFigure(const OatFigureData& d, const std::filesystem::path
   return MakeFigure(stem, d.title, std::move(c), std::move(data), width_px, 560);
 }
 
+GnuplotFigure BuildOatComparisonFigure(const OatComparisonData& d,
+                                       const std::filesystem::path& stem) {
+  const std::size_t n = d.levels.size();
+  if (n == 0) throw std::invalid_argument("OAT comparison figure: no levels");
+  if (d.curves.empty() && d.references.empty())
+    throw std::invalid_argument("OAT comparison figure: no estimator");
+  if (!d.level_labels.empty() && d.level_labels.size() != n)
+    throw std::invalid_argument("figure data: 'level_labels' has the wrong size");
+  RequireSize(n, d.line_true, "line_true", true);
+  for (const OatCurve& k : d.curves) {
+    RequireSize(n, k.rmse_vertical_m_s, "rmse_vertical_m_s");
+    RequireSize(n, k.rmse_hspeed_m_s, "rmse_hspeed_m_s");
+    RequireSize(n, k.rmse_vertical_ci_m_s, "rmse_vertical_ci_m_s", true);
+    RequireSize(n, k.rmse_hspeed_ci_m_s, "rmse_hspeed_ci_m_s", true);
+    RequireSize(n, k.line_estimated, "line_estimated", true);
+  }
+  const std::vector<std::string> labels =
+      d.level_labels.empty() ? LevelLabels(d.levels) : d.level_labels;
+  const bool categorical = !d.level_labels.empty() && d.factor_unit.empty();
+  // Columns: 1 label, 2 index, 3 level, 4 true line, then per curve 5 columns from 5 + 5 k:
+  // vertical, its CI, horizontal speed, its CI, estimated line.
+  GnuplotData data{DataFileName(stem), "# label\tindex\tlevel\ttrue"};
+  for (const OatCurve& k : d.curves) {
+    const std::string name = DataText(k.label);
+    data.content += "\tvertical " + name + "\tci\thspeed " + name + "\tci\testimated " + name;
+  }
+  data.content += "\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    data.content += DataText(labels[i]) + "\t" + std::to_string(i) + "\t" + Num(d.levels[i]) +
+                    "\t" + Num(At(d.line_true, i));
+    for (const OatCurve& k : d.curves) {
+      for (double v : {k.rmse_vertical_m_s[i], At(k.rmse_vertical_ci_m_s, i), k.rmse_hspeed_m_s[i],
+                       At(k.rmse_hspeed_ci_m_s, i), At(k.line_estimated, i)}) {
+        data.content += "\t" + Num(v);
+      }
+    }
+    data.content += "\n";
+  }
+  const std::string file = GnuplotQuote(data.file_name, false);
+  static constexpr const char* kColours[] = {kBlue, kOrange, kGreen, kPurple, kSky, kVermillion};
+  auto colour = [](std::size_t k) { return std::string(kColours[k % 6]); };
+  const int width_px = 1500;
+  std::string c = kCommonStyle;
+  c += "set multiplot layout 1,3 title " + Q(d.title) + "\n";
+  c += "set xlabel " + Q(categorical ? d.factor : AxisLabel(d.factor, d.factor_unit)) + "\n";
+  c += "set xrange [-0.4:" + std::to_string(n) + "-0.6]\n";
+  c += "set xtics " + TicList(labels) + "\n";
+  const std::string rotation = XticRotation(labels, width_px / 3, true, true);
+  c += rotation.empty() ? "set bmargin 8\n" : rotation;
+  c += "set grid noxtics ytics\n";
+  c += "set key below center horizontal Left reverse samplen 2 height 0.6 font ',10'\n";
+  const std::string curve_style =
+      categorical ? " with yerrorbars pt 7 ps 1.1 lw 1.5" : " with yerrorlines pt 7 ps 1.0 lw 1.8";
+  const std::string plain_style =
+      categorical ? " with points pt 7 ps 1.1" : " with linespoints pt 7 ps 1.0 lw 1.8";
+  // One panel of an RMSE: column offset 0 (vertical) or 2 (horizontal speed).
+  auto rmse_panel = [&](const std::string& quantity, int offset, bool vertical) {
+    std::string p = "set title " + Q(quantity) + "\nset ylabel " + Q(AxisLabel(quantity, "m/s")) +
+                    "\nset yrange [0:*]\n";
+    std::vector<std::string> clauses;
+    for (std::size_t k = 0; k < d.curves.size(); ++k) {
+      const OatCurve& cv = d.curves[k];
+      const auto& mean = vertical ? cv.rmse_vertical_m_s : cv.rmse_hspeed_m_s;
+      const auto& ci = vertical ? cv.rmse_vertical_ci_m_s : cv.rmse_hspeed_ci_m_s;
+      if (!AnyFinite(mean)) continue;
+      const int col = 5 + 5 * static_cast<int>(k) + offset;
+      clauses.push_back(
+          file + " using 2:" + std::to_string(col) +
+          (AnyFinitePair(mean, ci) ? ":" + std::to_string(col + 1) + curve_style : plain_style) +
+          " lc rgb " + colour(k) + " title " + Q(cv.label));
+    }
+    for (const OatReference& r : d.references) {
+      const double v = vertical ? r.rmse_vertical_m_s : r.rmse_hspeed_m_s;
+      if (!std::isfinite(v)) continue;
+      clauses.push_back(Num(v) + " with lines dt 2 lw 1.5 lc rgb '#404040' title " +
+                        Q(r.label + " (not reached)"));
+    }
+    return p + Plot(clauses, "OAT comparison");
+  };
+  c += rmse_panel("vertical RMSE", 0, true);
+  c += rmse_panel("horizontal speed RMSE", 2, false);
+  std::vector<std::string> line_clauses;
+  for (std::size_t k = 0; k < d.curves.size(); ++k) {
+    if (!AnyFinite(d.curves[k].line_estimated)) continue;
+    line_clauses.push_back(file + " using 2:" + std::to_string(9 + 5 * static_cast<int>(k)) +
+                           plain_style + " lc rgb " + colour(k) + " title " + Q(d.curves[k].label));
+  }
+  if (AnyFinite(d.line_true)) {
+    line_clauses.push_back(file + " using 2:4 with " +
+                           (categorical ? "points pt 6 ps 1.6 lw 2" : "lines lw 2 dt 2") +
+                           " lc rgb '#000000' title 'true'");
+  }
+  if (!line_clauses.empty()) {
+    c += "set title " + Q(d.line_quantity + ", estimated and true") + "\nset ylabel " +
+         Q(AxisLabel(d.line_quantity, d.line_unit)) + "\nset yrange [*:*]\n";
+    c += Plot(line_clauses, "OAT comparison");
+  }
+  c += "unset multiplot\n";
+  return MakeFigure(stem, d.title, std::move(c), std::move(data), width_px, 560);
+}
+
 std::vector<TornadoBar> RankTornadoBars(const TornadoFigureData& d) {
   std::vector<TornadoBar> bars = d.bars;
   auto range = [](const TornadoBar& b) {

@@ -47,6 +47,33 @@ struct OatFigureData {
 };
 GnuplotFigure BuildOatFigure(const OatFigureData& data, const std::filesystem::path& stem);
 
+// (a') One OAT factor with the estimators side by side: three panels over the levels (vertical
+// RMSE, horizontal-speed RMSE, the estimated angle of attack or C_D against its truth), one curve
+// per estimator with its CI as error bars, and the estimators the factor does not reach as
+// horizontal reference lines at their (unchanging) value.
+struct OatCurve {
+  std::string label;                                            // e.g. "EKF"
+  std::vector<double> rmse_vertical_m_s, rmse_vertical_ci_m_s;  // ci: half-widths; may be empty
+  std::vector<double> rmse_hspeed_m_s, rmse_hspeed_ci_m_s;
+  std::vector<double> line_estimated;  // may be empty
+};
+struct OatReference {
+  std::string label;  // e.g. "direct (vanes)"
+  double rmse_vertical_m_s = 0.0, rmse_hspeed_m_s = 0.0;
+};
+struct OatComparisonData {
+  std::string title;
+  std::string factor, factor_unit;
+  std::vector<double> levels;
+  std::vector<std::string> level_labels;  // empty: LevelLabels(levels)
+  std::vector<OatCurve> curves;
+  std::vector<OatReference> references;
+  std::string line_quantity, line_unit;  // third panel
+  std::vector<double> line_true;         // may be empty
+};
+GnuplotFigure BuildOatComparisonFigure(const OatComparisonData& data,
+                                       const std::filesystem::path& stem);
+
 // (b) Tornado chart: per factor a bar from the smallest to the largest value of the metric over the
 // factor's levels, each end labelled with the level that gave it, and the all-nominal value as a
 // line.

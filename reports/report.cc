@@ -141,6 +141,8 @@ class ReportBuilder {
   void Morris();
   void Sobol();
 
+  // Half-width of the CI of the tornado row's metric at one level of its factor (from oat.csv).
+  double LevelCiHalfWidth(const TornadoRow& row, const std::string& level) const;
   // Numeric level labels of a factor from oat.csv, snapped; empty when the factor is categorical.
   std::map<std::string, std::string> OatLevelLabels(const std::string& factor) const;
 
@@ -369,9 +371,9 @@ void ReportBuilder::PointStatistics() {
   for (const auto& m : headline_) {
     const MetricDescription d = DescribeMetric(m);
     t.AddColumn(d.label + " mean", d.unit, MetricFormat(m));
-    t.AddColumn("sd", d.unit, MetricFormat(m));
-    t.AddColumn("CI low", d.unit, MetricFormat(m));
-    t.AddColumn("CI high", d.unit, MetricFormat(m));
+    t.AddColumn(d.label + " sd", d.unit, MetricFormat(m));
+    t.AddColumn(d.label + " CI low", d.unit, MetricFormat(m));
+    t.AddColumn(d.label + " CI high", d.unit, MetricFormat(m));
   }
   for (const auto& p : s_.summary) {
     std::vector<TableCell> cells = {static_cast<double>(p.point_id), p.scenario,
@@ -404,17 +406,38 @@ std::map<std::string, std::string> ReportBuilder::OatLevelLabels(const std::stri
   return out;
 }
 
+// True when every wind-error metric (rmse_*, bias_*) has the same mean at every level of the
+// rows: the factor does not reach the estimator's wind (the direct calculation under a model
+// coefficient: the same flights give the same winds, bit for bit; only its model-derived C_L
+// moves).
+bool NotReached(const std::vector<const OatStatsRow*>& rows) {
+  if (rows.size() < 2) return false;
+  bool any = false;
+  for (const auto& [metric, first] : rows.front()->metrics) {
+    if (metric.rfind("rmse_", 0) != 0 && metric.rfind("bias_", 0) != 0) continue;
+    any = true;
+    for (const OatStatsRow* r : rows) {
+      const double v = r->metrics.at(metric).mean;
+      if (std::isnan(v) && std::isnan(first.mean)) continue;
+      if (v != first.mean) return false;
+    }
+  }
+  return any;
+}
+
 void ReportBuilder::Oat() {
   Heading(2, "One factor at a time");
   const std::size_t seeds = s_.info.seeds.size();
   Paragraph(
-      "Each factor moves through its levels with every other factor at its nominal value; the "
-      "nominal "
-      "point is one of the levels. Values are means over the " +
-      std::to_string(seeds) +
-      " seeds of each level. The estimated angle of attack and coefficients come from the "
-      "estimator's "
-      "(possibly wrong) model; the true values from the truth simulation.");
+      "Each factor moves through its levels with every other factor at its nominal value; "
+      "the nominal point is one of the levels. Values are means over the " +
+      std::to_string(seeds) + " seeds of each level, each error with the half-width of its " +
+      Ci() +
+      " (Student t over the seeds). The estimated angle of attack and coefficients come "
+      "from the estimator's (possibly wrong) model; the true values from the truth "
+      "simulation. The figure of a factor draws every estimator it reaches side by side; an "
+      "estimator it does not reach (every wind error the same at every level) is named in one "
+      "sentence and drawn as a reference line.");
   std::vector<std::string> factors;
   for (const auto& r : s_.oat) {
     if (!Contains(factors, r.factor)) factors.push_back(r.factor);
@@ -446,6 +469,18 @@ void ReportBuilder::Oat() {
       if (!context.empty()) Heading(4, factor + " in " + context);
       const std::string where = context.empty() ? "" : ", " + context;
       const std::string suffix = context.empty() ? "" : "_" + context;
+      // Drag factors are judged by the estimated C_D, all others by the estimated angle of attack.
+      const bool drag = factor.find("CD") != std::string::npos;
+      const std::string line = drag ? "mean_CD" : "mean_alpha_deg";
+      const std::string line_true = drag ? "true_mean_CD" : "true_mean_alpha_deg";
+      OatComparisonData fd;
+      fd.title = quantity + ": the estimators side by side (means over " + std::to_string(seeds) +
+                 " seeds" + where + ")";
+      fd.factor = quantity;
+      fd.factor_unit = unit;
+      fd.line_quantity = drag ? "mean C_D" : "mean alpha";
+      fd.line_unit = drag ? "" : "deg";
+      std::vector<std::string> not_reached;
       for (const auto& estimator : s_.info.estimators) {
         std::vector<const OatStatsRow*> rows;
         for (const auto& r : s_.oat) {
@@ -453,8 +488,35 @@ void ReportBuilder::Oat() {
             rows.push_back(&r);
         }
         if (rows.empty()) continue;
-        // True means: one row when they do not change with the level (the truth model is
-        // unchanged).
+        std::vector<double> level_values;
+        for (const auto* r : rows) level_values.push_back(numeric ? *ParseDouble(r->level) : kNaN);
+        level_values = SnapLevels(level_values);
+        if (fd.levels.empty()) {
+          for (std::size_t k = 0; k < rows.size(); ++k) {
+            fd.levels.push_back(numeric ? level_values[k] : static_cast<double>(k));
+            if (!numeric) fd.level_labels.push_back(rows[k]->level);
+            if (Has(line_true)) fd.line_true.push_back(rows[k]->metrics.at(line_true).mean);
+          }
+        }
+        if (NotReached(rows)) {
+          std::string values;
+          for (const char* m : {"rmse_vertical", "rmse_hspeed"}) {
+            if (!Has(m)) continue;
+            const MetricDescription d = DescribeMetric(m);
+            values += (values.empty() ? "" : ", ") + d.label + " " +
+                      FormatNumber(rows.front()->metrics.at(m).mean, MetricFormat(m)) + " " +
+                      d.unit;
+          }
+          not_reached.push_back(EstimatorLabel(estimator) +
+                                (values.empty() ? "" : " (" + values + ")"));
+          if (Has("rmse_vertical") && Has("rmse_hspeed") && rows.size() == fd.levels.size()) {
+            fd.references.push_back({EstimatorLabel(estimator),
+                                     rows.front()->metrics.at("rmse_vertical").mean,
+                                     rows.front()->metrics.at("rmse_hspeed").mean});
+          }
+          continue;
+        }
+        // True means: one row when they do not change with the level (the truth is unchanged).
         bool truth_constant = true;
         for (const auto& m : truths) {
           if (!Has(m)) continue;
@@ -470,7 +532,7 @@ void ReportBuilder::Oat() {
         }
         Table t(EstimatorLabel(estimator) + ": " + quantity +
                 " against the wind-estimation error (means over " + std::to_string(seeds) +
-                " seeds" + where + ")");
+                " seeds" + where + "; +- the half-width of the " + Ci() + ")");
         t.AddColumn(numeric ? quantity : "level", unit,
                     NumberFormat{NumberFormat::Style::kGeneral, 4, true});
         for (std::size_t i = 0; i < estimated.size(); ++i) {
@@ -484,13 +546,13 @@ void ReportBuilder::Oat() {
           }
         }
         for (const auto& m : errors) {
-          if (Has(m)) t.AddColumn(DescribeMetric(m).label, DescribeMetric(m).unit, MetricFormat(m));
+          if (!Has(m)) continue;
+          const MetricDescription d = DescribeMetric(m);
+          t.AddColumn(d.label, d.unit, MetricFormat(m));
+          t.AddColumn(d.label + " +-", d.unit, MetricFormat(m));
         }
         t.AddColumn("ok runs", "", NumberFormat::Integer());
         t.AddColumn("failed", "", NumberFormat::Integer());
-        std::vector<double> level_values;
-        for (const auto* r : rows) level_values.push_back(numeric ? *ParseDouble(r->level) : kNaN);
-        level_values = SnapLevels(level_values);
         for (std::size_t k = 0; k < rows.size(); ++k) {
           const OatStatsRow& r = *rows[k];
           std::vector<TableCell> cells;
@@ -504,7 +566,10 @@ void ReportBuilder::Oat() {
             if (!truth_constant && Has(truths[i])) cells.push_back(r.metrics.at(truths[i]).mean);
           }
           for (const auto& m : errors) {
-            if (Has(m)) cells.push_back(r.metrics.at(m).mean);
+            if (!Has(m)) continue;
+            const MetricStats& st = r.metrics.at(m);
+            cells.push_back(st.mean);
+            cells.push_back(0.5 * (st.ci_high - st.ci_low));
           }
           cells.push_back(static_cast<double>(r.n_ok));
           cells.push_back(static_cast<double>(r.n_failed));
@@ -520,7 +585,9 @@ void ReportBuilder::Oat() {
                                            : TableCell());
           }
           for (const auto& m : errors) {
-            if (Has(m)) cells.emplace_back();
+            if (!Has(m)) continue;
+            cells.emplace_back();
+            cells.emplace_back();
           }
           cells.emplace_back();
           cells.emplace_back();
@@ -528,48 +595,64 @@ void ReportBuilder::Oat() {
         }
         EmitTable(t, "oat_" + factor + suffix + "_" + estimator);
 
-        if (!Has("rmse_vertical") || !Has("rmse_hspeed")) continue;
-        OatFigureData fd;
-        fd.title = EstimatorLabel(estimator) + ": " + quantity + " (means over " +
-                   std::to_string(seeds) + " seeds" + where + ")";
-        fd.factor = quantity;
-        fd.factor_unit = unit;
-        // Drag factors are judged by the estimated C_D, all others by the estimated angle of
-        // attack.
-        const bool drag = factor.find("CD") != std::string::npos;
-        const std::string line = drag ? "mean_CD" : "mean_alpha_deg";
-        const std::string line_true = drag ? "true_mean_CD" : "true_mean_alpha_deg";
-        fd.line_quantity = drag ? "mean C_D" : "mean alpha";
-        fd.line_unit = drag ? "" : "deg";
-        for (std::size_t k = 0; k < rows.size(); ++k) {
-          const OatStatsRow& r = *rows[k];
-          fd.levels.push_back(numeric ? level_values[k] : static_cast<double>(k));
-          if (!numeric) fd.level_labels.push_back(r.level);
-          const MetricStats& v = r.metrics.at("rmse_vertical");
-          const MetricStats& h = r.metrics.at("rmse_hspeed");
-          fd.rmse_vertical_m_s.push_back(v.mean);
-          fd.rmse_vertical_ci_m_s.push_back(0.5 * (v.ci_high - v.ci_low));
-          fd.rmse_hspeed_m_s.push_back(h.mean);
-          fd.rmse_hspeed_ci_m_s.push_back(0.5 * (h.ci_high - h.ci_low));
-          if (Has(line)) fd.line_estimated.push_back(r.metrics.at(line).mean);
-          if (Has(line_true)) fd.line_true.push_back(r.metrics.at(line_true).mean);
+        if (!Has("rmse_vertical") || !Has("rmse_hspeed") || rows.size() != fd.levels.size())
+          continue;
+        OatCurve curve;
+        curve.label = EstimatorLabel(estimator);
+        for (const OatStatsRow* r : rows) {
+          const MetricStats& v = r->metrics.at("rmse_vertical");
+          const MetricStats& h = r->metrics.at("rmse_hspeed");
+          curve.rmse_vertical_m_s.push_back(v.mean);
+          curve.rmse_vertical_ci_m_s.push_back(0.5 * (v.ci_high - v.ci_low));
+          curve.rmse_hspeed_m_s.push_back(h.mean);
+          curve.rmse_hspeed_ci_m_s.push_back(0.5 * (h.ci_high - h.ci_low));
+          if (Has(line)) curve.line_estimated.push_back(r->metrics.at(line).mean);
         }
-        EmitFigure("oat_" + factor + suffix + "_" + estimator,
-                   EstimatorLabel(estimator) + where +
-                       ": vertical and horizontal-speed RMSE per level of " + quantity +
-                       " (bars, " + Ci() + " over seeds) and the " + fd.line_quantity +
-                       " estimated against its true value (lines, right axis).",
-                   [&](const std::filesystem::path& stem) { return BuildOatFigure(fd, stem); });
+        fd.curves.push_back(std::move(curve));
       }
+      if (!not_reached.empty()) {
+        std::string names;
+        for (std::size_t k = 0; k < not_reached.size(); ++k) {
+          names += (k == 0 ? "" : k + 1 == not_reached.size() ? " and " : ", ") + not_reached[k];
+        }
+        Paragraph(quantity + " does not reach the wind of " + names +
+                  ": every wind error is the same at every level (the estimator does not use "
+                  "what this factor changes), so no table is shown" +
+                  (fd.references.empty() ? "." : "; the figure draws it as a reference line."));
+      }
+      if (fd.curves.empty()) continue;
+      EmitFigure(
+          "oat_" + factor + suffix,
+          quantity + where + ": vertical and horizontal-speed RMSE per level for each " +
+              "estimator (error bars: " + Ci() + " over seeds; dashed: estimators the " +
+              "factor does not reach) and the " + fd.line_quantity +
+              " estimated against its true value.",
+          [&](const std::filesystem::path& stem) { return BuildOatComparisonFigure(fd, stem); });
     }
   }
+}
+
+double ReportBuilder::LevelCiHalfWidth(const TornadoRow& t, const std::string& level) const {
+  for (const auto& r : s_.oat) {
+    if (r.estimator == t.estimator && r.context == t.context && r.factor == t.factor &&
+        r.level == level) {
+      const MetricStats& st = r.metrics.at(t.metric);
+      return 0.5 * (st.ci_high - st.ci_low);
+    }
+  }
+  return kNaN;
 }
 
 void ReportBuilder::Tornado() {
   Heading(2, "Tornado: factors ranked by effect");
   Paragraph(
-      "For each metric, the smallest and largest mean over each factor's levels (the nominal level "
-      "included) and their range; factors are ranked by the range.");
+      "For each metric, the smallest and largest mean over each factor's levels (the "
+      "nominal level included) and their range; factors are ranked by the range. A factor "
+      "whose range is within the uncertainty of its two ends (the root sum of squares of "
+      "their " +
+      Ci() +
+      " half-widths; a range of exactly zero included) has no effect that these seeds "
+      "can show: it is listed as \"no effect\", not ranked and not drawn.");
   std::vector<std::string> contexts;
   for (const auto& r : s_.tornado) {
     if (!Contains(contexts, r.context)) contexts.push_back(r.context);
@@ -600,23 +683,56 @@ void ReportBuilder::Tornado() {
         t.AddColumn("max", d.unit, MetricFormat(metric));
         t.AddColumn("level at max");
         t.AddColumn("range", d.unit, MetricFormat(metric));
+        t.AddColumn("range +-", d.unit, MetricFormat(metric));
+        t.AddColumn("effect");
         TornadoFigureData fd;
         fd.title = EstimatorLabel(estimator) + ": effect of each factor on " + d.label + where;
         fd.metric = d.label;
         fd.metric_unit = d.unit;
         fd.baseline = rows.front()->nominal_mean;
+        std::vector<std::vector<TableCell>> no_effect_rows;
+        std::vector<std::string> no_effect;
+        int rank = 0;
         for (const TornadoRow* r : rows) {
           const std::map<std::string, std::string> labels = OatLevelLabels(r->factor);
           auto level = [&](const std::string& text) {
             const auto it = labels.find(text);
             return it == labels.end() ? text : it->second;
           };
-          t.AddRow({static_cast<double>(r->rank), r->factor, r->nominal_mean, r->min_mean,
-                    level(r->level_at_min), r->max_mean, level(r->level_at_max), r->range});
+          const double hw_min = LevelCiHalfWidth(*r, r->level_at_min);
+          const double hw_max = LevelCiHalfWidth(*r, r->level_at_max);
+          const double uncertainty = std::hypot(hw_min, hw_max);
+          const bool effect = std::isfinite(r->range) && r->range > 0 && !(r->range <= uncertainty);
+          std::vector<TableCell> cells = {
+              effect ? TableCell(static_cast<double>(++rank)) : TableCell(),
+              r->factor,
+              r->nominal_mean,
+              r->min_mean,
+              level(r->level_at_min),
+              r->max_mean,
+              level(r->level_at_max),
+              r->range,
+              uncertainty,
+              effect ? "yes" : "no effect"};
+          if (!effect) {
+            no_effect.push_back(r->factor);
+            no_effect_rows.push_back(std::move(cells));
+            continue;
+          }
+          t.AddRow(std::move(cells));
           fd.bars.push_back({r->factor, r->min_mean, r->max_mean, level(r->level_at_min),
                              level(r->level_at_max)});
         }
+        for (auto& cells : no_effect_rows) t.AddRow(std::move(cells));
         EmitTable(t, "tornado_" + estimator + suffix + "_" + metric);
+        if (!no_effect.empty()) {
+          std::string names;
+          for (std::size_t k = 0; k < no_effect.size(); ++k)
+            names += (k == 0 ? "" : k + 1 == no_effect.size() ? " and " : ", ") + no_effect[k];
+          Paragraph("No effect on " + EstimatorLabel(estimator) + "'s " + d.label + where + ": " +
+                    names + " (range within its uncertainty).");
+        }
+        if (fd.bars.empty()) continue;
         EmitFigure(
             "tornado_" + estimator + suffix + "_" + metric,
             EstimatorLabel(estimator) + ": range of " + d.label + where +

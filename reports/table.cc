@@ -84,7 +84,13 @@ std::vector<std::string> LevelLabels(const std::vector<double>& levels, int sign
 
 std::size_t Table::AddColumn(std::string header, std::string unit, NumberFormat format) {
   if (!rows_.empty()) throw std::logic_error("Table::AddColumn after the first row");
-  columns_.push_back({std::move(header), std::move(unit), format});
+  TableColumn column{std::move(header), std::move(unit), format};
+  // One name per column, so that pandas and R read the CSV form unambiguously.
+  for (const TableColumn& c : columns_) {
+    if (HeaderText(c) == HeaderText(column))
+      throw std::logic_error("Table::AddColumn: column '" + HeaderText(column) + "' twice");
+  }
+  columns_.push_back(std::move(column));
   return columns_.size() - 1;
 }
 

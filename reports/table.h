@@ -83,7 +83,8 @@ class Table {
   const std::string& caption() const { return caption_; }
   void set_caption(std::string caption) { caption_ = std::move(caption); }
 
-  // Adds a column; returns its index. Columns must all be added before the first row.
+  // Adds a column; returns its index. Columns must all be added before the first row, and their
+  // header texts must differ (std::logic_error otherwise).
   std::size_t AddColumn(std::string header, std::string unit = "", NumberFormat format = {});
   // Adds a row; it must have exactly one cell per column (std::logic_error otherwise).
   void AddRow(std::vector<TableCell> cells);

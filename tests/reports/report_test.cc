@@ -63,17 +63,26 @@ struct Fixture {
   std::set<std::pair<std::size_t, std::size_t>> one_failed;  // (point, estimator): one seed failed
   std::set<std::pair<std::size_t, std::size_t>>
       all_failed;  // (point, estimator): every seed failed
+  // Estimators that CL0 does not reach: their values at points 1 and 2 (the CL0 levels) are
+  // those of the nominal point 0.
+  std::set<std::size_t> cl0_blind;
+  double ci_half = 0.03;  // half-width of every CI
+
+  double V(std::size_t m, std::size_t point, std::size_t est) const {
+    const bool blind = cl0_blind.count(est) > 0 && (point == 1 || point == 2);
+    return Value(m, metrics[m], blind ? 0 : point, est);
+  }
 
   std::string Stats(std::size_t point, std::size_t est) const {
     std::string out;
     const bool none = all_failed.count({point, est}) > 0;
     for (std::size_t m = 0; m < metrics.size(); ++m) {
-      const double v = Value(m, metrics[m], point, est);
+      const double v = V(m, point, est);
       if (none) {
         out += ",nan,nan,nan,nan";
       } else {
-        out += "," + FormatDouble(v) + "," + FormatDouble(0.02) + "," + FormatDouble(v - 0.03) +
-               "," + FormatDouble(v + 0.03);
+        out += "," + FormatDouble(v) + "," + FormatDouble(0.02) + "," + FormatDouble(v - ci_half) +
+               "," + FormatDouble(v + ci_half);
       }
     }
     return out;
@@ -122,8 +131,7 @@ struct Fixture {
                      (failed ? "diverged" : "ok");
           for (double v : points[p].second) results += "," + FormatDouble(v);
           for (std::size_t m = 0; m < metrics.size(); ++m) {
-            results +=
-                "," + (failed ? std::string("nan") : FormatDouble(Value(m, metrics[m], p, e)));
+            results += "," + (failed ? std::string("nan") : FormatDouble(V(m, p, e)));
           }
           results += ",12.5," + std::string(failed ? "\"innovation gate, 5 s\"" : "") + "\n";
         }
@@ -224,8 +232,7 @@ void WriteOatAnalysis(const Fixture& f, const fs::path& dir,
     }
     for (std::size_t e = 0; e < f.estimators.size(); ++e) {
       for (std::size_t m = 0; m < f.metrics.size(); ++m) {
-        const double v0 = Value(m, f.metrics[m], 0, e), v2 = Value(m, f.metrics[m], 2, e),
-                     v3 = Value(m, f.metrics[m], 3, e);
+        const double v0 = f.V(m, 0, e), v2 = f.V(m, 2, e), v3 = f.V(m, 3, e);
         const std::string head = f.estimators[e] + "," + f.metrics[m] + "," + context_cell;
         tornado += head + "1,scenario," + FormatDouble(v0) + "," + FormatDouble(v0) + "," +
                    FormatDouble(v3) + ",steady,updraft," + FormatDouble(v3 - v0) + "\n";
@@ -336,7 +343,12 @@ TEST_F(ReportTest, OatStudyReport) {
   ASSERT_EQ(oat.size(), 5u);
   EXPECT_EQ(oat[0][0], "CL0 error");
   EXPECT_EQ(oat[0][1], "mean alpha (deg)");
-  EXPECT_EQ(oat[0][6], "vertical RMSE (m/s)");
+  const auto col = [&](const std::string& header) {
+    const auto it = std::find(oat[0].begin(), oat[0].end(), header);
+    EXPECT_NE(it, oat[0].end()) << header;
+    return static_cast<std::size_t>(it - oat[0].begin());
+  };
+  const std::size_t c_vertical = col("vertical RMSE (m/s)");
   ExpectNear(oat[1][0], -0.1);
   ExpectNear(oat[2][0], 0.0);
   ExpectNear(oat[3][0], 0.1);
@@ -346,14 +358,17 @@ TEST_F(ReportTest, OatStudyReport) {
   };
   ExpectNear(oat[3][1], Value(idx("mean_alpha_deg"), "mean_alpha_deg", 2, 0));
   ExpectNear(oat[3][3], Value(idx("mean_CD"), "mean_CD", 2, 0));
-  ExpectNear(oat[1][6], Value(idx("rmse_vertical"), "rmse_vertical", 1, 0));
+  ExpectNear(oat[1][c_vertical], Value(idx("rmse_vertical"), "rmse_vertical", 1, 0));
+  // Beside each error mean the half-width of its CI (the fixture's intervals are mean +- 0.03).
+  EXPECT_EQ(col("vertical RMSE +- (m/s)"), c_vertical + 1);
+  ExpectNear(oat[1][c_vertical + 1], 0.03);
   EXPECT_EQ(oat[4][0], "true");
   ExpectNear(oat[4][1], Value(idx("true_mean_alpha_deg"), "true_mean_alpha_deg", 0, 0));
   ExpectNear(oat[4][3], Value(idx("true_mean_CD"), "true_mean_CD", 0, 0));
   // The EKF+AMAE table counts the failed seed at CL0 = +0.1.
   const auto oat_amae = CsvRows(report / "tables" / "oat_CL0_ekf_amae.csv");
-  EXPECT_EQ(oat_amae[3][7], "1");  // ok runs
-  EXPECT_EQ(oat_amae[3][8], "1");  // failed
+  EXPECT_EQ(oat_amae[3][col("ok runs")], "1");
+  EXPECT_EQ(oat_amae[3][col("failed")], "1");
   // The scenario factor's levels are its scenario names.
   const auto scen = CsvRows(report / "tables" / "oat_scenario_ekf.csv");
   EXPECT_EQ(scen[1][0], "steady");
@@ -379,8 +394,9 @@ TEST_F(ReportTest, OatStudyReport) {
       EXPECT_TRUE(LooksLikeSvg(ReadAll(file))) << file;
     }
   }
-  // 2 factors x 2 estimators OAT figures + 2 estimators x 3 headline metrics tornado figures.
-  EXPECT_EQ(s.figures, 10u);
+  // One OAT figure per factor (the estimators side by side) + 2 estimators x 3 headline metrics
+  // tornado figures.
+  EXPECT_EQ(s.figures, 8u);
   EXPECT_EQ(svg, s.figures);
   EXPECT_GE(png, s.figures);
   for (const auto& entry : fs::directory_iterator(report / "tables")) {
@@ -394,6 +410,60 @@ TEST_F(ReportTest, OatStudyReport) {
   for (const auto& entry : fs::directory_iterator(study_)) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
   }
+}
+
+TEST_F(ReportTest, AFactorThatDoesNotReachAnEstimatorIsNamedNotDrawn) {
+  // CL0 does not reach EKF+AMAE (every wind error the same at each CL0 level): no table, one
+  // sentence, a dashed reference line in the one CL0 figure, and "no effect" in its tornado.
+  Fixture f = OatFixture();
+  f.cl0_blind = {1};
+  f.WriteTo(study_);
+  WriteOatAnalysis(f, study_);
+  const ReportSummary s = WriteReport(study_, study_ / "report");
+  const fs::path report = study_ / "report";
+  const std::string md = ReadAll(report / "report.md");
+  EXPECT_FALSE(fs::exists(report / "tables" / "oat_CL0_ekf_amae.csv"));
+  EXPECT_TRUE(fs::exists(report / "tables" / "oat_CL0_ekf.csv"));
+  EXPECT_TRUE(fs::exists(report / "tables" / "oat_scenario_ekf_amae.csv"));
+  EXPECT_NE(md.find("CL0 error does not reach the wind of EKF+AMAE (vertical RMSE "),
+            std::string::npos)
+      << md;
+  const std::string script = ReadAll(report / "figures" / "oat_CL0.gp");
+  EXPECT_NE(script.find("EKF+AMAE (not reached)"), std::string::npos) << script;
+  EXPECT_NE(script.find("title 'EKF'"), std::string::npos) << script;
+  // Tornado of EKF+AMAE: CL0 listed last as "no effect", unranked; the scenario ranked 1.
+  const auto tornado = CsvRows(report / "tables" / "tornado_ekf_amae_rmse_vertical.csv");
+  ASSERT_EQ(tornado.size(), 3u);
+  EXPECT_EQ(tornado[1][0], "1");
+  EXPECT_EQ(tornado[1][1], "scenario");
+  EXPECT_EQ(tornado[2][0], "");
+  EXPECT_EQ(tornado[2][1], "CL0");
+  EXPECT_EQ(tornado[2].back(), "no effect");
+  EXPECT_NE(md.find("No effect on EKF+AMAE's vertical RMSE: CL0"), std::string::npos);
+  EXPECT_EQ(s.figures, 8u);  // CL0, scenario, 2 x 3 tornado charts (each has a ranked factor)
+  CheckLinks(report);
+}
+
+TEST_F(ReportTest, TornadoRangeWithinItsUncertaintyIsNoEffect) {
+  // Every CI +-0.2: the CL0 range (0.1) and the scenario range (0.15) are within the root sum of
+  // squares of their ends' half-widths (0.28), so nothing is ranked and no tornado is drawn.
+  Fixture f = OatFixture();
+  f.ci_half = 0.2;
+  f.WriteTo(study_);
+  WriteOatAnalysis(f, study_);
+  const ReportSummary s = WriteReport(study_, study_ / "report");
+  const fs::path report = study_ / "report";
+  const auto tornado = CsvRows(report / "tables" / "tornado_ekf_rmse_vertical.csv");
+  ASSERT_EQ(tornado.size(), 3u);
+  for (std::size_t r = 1; r < 3; ++r) {
+    EXPECT_EQ(tornado[r][0], "") << r;
+    EXPECT_EQ(tornado[r].back(), "no effect") << r;
+    ExpectNear(tornado[r][tornado[r].size() - 2], std::hypot(0.2, 0.2));
+  }
+  const std::string md = ReadAll(report / "report.md");
+  EXPECT_NE(md.find("No effect on EKF's vertical RMSE: scenario and CL0"), std::string::npos);
+  EXPECT_EQ(s.figures, 2u);  // the two OAT figures only
+  EXPECT_FALSE(fs::exists(report / "figures" / "tornado_ekf_rmse_vertical.svg"));
 }
 
 TEST_F(ReportTest, OatAcrossBlocksGetATableAndRankingEach) {
