@@ -141,6 +141,11 @@ class ReportBuilder {
   void Morris();
   void Sobol();
 
+  // Warnings when the Sobol indices of one metric have not converged (wide intervals, S1 outside
+  // [0, 1] beyond its interval), with the N that would reach the target width.
+  void SobolConvergenceNote(const std::vector<const SobolRow*>& rows, std::int64_t n_used);
+  // Warnings when Morris mu* is too uncertain to rank the factors, with the trajectories needed.
+  void MorrisConvergenceNote(const std::vector<const MorrisRow*>& rows);
   // Half-width of the CI of the tornado row's metric at one level of its factor (from oat.csv).
   double LevelCiHalfWidth(const TornadoRow& row, const std::string& level) const;
   // Numeric level labels of a factor from oat.csv, snapped; empty when the factor is categorical.
@@ -227,7 +232,14 @@ void ReportBuilder::StudySummary() {
   row("study", info.study);
   row("spec file", info.spec_file);
   std::string design = info.design_type;
-  for (const auto& [k, v] : info.design_parameters) design += ", " + k + " = " + v;
+  for (const auto& [k, v] : info.design_parameters) {
+    if (k == "sobol_sequence_base") {  // 1: `base: sobol`, 0: `base: random`
+      design += std::string(", base rows from ") +
+                (v == "1" ? "the Sobol' sequence (base: sobol)" : "random numbers (base: random)");
+      continue;
+    }
+    design += ", " + k + " = " + v;
+  }
   row("design", design);
   row("design points", std::to_string(info.design_points));
   row("seeds per point", std::to_string(info.seeds.size()));
@@ -403,6 +415,14 @@ std::map<std::string, std::string> ReportBuilder::OatLevelLabels(const std::stri
   const std::vector<std::string> labels = LevelLabels(values);
   std::map<std::string, std::string> out;
   for (std::size_t i = 0; i < texts.size(); ++i) out[texts[i]] = labels[i];
+  return out;
+}
+
+// "a", "a and b", "a, b and c".
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    out += (k == 0 ? "" : k + 1 == names.size() ? " and " : ", ") + names[k];
   return out;
 }
 
@@ -611,10 +631,7 @@ void ReportBuilder::Oat() {
         fd.curves.push_back(std::move(curve));
       }
       if (!not_reached.empty()) {
-        std::string names;
-        for (std::size_t k = 0; k < not_reached.size(); ++k) {
-          names += (k == 0 ? "" : k + 1 == not_reached.size() ? " and " : ", ") + not_reached[k];
-        }
+        const std::string names = JoinNames(not_reached);
         Paragraph(quantity + " does not reach the wind of " + names +
                   ": every wind error is the same at every level (the estimator does not use "
                   "what this factor changes), so no table is shown" +
@@ -726,9 +743,7 @@ void ReportBuilder::Tornado() {
         for (auto& cells : no_effect_rows) t.AddRow(std::move(cells));
         EmitTable(t, "tornado_" + estimator + suffix + "_" + metric);
         if (!no_effect.empty()) {
-          std::string names;
-          for (std::size_t k = 0; k < no_effect.size(); ++k)
-            names += (k == 0 ? "" : k + 1 == no_effect.size() ? " and " : ", ") + no_effect[k];
+          const std::string names = JoinNames(no_effect);
           Paragraph("No effect on " + EstimatorLabel(estimator) + "'s " + d.label + where + ": " +
                     names + " (range within its uncertainty).");
         }
@@ -910,6 +925,7 @@ void ReportBuilder::Morris() {
                   "successful run; "
                   "the indices use the remaining effects.");
       }
+      MorrisConvergenceNote(rows);
       EmitTable(t, "morris_" + estimator + "_" + metric);
       EmitFigure("morris_" + estimator + "_" + metric,
                  EstimatorLabel(estimator) + ": mu* against sigma of the elementary effects on " +
@@ -919,13 +935,81 @@ void ReportBuilder::Morris() {
   }
 }
 
+// Sobol and Morris convergence thresholds: a warning above kWarnHalfWidth (of an index, or of mu*
+// relative to mu*); the advice names the sample size for kTargetHalfWidth, from the bootstrap
+// half-width's 1/sqrt(N) decrease.
+constexpr double kSobolWarnHalfWidth = 0.1, kSobolTargetHalfWidth = 0.05;
+constexpr double kMorrisWarnRelative = 0.25;
+
+void ReportBuilder::SobolConvergenceNote(const std::vector<const SobolRow*>& rows,
+                                         std::int64_t n_used) {
+  double widest = 0.0;
+  std::string widest_name;
+  std::vector<std::string> outside;
+  for (const SobolRow* r : rows) {
+    for (const auto& [hw, name] : {std::pair{r->s1_conf, "S1"}, std::pair{r->st_conf, "ST"}}) {
+      if (std::isfinite(hw) && hw > widest) {
+        widest = hw;
+        widest_name = std::string(name) + " of " + r->factor;
+      }
+    }
+    if ((r->s1_high < 0.0) || (r->s1_low > 1.0))
+      outside.push_back(r->factor + " (S1 " + FormatNumber(r->s1, NumberFormat::Fixed(3)) + ")");
+  }
+  std::string text;
+  if (widest > kSobolWarnHalfWidth) {
+    const double ratio = widest / kSobolTargetHalfWidth;
+    const auto needed =
+        static_cast<std::int64_t>(std::ceil(static_cast<double>(n_used) * ratio * ratio));
+    text += "**Not converged:** the widest " + Ci() + " half-width is " +
+            FormatNumber(widest, NumberFormat::Fixed(2)) + " (" + widest_name +
+            ") with N = " + std::to_string(n_used) +
+            " base rows; half-widths shrink as 1/sqrt(N), so about N = " + std::to_string(needed) +
+            " would bring it to " + FormatNumber(kSobolTargetHalfWidth, NumberFormat::Fixed(2)) +
+            ". ";
+  }
+  if (!outside.empty()) {
+    text += "**Outside [0, 1] beyond its interval:** " + JoinNames(outside) +
+            ": an estimate of this N, not an index; increase N. ";
+  }
+  if (!text.empty()) Paragraph(text);
+}
+
+void ReportBuilder::MorrisConvergenceNote(const std::vector<const MorrisRow*>& rows) {
+  double top = 0.0;
+  for (const MorrisRow* r : rows) {
+    if (std::isfinite(r->mu_star)) top = std::max(top, r->mu_star);
+  }
+  std::vector<std::string> uncertain;
+  std::int64_t needed = 0;
+  for (const MorrisRow* r : rows) {
+    // Factors of negligible effect (below a tenth of the largest mu*) need no precise rank.
+    if (!(r->mu_star >= 0.1 * top) || !(top > 0.0) || !std::isfinite(r->mu_star_conf)) continue;
+    const double relative = r->mu_star_conf / r->mu_star;
+    if (relative <= kMorrisWarnRelative) continue;
+    uncertain.push_back(r->factor + " (+-" +
+                        FormatNumber(100.0 * relative, NumberFormat::Fixed(0)) + "%)");
+    const double ratio = relative / kMorrisWarnRelative;
+    needed = std::max(needed, static_cast<std::int64_t>(
+                                  std::ceil(static_cast<double>(r->num_effects) * ratio * ratio)));
+  }
+  if (uncertain.empty()) return;
+  Paragraph("**Ranking uncertain:** the " + Ci() + " of mu* is wider than " +
+            FormatNumber(100.0 * kMorrisWarnRelative, NumberFormat::Fixed(0)) + "% of mu* for " +
+            JoinNames(uncertain) + "; the interval shrinks as 1/sqrt(r), so about r = " +
+            std::to_string(needed) + " trajectories would bring each within it.");
+}
+
 void ReportBuilder::Sobol() {
   Heading(2, "Sobol indices");
   Paragraph(
-      "Variance-based indices from the Saltelli design: first order S1 (Saltelli et al. 2010) and "
-      "total "
-      "ST (Jansen 1999), from the per-point means over seeds, with bootstrap " +
-      Ci() + "s.");
+      "Variance-based indices from the Saltelli design: first order S1 (Saltelli et al. 2010, on "
+      "outputs centred by their mean, as SALib) and total ST (Jansen 1999), from the per-point "
+      "means over seeds, with bootstrap " +
+      Ci() + "s. A warning follows an index whose interval is wider than +-" +
+      FormatNumber(kSobolWarnHalfWidth, NumberFormat::Fixed(2)) +
+      " or an S1 outside [0, 1] beyond its interval; an output that does not vary has undefined "
+      "indices.");
   for (const auto& estimator : s_.info.estimators) {
     for (const auto& metric : headline_) {
       std::vector<const SobolRow*> rows;
@@ -952,7 +1036,17 @@ void ReportBuilder::Sobol() {
       for (const SobolRow* r : rows) sum_s1 += std::isfinite(r->s1) ? r->s1 : 0.0;
       note += " Sum of S1: " + FormatNumber(sum_s1, NumberFormat::Fixed(3)) +
               " (1 for an additive model).";
+      bool defined = false;
+      for (const SobolRow* r : rows)
+        defined = defined || std::isfinite(r->s1) || std::isfinite(r->st);
+      if (!defined) {
+        Paragraph(note + " **Indices undefined:** " + d.label + " of " + EstimatorLabel(estimator) +
+                  " does not vary over the design (no variance to apportion among the factors), "
+                  "so no table or figure is shown.");
+        continue;
+      }
       Paragraph(note);
+      SobolConvergenceNote(rows, first.n_used);
       Table t(EstimatorLabel(estimator) + ": Sobol indices of " + d.label + " with bootstrap " +
               Ci() + "s");
       t.AddColumn("factor");

@@ -121,21 +121,25 @@ MorrisIndices MorrisFromEffects(const std::vector<double>& effects, int bootstra
 
 namespace {
 
-// S1 and ST of factor i over the rows `rows` (indices into the N base rows).
+// S1 and ST of factor i over the rows `rows` (indices into the N base rows). `center` is
+// subtracted from f_B in the first-order numerator (the mean of every output of the design, as the
+// reference implementation SALib does by standardising the outputs): the raw product f_B (f_ABi -
+// f_A) carries the term f0 mean(f_ABi - f_A), whose noise is not part of the index.
 void SobolEstimate(const std::vector<double>& y_a, const std::vector<double>& y_b,
                    const std::vector<double>& y_abi, const std::vector<std::size_t>& rows,
-                   double* s1, double* st) {
+                   double center, double* s1, double* st) {
   const double n = static_cast<double>(rows.size());
-  double sum = 0, sum2 = 0;
-  for (std::size_t j : rows) {
-    sum += y_a[j] + y_b[j];
-    sum2 += y_a[j] * y_a[j] + y_b[j] * y_b[j];
-  }
+  double sum = 0;
+  for (std::size_t j : rows) sum += y_a[j] + y_b[j];
   const double mean = sum / (2 * n);
-  const double var = sum2 / (2 * n) - mean * mean;
+  double var = 0;
+  for (std::size_t j : rows) {
+    var += (y_a[j] - mean) * (y_a[j] - mean) + (y_b[j] - mean) * (y_b[j] - mean);
+  }
+  var /= 2 * n;
   double first = 0, total = 0;
   for (std::size_t j : rows) {
-    first += y_b[j] * (y_abi[j] - y_a[j]);
+    first += (y_b[j] - center) * (y_abi[j] - y_a[j]);
     total += (y_a[j] - y_abi[j]) * (y_a[j] - y_abi[j]);
   }
   *s1 = first / n / var;
@@ -157,23 +161,34 @@ SobolResult AnalyzeSobol(const std::vector<double>& y_a, const std::vector<doubl
   result.factors.resize(y_ab.size());
   std::vector<std::size_t> rows(n);
   for (std::size_t j = 0; j < n; ++j) rows[j] = j;
-  double sum = 0, sum2 = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    sum += y_a[j] + y_b[j];
-    sum2 += y_a[j] * y_a[j] + y_b[j] * y_b[j];
+  double sum = 0, sum_all = 0;
+  for (std::size_t j = 0; j < n; ++j) sum += y_a[j] + y_b[j];
+  sum_all = sum;
+  for (const auto& v : y_ab) {
+    for (double y : v) sum_all += y;
   }
+  const double center = sum_all / static_cast<double>(n * (2 + y_ab.size()));
   result.mean = n > 0 ? sum / (2.0 * static_cast<double>(n)) : kNaN;
-  result.variance =
-      n > 0 ? sum2 / (2.0 * static_cast<double>(n)) - result.mean * result.mean : kNaN;
+  double var = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    var += (y_a[j] - result.mean) * (y_a[j] - result.mean) +
+           (y_b[j] - result.mean) * (y_b[j] - result.mean);
+  }
+  result.variance = n > 0 ? var / (2.0 * static_cast<double>(n)) : kNaN;
+  // An output that does not vary (beyond rounding: sd below 1e-9 of its magnitude) has no
+  // variance to apportion: its indices are undefined, not 0.
+  result.zero_variance =
+      n > 0 && !(std::sqrt(result.variance) > 1e-9 * std::max(std::fabs(result.mean), 1e-300));
+  const bool defined = n >= 2 && !result.zero_variance;
   for (std::size_t i = 0; i < y_ab.size(); ++i) {
     auto& f = result.factors[i];
-    if (n < 2) {
+    if (!defined) {
       f.s1 = f.st = f.s1_conf = f.st_conf = f.s1_low = f.s1_high = f.st_low = f.st_high = kNaN;
       continue;
     }
-    SobolEstimate(y_a, y_b, y_ab[i], rows, &f.s1, &f.st);
+    SobolEstimate(y_a, y_b, y_ab[i], rows, center, &f.s1, &f.st);
   }
-  if (n >= 2 && bootstrap_samples > 0) {
+  if (defined && bootstrap_samples > 0) {
     Rng rng(seed, "analysis.sobol.bootstrap");
     std::vector<std::vector<double>> s1_boot(y_ab.size()), st_boot(y_ab.size());
     std::vector<std::size_t> resample(n);
@@ -181,7 +196,7 @@ SobolResult AnalyzeSobol(const std::vector<double>& y_a, const std::vector<doubl
       for (auto& r : resample) r = Draw(&rng, n);
       for (std::size_t i = 0; i < y_ab.size(); ++i) {
         double s1, st;
-        SobolEstimate(y_a, y_b, y_ab[i], resample, &s1, &st);
+        SobolEstimate(y_a, y_b, y_ab[i], resample, center, &s1, &st);
         s1_boot[i].push_back(s1);
         st_boot[i].push_back(st);
       }

@@ -1,21 +1,21 @@
 // Sensitivity estimators of the sweep analysis.
 //
 // - Summarize: mean, sample standard deviation (n - 1) and the two-sided Student-t confidence
-// interval
-//   of the mean, mean +- t_{(1+c)/2, n-1} sd / sqrt(n), of one metric over the seeds of a design
-//   point.
+//   interval of the mean, mean +- t_{(1+c)/2, n-1} sd / sqrt(n), of one metric over the seeds of a
+//   design point.
 // - Morris (Morris 1991; Campolongo, Cariboni & Saltelli 2007): from the elementary effects
 //   EE_i = (y(x + Delta e_i) - y(x)) / (+-Delta) of factor i (in the unit hypercube, so an effect
 //   is per full range of the factor), mu = mean EE, mu* = mean |EE|, sigma = sd of EE (n - 1), and
 //   a bootstrap confidence half-width of mu*.
-// - Sobol (Saltelli scheme, N base rows): with f_A, f_B, f_ABi the outputs at A_j, B_j, AB_j^(i)
-// and V
-//   the variance of [f_A, f_B] (2N values, 1/(2N) normalisation):
-//     first order S_i  = mean_j f_B (f_ABi - f_A) / V                  (Saltelli et al. 2010, Table
-//     2 (b)) total       ST_i = mean_j (f_A - f_ABi)^2 / (2 V)                 (Jansen 1999;
-//     Saltelli 2010 (f))
+// - Sobol (Saltelli scheme, N base rows): with f_A, f_B, f_ABi the outputs at A_j, B_j, AB_j^(i),
+//   f0 the mean of every output of the design (A, B and all AB) and V the variance of [f_A, f_B]
+//   (2N values, 1/(2N) normalisation):
+//     first order  S_i  = mean_j (f_B - f0) (f_ABi - f_A) / V   (Saltelli et al. 2010, Table 2 (b),
+//                                                               on centred outputs, as SALib)
+//     total        ST_i = mean_j (f_A - f_ABi)^2 / (2 V)         (Jansen 1999; Saltelli 2010 (f))
 //   with bootstrap confidence intervals over the N rows (B resamples with replacement, seeded): the
-//   half-width z_{(1+c)/2} * sd of the bootstrap estimates (as SALib), and the percentile interval.
+//   half-width z_{(1+c)/2} * sd of the bootstrap estimates (as SALib), and the percentile
+//   interval. An output whose sd is below 1e-9 of its magnitude has undefined (NaN) indices.
 #pragma once
 
 #include <cstdint>
@@ -60,9 +60,10 @@ struct SobolIndices {
 };
 
 struct SobolResult {
-  int num_rows = 0;     // N used
-  double mean = 0;      // f0 over [f_A, f_B]
-  double variance = 0;  // V
+  int num_rows = 0;            // N used
+  double mean = 0;             // f0 over [f_A, f_B]
+  double variance = 0;         // V
+  bool zero_variance = false;  // the output does not vary: every index NaN
   std::vector<SobolIndices> factors;
 };
 

@@ -576,7 +576,7 @@ TEST_F(ReportTest, MorrisStudyReport) {
   f.WriteTo(study_);
   Write(study_ / "morris.csv",
         "estimator,metric,factor,mu,mu_star,sigma,mu_star_conf,num_effects,effects_dropped\n"
-        "ekf,rmse_vertical,CL0,0.2,0.3,0.1,0.05,4,0\n"
+        "ekf,rmse_vertical,CL0,0.2,0.3,0.1,0.15,4,0\n"
         "ekf,rmse_vertical,CD0,-0.5,0.9,0.4,0.1,3,1\n"
         "ekf,rmse_vertical,Cm0,0.01,0.02,0.01,0.005,4,0\n");
   const ReportSummary s = WriteReport(study_, study_ / "report");
@@ -584,6 +584,13 @@ TEST_F(ReportTest, MorrisStudyReport) {
   const std::string md = ReadAll(report / "report.md");
   EXPECT_NE(md.find("## Morris screening\n"), std::string::npos);
   EXPECT_NE(md.find("1 elementary effects could not be computed"), std::string::npos);
+  // CL0's mu* is known to +-50 %: (0.5 / 0.25)^2 = 4 times its 4 trajectories; Cm0 (+-25 %, but a
+  // negligible mu*) and CD0 (+-11 %) are not named.
+  EXPECT_NE(md.find("of mu* is wider than 25% of mu* for CL0 (+-50%); the interval shrinks as "
+                    "1/sqrt(r), so about r = 16 trajectories"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("Cm0 (+-"), std::string::npos);
   EXPECT_EQ(s.figures, 1u);
   CheckLinks(report);
   const auto t = CsvRows(report / "tables" / "morris_ekf_rmse_vertical.csv");
@@ -614,7 +621,7 @@ TEST_F(ReportTest, SobolStudyReportSaysWhenRowsWereDropped) {
         "n_dropped,variance\n"
         "ekf,rmse_vertical,CL0,0.7,0.05,0.65,0.75,0.75,0.05,0.7,0.8,64,61,3,0.04\n"
         "ekf,rmse_vertical,CD0,0.2,0.04,0.16,0.24,0.25,0.05,0.2,0.3,64,61,3,0.04\n"
-        "ekf,rmse_hspeed,CL0,0.1,0.05,0.05,0.15,0.12,0.05,0.07,0.17,64,61,3,0.01\n"
+        "ekf,rmse_hspeed,CL0,-0.43,0.6,-0.8,-0.1,0.12,0.05,0.07,0.17,64,61,3,0.01\n"
         "ekf,rmse_hspeed,CD0,0.8,0.04,0.76,0.84,0.85,0.05,0.8,0.9,64,61,3,0.01\n"
         "ekf,rmse_hdir_deg,CL0,nan,nan,nan,nan,nan,nan,nan,nan,64,61,3,0\n"
         "ekf,rmse_hdir_deg,CD0,nan,nan,nan,nan,nan,nan,nan,nan,64,61,3,0\n");
@@ -624,8 +631,19 @@ TEST_F(ReportTest, SobolStudyReportSaysWhenRowsWereDropped) {
   EXPECT_NE(md.find("## Sobol indices\n"), std::string::npos);
   EXPECT_NE(md.find("3 of the N = 64 base rows were dropped"), std::string::npos);
   EXPECT_NE(md.find("Sum of S1: 0.900"), std::string::npos);
-  // A metric that never varies has undefined indices: a note instead of a figure.
-  EXPECT_NE(md.find("*No figure (Sobol figure: no finite index to draw)"), std::string::npos);
+  // An unconverged metric: the widest half-width (0.6 at N = 61) needs (0.6 / 0.05)^2 = 144 times
+  // the rows; an S1 below 0 beyond its interval is named.
+  EXPECT_NE(md.find("the widest 95% CI half-width is 0.60 (S1 of CL0) with N = 61 base rows; "
+                    "half-widths shrink as 1/sqrt(N), so about N = 8784 would bring it to 0.05"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("**Outside [0, 1] beyond its interval:** CL0 (S1 -0.430)"), std::string::npos);
+  EXPECT_EQ(md.find("(S1 of CD0)"), std::string::npos);  // the converged metric warns nothing
+  // A metric that never varies has undefined indices: a sentence, no table, no figure.
+  EXPECT_NE(md.find("**Indices undefined:** direction RMSE of EKF does not vary"),
+            std::string::npos)
+      << md;
+  EXPECT_FALSE(fs::exists(report / "tables" / "sobol_ekf_rmse_hdir_deg.csv"));
   EXPECT_EQ(s.figures, 2u);
   CheckLinks(report);
   const auto t = CsvRows(report / "tables" / "sobol_ekf_rmse_hspeed.csv");

@@ -118,6 +118,94 @@ TEST(Sobol, IshigamiIndicesWithRandomBase) {
   }
 }
 
+TEST(Sobol, FirstOrderOnCentredOutputsMatchesTheFormulaOnAFixedDesign) {
+  // Four base rows, two factors, outputs written out by hand; the indices computed here from the
+  // formulas: f0 = mean of all 16 outputs, V = population variance of [f_A, f_B].
+  const std::vector<double> ya = {1.0, 4.0, 2.5, 7.0}, yb = {3.0, 0.5, 6.0, 2.0};
+  const std::vector<std::vector<double>> yab = {{2.0, 3.5, 2.0, 6.0}, {1.5, 4.5, 3.0, 5.0}};
+  double all = 0;
+  for (double y : ya) all += y;
+  for (double y : yb) all += y;
+  for (const auto& v : yab)
+    for (double y : v) all += y;
+  const double f0 = all / 16.0;
+  const double mean_ab = (1.0 + 4.0 + 2.5 + 7.0 + 3.0 + 0.5 + 6.0 + 2.0) / 8.0;
+  double v = 0;
+  for (double y : {1.0, 4.0, 2.5, 7.0, 3.0, 0.5, 6.0, 2.0}) v += (y - mean_ab) * (y - mean_ab);
+  v /= 8.0;
+  const SobolResult r = AnalyzeSobol(ya, yb, yab, 0, 0.95, 1);
+  EXPECT_NEAR(r.variance, v, 1e-12);
+  for (std::size_t i = 0; i < 2; ++i) {
+    double first = 0, total = 0;
+    for (std::size_t j = 0; j < 4; ++j) {
+      first += (yb[j] - f0) * (yab[i][j] - ya[j]);
+      total += (ya[j] - yab[i][j]) * (ya[j] - yab[i][j]);
+    }
+    EXPECT_NEAR(r.factors[i].s1, first / 4.0 / v, 1e-12) << i;
+    EXPECT_NEAR(r.factors[i].st, total / 4.0 / (2.0 * v), 1e-12) << i;
+  }
+  // Shifting every output by a constant leaves the indices unchanged (the raw formula would not).
+  auto shift = [](std::vector<double> y) {
+    for (double& x : y) x += 1000.0;
+    return y;
+  };
+  const SobolResult shifted =
+      AnalyzeSobol(shift(ya), shift(yb), {shift(yab[0]), shift(yab[1])}, 0, 0.95, 1);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_NEAR(shifted.factors[i].s1, r.factors[i].s1, 1e-9) << i;
+    EXPECT_NEAR(shifted.factors[i].st, r.factors[i].st, 1e-9) << i;
+  }
+}
+
+TEST(Sobol, CentredFirstOrderErrsLessThanTheRawFormulaOnIshigami) {
+  // 40 random Saltelli designs of N = 128 on Ishigami (a = 7, b = 0.1): the RMS error of S1 against
+  // the closed form, for the estimator here and for the raw formula mean f_B (f_ABi - f_A) / V
+  // computed in the test.
+  const IshigamiIndices ref = AnalyticIshigami(7.0, 0.1);
+  Distribution d;
+  d.min = -kPi;
+  d.max = kPi;
+  double err_centred = 0, err_raw = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const Design design = MakeSaltelliDesign(128, {d, d, d}, SaltelliBase::kRandom, seed);
+    std::vector<double> ya, yb;
+    std::vector<std::vector<double>> yab(3);
+    for (std::size_t k = 0; k < design.size(); ++k) {
+      const double y = Ishigami(design.values[k], 7.0, 0.1);
+      const PointTag& t = design.tags[k];
+      if (t.block == "A") ya.push_back(y);
+      if (t.block == "B") yb.push_back(y);
+      if (t.block == "AB") yab[static_cast<std::size_t>(t.factor)].push_back(y);
+    }
+    const SobolResult r = AnalyzeSobol(ya, yb, yab, 0, 0.95, 1);
+    for (std::size_t i = 0; i < 3; ++i) {
+      double raw = 0;
+      for (std::size_t j = 0; j < ya.size(); ++j) raw += yb[j] * (yab[i][j] - ya[j]);
+      raw /= static_cast<double>(ya.size()) * r.variance;
+      err_centred += std::pow(r.factors[i].s1 - ref.s1[i], 2);
+      err_raw += std::pow(raw - ref.s1[i], 2);
+    }
+  }
+  EXPECT_LT(err_centred, 0.8 * err_raw) << "centred " << err_centred << " raw " << err_raw;
+}
+
+TEST(Sobol, ZeroVarianceOutputHasUndefinedIndices) {
+  // An output that does not change (the direct calculation under a model coefficient) plus a
+  // rounding-level wobble: no variance to apportion, so every index is NaN, not 0.
+  std::vector<double> ya(16, 0.5), yb(16, 0.5);
+  yb[3] = 0.5 + 1e-16;
+  const std::vector<std::vector<double>> yab(2, std::vector<double>(16, 0.5));
+  const SobolResult r = AnalyzeSobol(ya, yb, yab, 100, 0.95, 1);
+  EXPECT_TRUE(r.zero_variance);
+  for (const SobolIndices& f : r.factors) {
+    EXPECT_TRUE(std::isnan(f.s1));
+    EXPECT_TRUE(std::isnan(f.st));
+    EXPECT_TRUE(std::isnan(f.s1_conf));
+  }
+  yb[3] = 0.6;  // a real difference
+  EXPECT_FALSE(AnalyzeSobol(ya, yb, yab, 0, 0.95, 1).zero_variance);
+}
+
 // y = 2 x1 + x2^2 + 0 x3 on [0, 1]^3: x1 linear (all effects 2, sigma 0), x2 nonlinear (effects
 // 2 x + Delta vary), x3 inert (all effects 0).
 TEST(Morris, LinearNonlinearAndInertFactors) {
