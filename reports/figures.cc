@@ -478,6 +478,38 @@ GnuplotFigure BuildHeatmapFigure(const HeatmapFigureData& d, const std::filesyst
   return figure;
 }
 
+GnuplotFigure BuildScatterFigure(const ScatterFigureData& d, const std::filesystem::path& stem) {
+  const std::size_t k = d.factors.size(), n = d.y.size();
+  if (k == 0 || n == 0) throw std::invalid_argument("scatter figure: no factor or no point");
+  if (d.x.size() != k || d.factor_units.size() != k)
+    throw std::invalid_argument("figure data: one x vector and unit per factor needed");
+  for (const auto& x : d.x) RequireSize(n, x, "x");
+  if (!AnyFinite(d.y)) throw std::invalid_argument("scatter figure: no finite value to draw");
+  GnuplotData data{DataFileName(stem), "# y"};
+  for (const auto& f : d.factors) data.content += "\t" + DataText(f);
+  data.content += "\n";
+  for (std::size_t p = 0; p < n; ++p) {
+    data.content += Num(d.y[p]);
+    for (std::size_t f = 0; f < k; ++f) data.content += "\t" + Num(d.x[f][p]);
+    data.content += "\n";
+  }
+  const std::string file = GnuplotQuote(data.file_name, false);
+  const std::size_t columns = std::min<std::size_t>(k, 3), rows = (k + columns - 1) / columns;
+  std::string c = kCommonStyle;
+  c += "set multiplot layout " + std::to_string(rows) + "," + std::to_string(columns) + " title " +
+       Q(d.title) + "\n";
+  c += "set ylabel " + Q(AxisLabel(d.metric, d.metric_unit)) + "\nunset key\n";
+  for (std::size_t f = 0; f < k; ++f) {
+    c += "set xlabel " + Q(AxisLabel(d.factors[f], d.factor_units[f])) + "\n";
+    c += Plot({file + " using " + std::to_string(f + 2) + ":1 with points pt 7 ps 0.6 lc rgb " +
+               std::string(kBlue) + " notitle"},
+              "scatter");
+  }
+  c += "unset multiplot\n";
+  return MakeFigure(stem, d.title, std::move(c), std::move(data),
+                    static_cast<int>(420 * columns + 80), static_cast<int>(340 * rows + 60));
+}
+
 GnuplotFigure BuildSobolFigure(const SobolFigureData& d, const std::filesystem::path& stem) {
   const std::size_t n = d.bars.size();
   if (n == 0) throw std::invalid_argument("Sobol figure: no factors");

@@ -118,6 +118,17 @@ struct SobolFigureData {
 };
 GnuplotFigure BuildSobolFigure(const SobolFigureData& data, const std::filesystem::path& stem);
 
+// (g) Scatter: one metric against each factor, one panel per factor (up to three per row), one
+// point per design point (NaN points left out).
+struct ScatterFigureData {
+  std::string title;
+  std::string metric, metric_unit;
+  std::vector<std::string> factors, factor_units;  // one per panel
+  std::vector<std::vector<double>> x;              // [factor][point]
+  std::vector<double> y;                           // [point]
+};
+GnuplotFigure BuildScatterFigure(const ScatterFigureData& data, const std::filesystem::path& stem);
+
 // (e) Morris screening.
 struct MorrisPoint {
   std::string factor;

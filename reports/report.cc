@@ -140,6 +140,7 @@ class ReportBuilder {
   void Grid();
   void Morris();
   void Sobol();
+  void Regression();
 
   // Warnings when the Sobol indices of one metric have not converged (wide intervals, S1 outside
   // [0, 1] beyond its interval), with the N that would reach the target width.
@@ -1069,6 +1070,89 @@ void ReportBuilder::Sobol() {
   }
 }
 
+void ReportBuilder::Regression() {
+  Heading(2, "Regression summary");
+  Paragraph(
+      "Standardized regression coefficients (SRC: the slope of the standardized metric on each "
+      "standardized factor in one linear least-squares fit) and partial rank correlation "
+      "coefficients (PRCC: the correlation of the ranks of factor and metric once the ranks of "
+      "the other factors are regressed out), from the per-point means over seeds, with "
+      "percentile bootstrap " +
+      Ci() +
+      "s over the points (Saltelli et al. 2008; Marino et al. 2008). R^2 says how much of the "
+      "metric's variance the linear fit explains (on the values, and on the ranks): below 0.7 the "
+      "linear summary is not enough and the scatter plots below, or a Morris or Sobol design, "
+      "tell more.");
+  std::vector<std::string> scenarios;
+  for (const auto& r : s_.regression) {
+    if (!Contains(scenarios, r.scenario)) scenarios.push_back(r.scenario);
+  }
+  for (const auto& estimator : s_.info.estimators) {
+    for (const auto& metric : headline_) {
+      for (const auto& scenario : scenarios) {
+        std::vector<const RegressionRow*> rows;
+        for (const auto& r : s_.regression) {
+          if (r.estimator == estimator && r.metric == metric && r.scenario == scenario)
+            rows.push_back(&r);
+        }
+        if (rows.empty()) continue;
+        const MetricDescription d = DescribeMetric(metric);
+        const std::string where = scenarios.size() > 1 ? " in " + scenario : "";
+        const std::string suffix = scenarios.size() > 1 ? "_" + scenario : "";
+        Heading(3, EstimatorLabel(estimator) + ": " + d.label + where);
+        const RegressionRow& first = *rows.front();
+        std::string note = "R^2 " + FormatNumber(first.r2, NumberFormat::Fixed(3)) + " (linear), " +
+                           FormatNumber(first.r2_rank, NumberFormat::Fixed(3)) + " (ranks), over " +
+                           std::to_string(first.n_points) + " points";
+        if (first.n_dropped > 0)
+          note += " (" + std::to_string(first.n_dropped) + " without an ok run left out)";
+        note += ".";
+        if (!std::isfinite(first.r2)) {
+          note +=
+              " **Undefined:** the metric does not vary, or there are too few points for the "
+              "factors.";
+        } else if (std::max(first.r2, first.r2_rank) < 0.7) {
+          note +=
+              " **The linear summary is not enough:** it explains less than 70% of the "
+              "variance; read the scatter plots, or use a Morris or Sobol design.";
+        }
+        Paragraph(note);
+        if (!std::isfinite(first.r2)) continue;
+        Table t(EstimatorLabel(estimator) + ": SRC and PRCC of " + d.label + where +
+                " with bootstrap " + Ci() + "s");
+        t.AddColumn("factor");
+        for (const char* name : {"SRC", "SRC low", "SRC high", "PRCC", "PRCC low", "PRCC high"})
+          t.AddColumn(name, "", NumberFormat::Fixed(3));
+        for (const RegressionRow* r : rows) {
+          t.AddRow(
+              {r->factor, r->src, r->src_low, r->src_high, r->prcc, r->prcc_low, r->prcc_high});
+        }
+        EmitTable(t, "regression_" + estimator + suffix + "_" + metric);
+        ScatterFigureData fd;
+        fd.title = EstimatorLabel(estimator) + ": " + d.label + where + " against each factor";
+        fd.metric = d.label;
+        fd.metric_unit = d.unit;
+        for (std::size_t f = 0; f < s_.factor_columns.size(); ++f) {
+          const std::string& name = s_.factor_columns[f];
+          fd.factors.push_back(FactorQuantity(FindFactor(s_.info, name), name));
+          fd.factor_units.push_back(UnitOf(name));
+          fd.x.emplace_back();
+        }
+        for (const auto& p : s_.summary) {
+          if (p.estimator != estimator || (scenarios.size() > 1 && p.scenario != scenario))
+            continue;
+          fd.y.push_back(p.metrics.at(metric).mean);
+          for (std::size_t f = 0; f < fd.x.size(); ++f) fd.x[f].push_back(p.factor_values[f]);
+        }
+        EmitFigure("scatter_" + estimator + suffix + "_" + metric,
+                   EstimatorLabel(estimator) + ": " + d.label + where +
+                       " (mean over seeds) at each design point against each factor.",
+                   [&](const std::filesystem::path& stem) { return BuildScatterFigure(fd, stem); });
+      }
+    }
+  }
+}
+
 ReportSummary ReportBuilder::Build() {
   std::filesystem::create_directories(root_ / "tables");
   if (runner_) std::filesystem::create_directories(root_ / "figures");
@@ -1087,18 +1171,25 @@ ReportSummary ReportBuilder::Build() {
   } else if (info.design_type == "grid") {
     Grid();
     sections.push_back("Grid");
+    if (!s_.regression.empty()) {
+      Regression();
+      sections.push_back("Regression summary");
+    }
   } else if (info.design_type == "morris") {
     Morris();
     sections.push_back("Morris screening");
   } else if (info.design_type == "sobol") {
     Sobol();
     sections.push_back("Sobol indices");
+  } else if (!s_.regression.empty()) {
+    Regression();
+    sections.push_back("Regression summary");
   } else {
     Heading(2, "Latin hypercube");
     Paragraph(
-        "An lhs design has no design-specific analysis here: the per-point statistics above hold "
-        "every "
-        "sample.");
+        "This directory has no regression.csv (it was analysed before the regression "
+        "summary existed): the per-point statistics above hold every sample. `aerosens "
+        "sweep STUDY.yaml -o DIR --resume` rewrites the analysis files.");
     sections.push_back("Latin hypercube");
   }
   std::swap(md_, body_md);

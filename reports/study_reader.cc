@@ -241,6 +241,39 @@ std::vector<MorrisRow> ReadMorrisCsv(const std::filesystem::path& path, const St
   return rows;
 }
 
+std::vector<RegressionRow> ReadRegressionCsv(const std::filesystem::path& path,
+                                             const StudyInfo& info) {
+  const std::unique_ptr<CsvReader> csv = CsvReader::Open(path);
+  const std::size_t c_est = csv->RequireColumn("estimator"),
+                    c_metric = csv->RequireColumn("metric"),
+                    c_scenario = csv->RequireColumn("scenario"),
+                    c_factor = csv->RequireColumn("factor");
+  std::vector<std::size_t> c_values;
+  for (const char* name :
+       {"SRC", "SRC_low", "SRC_high", "PRCC", "PRCC_low", "PRCC_high", "R2", "R2_rank"}) {
+    c_values.push_back(csv->RequireColumn(name));
+  }
+  const std::size_t c_n = csv->RequireColumn("n_points"),
+                    c_dropped = csv->RequireColumn("n_dropped");
+  std::vector<RegressionRow> rows;
+  while (csv->Next()) {
+    RegressionRow r;
+    r.estimator = csv->Cell(c_est);
+    CheckEstimator(*csv, c_est, info);
+    r.metric = csv->Cell(c_metric);
+    CheckMetric(*csv, c_metric, info);
+    r.scenario = csv->Cell(c_scenario);
+    r.factor = csv->Cell(c_factor);
+    double* fields[] = {&r.src,      &r.src_low,   &r.src_high, &r.prcc,
+                        &r.prcc_low, &r.prcc_high, &r.r2,       &r.r2_rank};
+    for (std::size_t k = 0; k < c_values.size(); ++k) *fields[k] = csv->Double(c_values[k]);
+    r.n_points = csv->Int64(c_n);
+    r.n_dropped = csv->Int64(c_dropped);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
 std::vector<SobolRow> ReadSobolCsv(const std::filesystem::path& path, const StudyInfo& info) {
   const std::unique_ptr<CsvReader> csv = CsvReader::Open(path);
   const std::size_t c_est = csv->RequireColumn("estimator"),
@@ -307,7 +340,8 @@ void ReadResultsCsv(const std::filesystem::path& path, const StudyInfo& info, St
 
 std::vector<std::string> AnalysisFilesOf(const std::string& design_type) {
   if (design_type == "oat") return {"oat.csv", "tornado.csv"};
-  if (design_type == "grid") return {"grid.csv"};
+  if (design_type == "grid") return {"grid.csv", "regression.csv"};
+  if (design_type == "lhs") return {"regression.csv"};
   if (design_type == "morris") return {"morris.csv"};
   if (design_type == "sobol") return {"sobol.csv"};
   return {};
@@ -371,7 +405,14 @@ StudyInfo ReadStudyJson(const std::filesystem::path& path) {
   for (const auto& kv : design) {
     const std::string key = kv.first.Scalar();
     if (key == "type" || key == "points") continue;
-    info.design_parameters.emplace_back(key, kv.second.IsScalar() ? kv.second.Scalar() : "");
+    std::string value;
+    if (kv.second.IsScalar()) {
+      value = kv.second.Scalar();
+    } else if (kv.second.IsSequence()) {  // e.g. across: [scenario]
+      for (const auto& item : kv.second)
+        value += (value.empty() ? "" : ", ") + (item.IsScalar() ? item.Scalar() : "?");
+    }
+    info.design_parameters.emplace_back(key, value);
   }
   const YAML::Node factors = j.Child(root, "factors", "factors");
   if (!factors.IsSequence()) j.Fail("factors", "expected a list");
@@ -430,6 +471,12 @@ StudyDirectory ReadStudyDirectory(const std::filesystem::path& dir) {
     s.tornado = ReadTornadoCsv(require("tornado.csv"), s.info);
   } else if (s.info.design_type == "grid") {
     s.grid = ReadSummaryCsv(require("grid.csv"), s.info, &s.factor_columns);
+  }
+  // Written for lhs and grid designs since the regression analysis exists: an older directory
+  // without it reports without that section.
+  if ((s.info.design_type == "grid" || s.info.design_type == "lhs") &&
+      std::filesystem::exists(dir / "regression.csv")) {
+    s.regression = ReadRegressionCsv(dir / "regression.csv", s.info);
   } else if (s.info.design_type == "morris") {
     s.morris = ReadMorrisCsv(require("morris.csv"), s.info);
   } else if (s.info.design_type == "sobol") {

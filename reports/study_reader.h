@@ -2,8 +2,11 @@
 // docs/file-formats.md):
 //   study.json   the spec as run, provenance, design, factors, estimators, metrics, counts, timing;
 //   results.csv  one row per run and estimator (only the status and reason of failed rows are
-//   kept); summary.csv  per design point and estimator: run counts and, per metric, mean, sd and CI
-//   bounds; oat.csv, tornado.csv (oat), grid.csv (grid), morris.csv (morris), sobol.csv (sobol).
+//                kept);
+//   summary.csv  per design point and estimator: run counts and, per metric, mean, sd and CI
+//                bounds;
+//   oat.csv, tornado.csv (oat), grid.csv (grid), regression.csv (lhs, grid; optional), morris.csv
+//   (morris), sobol.csv (sobol).
 // Only the analysis files that the design produces are read; a missing or unreadable file, a
 // missing column, a non-number where a number belongs or an estimator/metric not listed in
 // study.json is an InputError naming the file (and line and column), so a corrupt directory never
@@ -107,6 +110,15 @@ struct SobolRow {
   double variance = 0.0;
 };
 
+// One row of regression.csv (lhs and grid designs).
+struct RegressionRow {
+  std::string estimator, metric, scenario, factor;
+  double src = 0.0, src_low = 0.0, src_high = 0.0;
+  double prcc = 0.0, prcc_low = 0.0, prcc_high = 0.0;
+  double r2 = 0.0, r2_rank = 0.0;
+  std::int64_t n_points = 0, n_dropped = 0;
+};
+
 // A row of results.csv whose status is not "ok".
 struct FailedRow {
   std::int64_t run_id = 0, point_id = 0;
@@ -119,13 +131,14 @@ struct StudyDirectory {
   StudyInfo info;
   std::vector<std::string> factor_columns;  // numeric factor columns of summary.csv, in order
   std::vector<PointStats> summary;
-  std::vector<OatStatsRow> oat;        // oat designs
-  std::vector<TornadoRow> tornado;     // oat designs
-  std::vector<PointStats> grid;        // grid designs
-  std::vector<MorrisRow> morris;       // morris designs
-  std::vector<SobolRow> sobol;         // sobol designs
-  std::size_t result_rows = 0;         // rows of results.csv
-  std::vector<FailedRow> failed_rows;  // its rows with status != ok
+  std::vector<OatStatsRow> oat;           // oat designs
+  std::vector<TornadoRow> tornado;        // oat designs
+  std::vector<PointStats> grid;           // grid designs
+  std::vector<MorrisRow> morris;          // morris designs
+  std::vector<SobolRow> sobol;            // sobol designs
+  std::vector<RegressionRow> regression;  // lhs and grid designs
+  std::size_t result_rows = 0;            // rows of results.csv
+  std::vector<FailedRow> failed_rows;     // its rows with status != ok
 };
 
 // Reads study.json and the analysis files of its design (see the header comment).

@@ -452,6 +452,54 @@ std::string SobolCsv(const StudyData& d) {
   return out;
 }
 
+// SRC and PRCC of every factor column, per estimator, metric and scenario, from the per-point means
+// over seeds (points whose mean is not finite are dropped and counted).
+std::string RegressionCsv(const StudyData& d) {
+  std::string out =
+      "estimator,metric,scenario,factor,SRC,SRC_low,SRC_high,PRCC,PRCC_low,PRCC_high,R2,R2_rank,"
+      "n_points,n_dropped\n";
+  std::vector<std::string> scenarios;
+  for (const auto& p : d.points) {
+    if (std::find(scenarios.begin(), scenarios.end(), p.scenario) == scenarios.end())
+      scenarios.push_back(p.scenario);
+  }
+  for (std::size_t e = 0; e < d.estimators.size(); ++e) {
+    for (std::size_t m = 0; m < d.metrics.size(); ++m) {
+      for (std::size_t s = 0; s < scenarios.size(); ++s) {
+        std::vector<std::vector<double>> x;
+        std::vector<double> y;
+        std::size_t dropped = 0;
+        for (std::size_t p = 0; p < d.points.size(); ++p) {
+          if (d.points[p].scenario != scenarios[s]) continue;
+          const double v = PointMean(d, p, e, m);
+          if (!std::isfinite(v)) {
+            ++dropped;
+            continue;
+          }
+          x.push_back(d.points[p].values);
+          y.push_back(v);
+        }
+        const RegressionResult r =
+            AnalyzeRegression(x, y, static_cast<int>(d.factors.size()), d.bootstrap, d.confidence,
+                              d.seed ^ (e * 1000003u + m * 1009u + s * 17u));
+        for (std::size_t f = 0; f < d.factors.size(); ++f) {
+          const RegressionIndices& ri = r.factors[f];
+          std::string line = d.estimators[e] + "," + d.metrics[m] + "," + CsvQuote(scenarios[s]) +
+                             "," + CsvQuote(d.factors[f]);
+          for (double v : {ri.src, ri.src_low, ri.src_high, ri.prcc, ri.prcc_low, ri.prcc_high,
+                           r.r2, r.r2_rank}) {
+            line += ",";
+            AppendDouble(v, &line);
+          }
+          line += "," + std::to_string(y.size()) + "," + std::to_string(dropped);
+          out += line + "\n";
+        }
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 AnalysisSummary AnalyzeStudy(const std::filesystem::path& dir) {
@@ -475,6 +523,9 @@ AnalysisSummary AnalyzeStudy(const std::filesystem::path& dir) {
     write("tornado.csv", TornadoCsv(d, rows));
   } else if (d.design_type == "grid") {
     write("grid.csv", SummaryCsv(d));
+    if (!d.factors.empty()) write("regression.csv", RegressionCsv(d));
+  } else if (d.design_type == "lhs") {
+    write("regression.csv", RegressionCsv(d));
   } else if (d.design_type == "morris") {
     write("morris.csv", MorrisCsv(d));
   } else if (d.design_type == "sobol") {

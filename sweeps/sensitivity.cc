@@ -1,8 +1,10 @@
 #include "sweeps/sensitivity.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "core/common/error.h"
 #include "core/math/random.h"
@@ -217,6 +219,153 @@ SobolResult AnalyzeSobol(const std::vector<double>& y_a, const std::vector<doubl
       f.s1_conf = f.st_conf = f.s1_low = f.s1_high = f.st_low = f.st_high = kNaN;
   }
   return result;
+}
+
+namespace {
+
+// Average ranks (1-based) of v; ties share the mean of their ranks.
+Eigen::VectorXd Ranks(const Eigen::VectorXd& v) {
+  const auto n = static_cast<std::size_t>(v.size());
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return v[static_cast<Eigen::Index>(a)] < v[static_cast<Eigen::Index>(b)];
+  });
+  Eigen::VectorXd r(v.size());
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i;
+    while (j + 1 < n &&
+           v[static_cast<Eigen::Index>(order[j + 1])] == v[static_cast<Eigen::Index>(order[i])])
+      ++j;
+    const double rank = 0.5 * static_cast<double>(i + j) + 1.0;
+    for (std::size_t k = i; k <= j; ++k) r[static_cast<Eigen::Index>(order[k])] = rank;
+    i = j + 1;
+  }
+  return r;
+}
+
+// Columns centred and scaled to unit (population) standard deviation; false when one is constant.
+bool Standardize(Eigen::MatrixXd* m) {
+  for (Eigen::Index c = 0; c < m->cols(); ++c) {
+    auto col = m->col(c);
+    col.array() -= col.mean();
+    const double sd = std::sqrt(col.squaredNorm() / static_cast<double>(col.size()));
+    if (!(sd > 1e-300)) return false;
+    col /= sd;
+  }
+  return true;
+}
+
+struct RegressionEstimate {
+  std::vector<double> src, prcc;
+  double r2 = kNaN, r2_rank = kNaN;
+};
+
+double RSquared(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, Eigen::VectorXd* coef) {
+  *coef = x.colPivHouseholderQr().solve(y);
+  const double ss_res = (y - x * *coef).squaredNorm(), ss_tot = y.squaredNorm();
+  return 1.0 - ss_res / ss_tot;
+}
+
+// x: n x k, y: n (finite).
+RegressionEstimate EstimateRegression(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) {
+  const Eigen::Index n = x.rows(), k = x.cols();
+  RegressionEstimate e;
+  e.src.assign(static_cast<std::size_t>(k), kNaN);
+  e.prcc.assign(static_cast<std::size_t>(k), kNaN);
+  if (n < k + 2) return e;
+  Eigen::MatrixXd xy(n, k + 1);
+  xy << x, y;
+  Eigen::MatrixXd ranks(n, k + 1);
+  for (Eigen::Index c = 0; c <= k; ++c) ranks.col(c) = Ranks(xy.col(c));
+  if (!Standardize(&xy) || !Standardize(&ranks)) return e;
+  Eigen::VectorXd coef;
+  e.r2 = RSquared(xy.leftCols(k), xy.col(k), &coef);
+  for (Eigen::Index i = 0; i < k; ++i) e.src[static_cast<std::size_t>(i)] = coef[i];
+  Eigen::VectorXd rank_coef;
+  e.r2_rank = RSquared(ranks.leftCols(k), ranks.col(k), &rank_coef);
+  // PRCC_i: the standardized ranks are centred, so the regressions need no intercept column.
+  for (Eigen::Index i = 0; i < k; ++i) {
+    Eigen::MatrixXd others(n, k - 1);
+    for (Eigen::Index c = 0, o = 0; c < k; ++c) {
+      if (c != i) others.col(o++) = ranks.col(c);
+    }
+    Eigen::VectorXd rx = ranks.col(i), ry = ranks.col(k);
+    if (k > 1) {
+      const auto qr = others.colPivHouseholderQr();
+      rx -= others * qr.solve(rx);
+      ry -= others * qr.solve(ry);
+    }
+    const double denominator = std::sqrt(rx.squaredNorm() * ry.squaredNorm());
+    if (denominator > 1e-12 * static_cast<double>(n))
+      e.prcc[static_cast<std::size_t>(i)] = rx.dot(ry) / denominator;
+  }
+  return e;
+}
+
+double PercentileOf(const std::vector<double>& v, double q) {
+  std::vector<double> finite;
+  for (double x : v) {
+    if (std::isfinite(x)) finite.push_back(x);
+  }
+  std::sort(finite.begin(), finite.end());
+  return Percentile(finite, q);
+}
+
+}  // namespace
+
+RegressionResult AnalyzeRegression(const std::vector<std::vector<double>>& x,
+                                   const std::vector<double>& y, int num_factors,
+                                   int bootstrap_samples, double confidence, std::uint64_t seed) {
+  if (x.size() != y.size()) throw JobError("AnalyzeRegression: x and y differ in length");
+  for (const auto& row : x) {
+    if (row.size() != static_cast<std::size_t>(num_factors))
+      throw JobError("AnalyzeRegression: a point without one value per factor");
+  }
+  const auto n = static_cast<Eigen::Index>(y.size());
+  const auto k = static_cast<Eigen::Index>(num_factors);
+  Eigen::MatrixXd xm(n, k);
+  Eigen::VectorXd ym(n);
+  for (Eigen::Index p = 0; p < n; ++p) {
+    for (Eigen::Index f = 0; f < k; ++f)
+      xm(p, f) = x[static_cast<std::size_t>(p)][static_cast<std::size_t>(f)];
+    ym[p] = y[static_cast<std::size_t>(p)];
+  }
+  const RegressionEstimate full = EstimateRegression(xm, ym);
+  RegressionResult r;
+  r.num_points = static_cast<int>(n);
+  r.r2 = full.r2;
+  r.r2_rank = full.r2_rank;
+  r.factors.resize(static_cast<std::size_t>(k));
+  std::vector<std::vector<double>> src_boot(r.factors.size()), prcc_boot(r.factors.size());
+  if (bootstrap_samples > 0 && n >= k + 2) {
+    Rng rng(seed, "analysis.regression.bootstrap");
+    Eigen::MatrixXd xb(n, k);
+    Eigen::VectorXd yb(n);
+    for (int b = 0; b < bootstrap_samples; ++b) {
+      for (Eigen::Index p = 0; p < n; ++p) {
+        const auto q = static_cast<Eigen::Index>(Draw(&rng, static_cast<std::size_t>(n)));
+        xb.row(p) = xm.row(q);
+        yb[p] = ym[q];
+      }
+      const RegressionEstimate e = EstimateRegression(xb, yb);
+      for (std::size_t f = 0; f < r.factors.size(); ++f) {
+        src_boot[f].push_back(e.src[f]);
+        prcc_boot[f].push_back(e.prcc[f]);
+      }
+    }
+  }
+  const double lo = 0.5 * (1.0 - confidence), hi = 0.5 * (1.0 + confidence);
+  for (std::size_t f = 0; f < r.factors.size(); ++f) {
+    RegressionIndices& ri = r.factors[f];
+    ri.src = full.src[f];
+    ri.prcc = full.prcc[f];
+    ri.src_low = PercentileOf(src_boot[f], lo);
+    ri.src_high = PercentileOf(src_boot[f], hi);
+    ri.prcc_low = PercentileOf(prcc_boot[f], lo);
+    ri.prcc_high = PercentileOf(prcc_boot[f], hi);
+  }
+  return r;
 }
 
 }  // namespace aerosens::sweeps

@@ -16,6 +16,12 @@
 //   with bootstrap confidence intervals over the N rows (B resamples with replacement, seeded): the
 //   half-width z_{(1+c)/2} * sd of the bootstrap estimates (as SALib), and the percentile
 //   interval. An output whose sd is below 1e-9 of its magnitude has undefined (NaN) indices.
+// - Regression (any design, e.g. lhs and grid; Saltelli et al. 2008 §1.2.5; Marino et al. 2008):
+//   standardized regression coefficients SRC_i of the least-squares fit of the standardized output
+//   on the standardized factors, with its R^2 (the share of the variance a linear summary
+//   explains); partial rank correlation coefficients PRCC_i, the correlation of the residuals of
+//   rank(x_i) and rank(y) after a linear regression on the ranks of the other factors (average
+//   ranks for ties), with the R^2 of the rank fit; percentile bootstrap intervals over the points.
 #pragma once
 
 #include <cstdint>
@@ -72,5 +78,24 @@ struct SobolResult {
 SobolResult AnalyzeSobol(const std::vector<double>& y_a, const std::vector<double>& y_b,
                          const std::vector<std::vector<double>>& y_ab, int bootstrap_samples,
                          double confidence, std::uint64_t seed);
+
+struct RegressionIndices {
+  double src = 0, src_low = 0, src_high = 0;
+  double prcc = 0, prcc_low = 0, prcc_high = 0;
+};
+
+struct RegressionResult {
+  int num_points = 0;
+  double r2 = 0;       // of the linear fit on the standardized values
+  double r2_rank = 0;  // of the linear fit on the ranks
+  std::vector<RegressionIndices> factors;
+};
+
+// x[point][factor] (num_factors values each), y[point] (finite; the caller drops points without an
+// ok run). Fewer points than factors + 2 (none at all included), or a factor or output that does
+// not vary, gives NaN for what cannot be computed.
+RegressionResult AnalyzeRegression(const std::vector<std::vector<double>>& x,
+                                   const std::vector<double>& y, int num_factors,
+                                   int bootstrap_samples, double confidence, std::uint64_t seed);
 
 }  // namespace aerosens::sweeps

@@ -602,6 +602,49 @@ TEST_F(ReportTest, MorrisStudyReport) {
   ExpectNear(t[1][4], 0.4);
 }
 
+TEST_F(ReportTest, LatinHypercubeReportHasTheRegressionSummary) {
+  Fixture f;
+  f.design = "lhs";
+  f.design_extra = ", \"samples\": 8";
+  f.factors = {"CL0", "CD0"};
+  f.factors_json =
+      "[{\"name\": \"CL0\", \"target\": \"CL0\", \"mode\": \"absolute\", \"domain\": \"uniform\", "
+      "\"nominal\": 0}, {\"name\": \"CD0\", \"target\": \"CD0\", \"mode\": \"absolute\", "
+      "\"domain\": \"uniform\", \"nominal\": 0}]";
+  f.estimators = {"ekf"};
+  f.metrics = {"rmse_vertical", "rmse_hspeed"};
+  for (int i = 0; i < 8; ++i) f.points.push_back({"steady", {0.01 * i, 0.001 * (7 - i)}});
+  f.WriteTo(study_);
+  Write(study_ / "regression.csv",
+        "estimator,metric,scenario,factor,SRC,SRC_low,SRC_high,PRCC,PRCC_low,PRCC_high,R2,R2_rank,"
+        "n_points,n_dropped\n"
+        "ekf,rmse_vertical,steady,CL0,0.9,0.8,0.95,0.97,0.9,0.99,0.93,0.95,8,0\n"
+        "ekf,rmse_vertical,steady,CD0,0.2,0.1,0.3,0.4,0.2,0.6,0.93,0.95,8,0\n"
+        "ekf,rmse_hspeed,steady,CL0,0.3,-0.2,0.7,0.35,-0.1,0.7,0.21,0.3,7,1\n"
+        "ekf,rmse_hspeed,steady,CD0,0.1,-0.4,0.5,0.12,-0.3,0.5,0.21,0.3,7,1\n");
+  const ReportSummary s = WriteReport(study_, study_ / "report");
+  const fs::path report = study_ / "report";
+  const std::string md = ReadAll(report / "report.md");
+  EXPECT_NE(md.find("## Regression summary\n"), std::string::npos);
+  EXPECT_NE(md.find("R^2 0.930 (linear), 0.950 (ranks), over 8 points."), std::string::npos) << md;
+  // The horizontal-speed fit explains too little: the warning, and the dropped point.
+  EXPECT_NE(md.find("R^2 0.210 (linear), 0.300 (ranks), over 7 points (1 without an ok run left "
+                    "out). **The linear summary is not enough:**"),
+            std::string::npos)
+      << md;
+  const auto t = CsvRows(report / "tables" / "regression_ekf_rmse_vertical.csv");
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(t[0][1], "SRC");
+  EXPECT_EQ(t[1][0], "CL0");
+  ExpectNear(t[1][1], 0.9);
+  ExpectNear(t[2][4], 0.4);
+  // One scatter plot per estimator and metric, each with a panel per factor.
+  EXPECT_EQ(s.figures, 2u);
+  const std::string script = ReadAll(report / "figures" / "scatter_ekf_rmse_vertical.gp");
+  EXPECT_NE(script.find("set multiplot layout 1,2"), std::string::npos) << script;
+  CheckLinks(report);
+}
+
 TEST_F(ReportTest, SobolStudyReportSaysWhenRowsWereDropped) {
   Fixture f;
   f.design = "sobol";

@@ -206,6 +206,88 @@ TEST(Sobol, ZeroVarianceOutputHasUndefinedIndices) {
   EXPECT_FALSE(AnalyzeSobol(ya, yb, yab, 0, 0.95, 1).zero_variance);
 }
 
+TEST(Regression, OneFactorGivesPearsonAndSpearmanCorrelations) {
+  // With one factor the SRC is the Pearson correlation and the PRCC the Spearman correlation of the
+  // average ranks (ties included), both computed here by hand.
+  const std::vector<double> x = {1, 2, 2, 4, 7, 8}, y = {0.5, 1.5, 1.0, 4.0, 3.0, 9.0};
+  const std::vector<double> rx = {1, 2.5, 2.5, 4, 5, 6}, ry = {1, 3, 2, 5, 4, 6};
+  auto pearson = [](const std::vector<double>& a, const std::vector<double>& b) {
+    double ma = 0, mb = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ma += a[i] / static_cast<double>(a.size());
+      mb += b[i] / static_cast<double>(b.size());
+    }
+    double sab = 0, saa = 0, sbb = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      sab += (a[i] - ma) * (b[i] - mb);
+      saa += (a[i] - ma) * (a[i] - ma);
+      sbb += (b[i] - mb) * (b[i] - mb);
+    }
+    return sab / std::sqrt(saa * sbb);
+  };
+  std::vector<std::vector<double>> xs;
+  for (double v : x) xs.push_back({v});
+  const RegressionResult r = AnalyzeRegression(xs, y, 1, 200, 0.95, 3);
+  ASSERT_EQ(r.factors.size(), 1u);
+  EXPECT_NEAR(r.factors[0].src, pearson(x, y), 1e-12);
+  EXPECT_NEAR(r.r2, std::pow(pearson(x, y), 2), 1e-12);
+  EXPECT_NEAR(r.factors[0].prcc, pearson(rx, ry), 1e-12);
+  EXPECT_NEAR(r.r2_rank, std::pow(pearson(rx, ry), 2), 1e-12);
+}
+
+TEST(Regression, LinearAndMonotoneModelsOnALatinHypercube) {
+  // y = 2 x1 + x2 (x3 inert) on U(0,1)^3: SRC = (2, 1, 0) / sqrt(5) and R^2 = 1.
+  Distribution u01;
+  const Design design = MakeLhsDesign(400, {u01, u01, u01}, 5);
+  std::vector<double> y_linear, y_monotone;
+  for (const auto& x : design.values) {
+    y_linear.push_back(2 * x[0] + x[1]);
+    y_monotone.push_back(std::exp(6 * x[0]) + 3 * x[1]);
+  }
+  const RegressionResult lin = AnalyzeRegression(design.values, y_linear, 3, 200, 0.95, 3);
+  EXPECT_NEAR(lin.r2, 1.0, 1e-12);
+  // Exactly SRC_i = b_i sd(x_i) / sd(y) with the sample's standard deviations (the sample's
+  // chance correlation of x1 and x2 moves it from the population's 2 / sqrt(5)).
+  auto sd = [](const std::vector<double>& v) {
+    double m = 0, s2 = 0;
+    for (double x : v) m += x / static_cast<double>(v.size());
+    for (double x : v) s2 += (x - m) * (x - m);
+    return std::sqrt(s2 / static_cast<double>(v.size()));
+  };
+  std::vector<double> x1, x2;
+  for (const auto& x : design.values) {
+    x1.push_back(x[0]);
+    x2.push_back(x[1]);
+  }
+  EXPECT_NEAR(lin.factors[0].src, 2 * sd(x1) / sd(y_linear), 1e-9);
+  EXPECT_NEAR(lin.factors[1].src, 1 * sd(x2) / sd(y_linear), 1e-9);
+  EXPECT_NEAR(lin.factors[0].src, 2 / std::sqrt(5.0), 0.05);
+  EXPECT_NEAR(lin.factors[2].src, 0.0, 1e-9);  // exactly 0 in a noiseless fit
+  EXPECT_GT(lin.factors[0].prcc, 0.95);
+  EXPECT_LT(std::fabs(lin.factors[2].prcc), 0.15);
+  for (const auto& f : lin.factors) {
+    EXPECT_LE(f.src_low, f.src + 1e-12);
+    EXPECT_GE(f.src_high, f.src - 1e-12);
+  }
+  // A monotone, strongly nonlinear output: the linear summary explains less, the rank one more,
+  // and the PRCC still ranks x1 first.
+  const RegressionResult mono = AnalyzeRegression(design.values, y_monotone, 3, 100, 0.95, 3);
+  EXPECT_LT(mono.r2, 0.9);
+  EXPECT_GT(mono.r2_rank, mono.r2);
+  EXPECT_GT(mono.factors[0].prcc, 0.95);
+  EXPECT_GT(mono.factors[0].prcc, mono.factors[1].prcc);
+  EXPECT_LT(std::fabs(mono.factors[2].prcc), 0.15);
+  // Too few points for the factors: undefined, not a number made up.
+  const RegressionResult few = AnalyzeRegression({{1, 2, 3}, {2, 1, 0}}, {1, 2}, 3, 10, 0.95, 3);
+  EXPECT_TRUE(std::isnan(few.r2));
+  EXPECT_TRUE(std::isnan(few.factors[0].src));
+  // No point at all (every run of a metric failed): still one undefined entry per factor.
+  const RegressionResult none = AnalyzeRegression({}, {}, 3, 10, 0.95, 3);
+  ASSERT_EQ(none.factors.size(), 3u);
+  EXPECT_TRUE(std::isnan(none.factors[2].prcc));
+  EXPECT_TRUE(std::isnan(none.factors[2].prcc_low));
+}
+
 // y = 2 x1 + x2^2 + 0 x3 on [0, 1]^3: x1 linear (all effects 2, sigma 0), x2 nonlinear (effects
 // 2 x + Delta vary), x3 inert (all effects 0).
 TEST(Morris, LinearNonlinearAndInertFactors) {
