@@ -5,6 +5,7 @@
 
 #include "core/common/csv.h"
 #include "core/common/error.h"
+#include "core/common/read_file.h"
 #include "core/config/config_node.h"
 
 namespace aerosens::sweeps {
@@ -65,34 +66,58 @@ double ToNumber(const YAML::Node& node, const std::string& path, const std::stri
 
 }  // namespace
 
-YAML::Node LoadTree(const std::filesystem::path& path) {
+ConfigText LoadConfigText(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw InputError(path.string() + ": file not found");
   if (std::filesystem::is_directory(path))
     throw InputError(path.string() + ": is a directory; expected a YAML file");
+  ConfigText config{path, ReadFileText(path)};
   try {
-    YAML::Node root = YAML::LoadFile(path.string());
+    const YAML::Node root = YAML::Load(config.text);
     if (!root.IsMap())
       throw InputError(path.string() + ":1: expected a YAML mapping at the top level");
     ConfigNode::CheckNoDuplicateKeys(root, path.string());
-    return root;
+    return config;
   } catch (const YAML::ParserException& e) {
     throw InputError(path.string() + ":" + std::to_string(e.mark.line + 1) +
                      ": YAML syntax error: " + e.msg);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path.string() + ": cannot read file");
   }
 }
 
-YAML::Node LoadScenarioTree(const std::filesystem::path& path) {
-  YAML::Node root = LoadTree(path);
+YAML::Node ConfigText::Parse() const { return YAML::Load(text); }
+
+YAML::Node LoadTree(const std::filesystem::path& path) { return LoadConfigText(path).Parse(); }
+
+ScenarioText LoadScenarioText(const std::filesystem::path& path) {
+  ScenarioText s;
+  s.scenario = LoadConfigText(path);
+  const YAML::Node root = s.scenario.Parse();
   const ConfigNode scenario(root, std::make_shared<const std::string>(path.string()), "");
   for (const char* key : {"aircraft", "sensors"}) {
-    YAML::Node child = root[key];
+    const YAML::Node child = root[key];
     if (child.IsDefined() && child.IsScalar()) {
-      root[key] = LoadTree(scenario.ResolveFilePath(key, child.Scalar()));
+      s.included[key] = LoadConfigText(scenario.ResolveFilePath(key, child.Scalar()));
     }
   }
+  return s;
+}
+
+YAML::Node ScenarioText::Tree() const {
+  YAML::Node root = scenario.Parse();
+  for (const auto& [key, config] : included) root[key] = config.Parse();
   return root;
+}
+
+ConfigNode ScenarioText::Node(const YAML::Node& tree) const {
+  ConfigNode node(tree, std::make_shared<const std::string>(scenario.file.string()), "");
+  for (const auto& [key, config] : included) {
+    node.Substitute(key, ConfigNode(tree[key], std::make_shared<const std::string>(
+                                                   config.file.string()), ""));
+  }
+  return node;
+}
+
+YAML::Node LoadScenarioTree(const std::filesystem::path& path) {
+  return LoadScenarioText(path).Tree();
 }
 
 std::optional<double> GetNumber(const YAML::Node& root, const std::string& path,

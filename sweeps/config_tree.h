@@ -9,8 +9,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
+
+namespace aerosens {
+class ConfigNode;
+}
 
 namespace aerosens::sweeps {
 
@@ -19,6 +24,30 @@ YAML::Node LoadTree(const std::filesystem::path& path);
 // Loads a scenario file and replaces its `aircraft:` and `sensors:` path values by the mappings of
 // the files they name (relative to the scenario), so that every value is reachable by a key path.
 YAML::Node LoadScenarioTree(const std::filesystem::path& path);
+
+// One config file's text, kept so that every edited copy is parsed afresh: YAML::Clone sets every
+// node's mark to line 1, so the strict parser's messages about a copy would all point at line 1
+// instead of at the bad value.
+struct ConfigText {
+  std::filesystem::path file;
+  std::string text;
+  // A new tree of the text, every node at its line in `file`.
+  YAML::Node Parse() const;
+};
+// Reads a YAML mapping with the checks of LoadTree.
+ConfigText LoadConfigText(const std::filesystem::path& path);
+
+// A scenario file and the files its `aircraft:` and `sensors:` name.
+struct ScenarioText {
+  ConfigText scenario;
+  std::map<std::string, ConfigText> included;  // "aircraft", "sensors" -> file (when a path)
+  // The scenario tree with the included files' mappings inlined (as LoadScenarioTree).
+  YAML::Node Tree() const;
+  // `tree` (from Tree(), edited or not) for the strict parser: errors inside an inlined mapping
+  // name the included file, its line and its own key path; errors elsewhere the scenario's.
+  ConfigNode Node(const YAML::Node& tree) const;
+};
+ScenarioText LoadScenarioText(const std::filesystem::path& path);
 
 // The number at `path`; std::nullopt when the path does not exist. InputError (naming `origin` and
 // the path) when it exists but is not a number, or when a step of the path is not a mapping / list.

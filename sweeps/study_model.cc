@@ -44,10 +44,6 @@ std::array<double, kNumMetrics> MetricValues(const WindMetrics& m) {
   return values;
 }
 
-ConfigNode NodeOf(const YAML::Node& tree, const std::string& origin) {
-  return ConfigNode(tree, std::make_shared<const std::string>(origin), "");
-}
-
 // A value parsed once on first use, shared by every thread.
 template <typename T>
 struct Lazy {
@@ -70,14 +66,30 @@ struct EstimatorConfig {
 }  // namespace
 
 struct StudyModel::Impl {
+  // A config tree that is parsed afresh from its file's text for every variant (ConfigText), so
+  // that the strict parser's messages name the file and line of a bad value.
+  struct Source {
+    ConfigText text;       // file "" and no text: an empty mapping (the built-in defaults)
+    std::string sub_key;   // the tree is this key of the file's mapping ("" for all of it)
+    std::string origin;    // the file as messages name it
+    YAML::Node Tree() const {
+      if (text.file.empty()) return YAML::Node(YAML::NodeType::Map);
+      YAML::Node root = text.Parse();
+      return sub_key.empty() ? root : root[sub_key];
+    }
+    ConfigNode Node(const YAML::Node& tree) const {
+      return ConfigNode(tree, std::make_shared<const std::string>(origin), sub_key);
+    }
+  };
   struct Base {
     std::filesystem::path file;
-    YAML::Node tree;  // scenario with aircraft and sensors inlined
+    ScenarioText scenario;  // the scenario and its aircraft and sensors files
+    YAML::Node tree;        // scenario with aircraft and sensors inlined (read only)
     Scenario parsed;
-    YAML::Node estimator_tree;
-    std::string estimator_origin;
-    YAML::Node model_tree;
-    std::string model_origin;
+    Source estimator;
+    YAML::Node estimator_tree;  // read only
+    Source model;
+    YAML::Node model_tree;  // read only
   };
   std::vector<Base> bases;
   int choice_factor = -1;
@@ -111,7 +123,7 @@ void SetPath(YAML::Node tree, const std::string& path, FactorMode mode, double v
 std::shared_ptr<const Scenario> BuildScenario(const StudyModel::Impl& m, const StudySpec& spec,
                                               const Settings& s) {
   const auto& base = m.bases[s.base];
-  YAML::Node tree = YAML::Clone(base.tree);
+  YAML::Node tree = base.scenario.Tree();
   for (const auto& [f, v] : s.values) {
     const FactorSpec& fs = spec.factors[f];
     if (fs.target == FactorTarget::kScenarioPath)
@@ -120,7 +132,7 @@ std::shared_ptr<const Scenario> BuildScenario(const StudyModel::Impl& m, const S
       SetPath(tree, "aircraft." + fs.path, fs.mode, v, base.file.string(), fs.name);
     }
   }
-  auto scenario = std::make_shared<Scenario>(ParseScenario(NodeOf(tree, base.file.string())));
+  auto scenario = std::make_shared<Scenario>(ParseScenario(base.scenario.Node(tree)));
   scenario->source = base.file;
   for (const auto& [f, v] : s.values) {
     const FactorSpec& fs = spec.factors[f];
@@ -136,20 +148,20 @@ std::shared_ptr<const EstimatorConfig> BuildEstimatorConfig(const StudyModel::Im
                                                             const StudySpec& spec,
                                                             const Settings& s) {
   const auto& base = m.bases[s.base];
-  YAML::Node etree = YAML::Clone(base.estimator_tree);
-  YAML::Node mtree = YAML::Clone(base.model_tree);
+  YAML::Node etree = base.estimator.Tree();
+  YAML::Node mtree = base.model.Tree();
   for (const auto& [f, v] : s.values) {
     const FactorSpec& fs = spec.factors[f];
     if (fs.target == FactorTarget::kEstimatorPath)
-      SetPath(etree, fs.path, fs.mode, v, base.estimator_origin, fs.name);
+      SetPath(etree, fs.path, fs.mode, v, base.estimator.origin, fs.name);
     if (fs.target == FactorTarget::kModelPath)
-      SetPath(mtree, fs.path, fs.mode, v, base.model_origin, fs.name);
+      SetPath(mtree, fs.path, fs.mode, v, base.model.origin, fs.name);
   }
   auto config = std::make_shared<EstimatorConfig>();
-  config->options = ParseEstimatorOptions(NodeOf(etree, base.estimator_origin));
+  config->options = ParseEstimatorOptions(base.estimator.Node(etree));
   config->without_offsets = config->options;
   config->without_offsets.offsets.enabled = false;
-  config->aircraft = ParseAircraft(NodeOf(mtree, base.model_origin));
+  config->aircraft = ParseAircraft(base.model.Node(mtree));
   return config;
 }
 
@@ -189,32 +201,44 @@ StudyModel::StudyModel(StudySpec spec) : spec_(std::move(spec)), impl_(std::make
   for (const auto& file : files) {
     Impl::Base b;
     b.file = file;
-    b.tree = LoadScenarioTree(file);
-    b.parsed = ParseScenario(NodeOf(YAML::Clone(b.tree), file.string()));
-    m.config_hashes["scenario:" + rel(file)] = HashHex(CanonicalText(b.tree));
+    b.scenario = LoadScenarioText(file);
+    b.tree = b.scenario.Tree();
+    b.parsed = ParseScenario(b.scenario.Node(b.scenario.Tree()));
+    // One hash per file, so that a refused --resume names the file that changed.
+    m.config_hashes["scenario:" + rel(file)] = HashHex(CanonicalText(b.scenario.scenario.Parse()));
+    for (const auto& [key, included] : b.scenario.included) {
+      m.config_hashes[key + ":" + rel(included.file)] = HashHex(CanonicalText(included.Parse()));
+    }
     std::filesystem::path est_file = spec_.estimator;
     if (est_file.empty() && !b.parsed.estimator_config.empty())
       est_file = b.parsed.estimator_config;
     if (est_file.empty()) {
-      b.estimator_tree = YAML::Node(YAML::NodeType::Map);
-      b.estimator_origin = file.string() + " (built-in estimator defaults)";
+      b.estimator.origin = file.string() + " (built-in estimator defaults)";
     } else {
-      b.estimator_tree = LoadTree(est_file);
-      b.estimator_origin = est_file.string();
-      m.config_hashes["estimator:" + rel(est_file)] = HashHex(CanonicalText(b.estimator_tree));
+      b.estimator.text = LoadConfigText(est_file);
+      b.estimator.origin = est_file.string();
+      m.config_hashes["estimator:" + rel(est_file)] =
+          HashHex(CanonicalText(b.estimator.text.Parse()));
     }
+    b.estimator_tree = b.estimator.Tree();
     std::filesystem::path model_file = spec_.estimator_aircraft;
     if (model_file.empty() && !b.parsed.estimator_aircraft.empty())
       model_file = b.parsed.estimator_aircraft;
-    if (model_file.empty()) {
-      b.model_tree = YAML::Clone(b.tree["aircraft"]);
-      b.model_origin = file.string() + " (aircraft)";
-    } else {
-      b.model_tree = LoadTree(model_file);
-      b.model_origin = model_file.string();
+    if (!model_file.empty()) {
+      b.model.text = LoadConfigText(model_file);
+      b.model.origin = model_file.string();
       m.config_hashes["estimator_aircraft:" + rel(model_file)] =
-          HashHex(CanonicalText(b.model_tree));
+          HashHex(CanonicalText(b.model.text.Parse()));
+    } else if (const auto it = b.scenario.included.find("aircraft");
+               it != b.scenario.included.end()) {
+      b.model.text = it->second;  // the scenario's truth aircraft file
+      b.model.origin = it->second.file.string();
+    } else {
+      b.model.text = b.scenario.scenario;  // the scenario's inline aircraft mapping
+      b.model.sub_key = "aircraft";
+      b.model.origin = file.string();
     }
+    b.model_tree = b.model.Tree();
     m.bases.push_back(std::move(b));
   }
   // Scenario names must tell the bases apart in results.csv.
@@ -248,13 +272,13 @@ StudyModel::StudyModel(StudySpec spec) : spec_(std::move(spec)), impl_(std::make
         v = b.parsed.truth_aircraft.Get(fs.path);
         break;
       case FactorTarget::kEstimatorPath:
-        v = GetNumber(b.estimator_tree, fs.path, b.estimator_origin);
+        v = GetNumber(b.estimator_tree, fs.path, b.estimator.origin);
         break;
       case FactorTarget::kModelPath:
-        v = GetNumber(b.model_tree, fs.path, b.model_origin);
+        v = GetNumber(b.model_tree, fs.path, b.model.origin);
         break;
       case FactorTarget::kEstimatorCoefficient:
-        v = ParseAircraft(NodeOf(YAML::Clone(b.model_tree), b.model_origin)).Get(fs.path);
+        v = ParseAircraft(b.model.Node(b.model.Tree())).Get(fs.path);
         break;
       case FactorTarget::kScenarioChoice:
         v = 0.0;

@@ -101,14 +101,40 @@ std::string ConfigNode::Where(const YAML::Node& node) const {
   return where;
 }
 
+std::string ConfigNode::WhereKey(const std::string& key) const {
+  if (node_.IsMap()) {
+    for (const auto& kv : node_) {
+      if (!kv.first.IsScalar() || kv.first.Scalar() != key) continue;
+      if (kv.second.Mark().line >= 0 && !SubstituteOf(key)) return Where(kv.second);
+      if (kv.first.Mark().line >= 0) return Where(kv.first);
+      break;
+    }
+  }
+  return Where(node_);
+}
+
+void ConfigNode::Substitute(const std::string& key, ConfigNode node) {
+  if (!substitutes_) {
+    substitutes_ = std::make_shared<std::map<std::string, std::shared_ptr<const ConfigNode>>>();
+  }
+  (*substitutes_)[key] = std::make_shared<const ConfigNode>(std::move(node));
+}
+
+const ConfigNode* ConfigNode::SubstituteOf(const std::string& key) const {
+  if (!substitutes_) return nullptr;
+  const auto it = substitutes_->find(key);
+  return it == substitutes_->end() ? nullptr : it->second.get();
+}
+
 void ConfigNode::FailMissing(const std::string& key) const {
   throw InputError(Where(node_) + ": missing required key '" + PathOf(key) + "'");
 }
 
 void ConfigNode::Fail(const std::string& key, const std::string& message) const {
-  YAML::Node at = key.empty() || !node_.IsMap() ? node_ : node_[key];
+  const std::string where = key.empty() || !node_.IsMap() ? Where(node_) : WhereKey(key);
   const std::string path = PathOf(key);
-  throw InputError(Where(at) + ": " + (path.empty() ? std::string() : "key '" + path + "': ") + message);
+  throw InputError(where + ": " + (path.empty() ? std::string() : "key '" + path + "': ") +
+                   message);
 }
 
 bool ConfigNode::Has(const std::string& key) const {
@@ -131,12 +157,20 @@ YAML::Node ConfigNode::Get(const std::string& key) const {
 }
 
 ConfigNode ConfigNode::Child(const std::string& key) const {
+  if (const ConfigNode* sub = SubstituteOf(key)) {
+    allowed_->insert(key);
+    return *sub;
+  }
   YAML::Node child = Get(key);
   if (!child.IsDefined() || child.IsNull()) FailMissing(key);
   return ConfigNode(child, file_, PathOf(key));
 }
 
 std::optional<ConfigNode> ConfigNode::OptionalChild(const std::string& key) const {
+  if (const ConfigNode* sub = SubstituteOf(key)) {
+    allowed_->insert(key);
+    return *sub;
+  }
   YAML::Node child = Get(key);
   if (!child.IsDefined() || child.IsNull()) return std::nullopt;
   return ConfigNode(child, file_, PathOf(key));

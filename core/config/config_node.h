@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -54,6 +55,10 @@ class ConfigNode {
   ConfigNode Child(const std::string& key) const;                   // required
   std::optional<ConfigNode> OptionalChild(const std::string& key) const;
   std::vector<ConfigNode> Items() const;                             // this node as a sequence
+  // Makes Child(key) and OptionalChild(key) return `node` instead of this mapping's own value: a
+  // mapping read from another file and inlined here (a sweep inlines a scenario's aircraft and
+  // sensors files), so that errors inside it name that file and its lines, and its own key paths.
+  void Substitute(const std::string& key, ConfigNode node);
   // Marks a key as allowed without reading it (a caller reads it through yaml()).
   void Allow(const std::string& key) const { allowed_->insert(key); }
 
@@ -99,6 +104,10 @@ class ConfigNode {
   YAML::Node Get(const std::string& key) const;  // undefined node when absent; marks allowed
   std::string PathOf(const std::string& key) const;
   std::string Where(const YAML::Node& node) const;
+  // "file:line" of `key` in this mapping: its value's line, else the key's own (a value set by a
+  // program has no line), else this mapping's.
+  std::string WhereKey(const std::string& key) const;
+  const ConfigNode* SubstituteOf(const std::string& key) const;
   template <typename T>
   T Convert(const YAML::Node& node, const std::string& key, const char* expected) const;
 
@@ -106,6 +115,7 @@ class ConfigNode {
   std::shared_ptr<const std::string> file_;
   std::string key_path_;
   std::shared_ptr<std::set<std::string>> allowed_;
+  std::shared_ptr<std::map<std::string, std::shared_ptr<const ConfigNode>>> substitutes_;
 };
 
 }  // namespace aerosens

@@ -3,3 +3,8 @@ add_test(NAME apps_seed_cli
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/seed_cli_test.sh $<TARGET_FILE:aerosens> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/seed_cli_work)
 set_tests_properties(apps_seed_cli PROPERTIES TIMEOUT 120)
+
+add_test(NAME apps_sweep_config_lines
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_config_lines_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_config_lines_work)
+set_tests_properties(apps_sweep_config_lines PROPERTIES TIMEOUT 120)
