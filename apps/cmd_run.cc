@@ -21,6 +21,7 @@
 
 #include "apps/command.h"
 #include "core/common/atomic_file.h"
+#include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/estimation/default_configs.h"
 #include "core/estimation/estimates_csv.h"
@@ -163,6 +164,12 @@ int RunRun(const RunArgs& args) {
 
   MetricsOptions metrics;
   metrics.settling_time_s = args.settling_time_s;
+  if (metrics.settling_time_s >= scenario.sim.duration_s) {
+    throw InputError("--settling-time " + FormatDouble(metrics.settling_time_s) +
+                     " s is not less than the flight's duration (sim.duration_s = " +
+                     FormatDouble(scenario.sim.duration_s) + " s in " + args.scenario +
+                     "): no sample would be left for the metrics");
+  }
   FlightLog log;
   Estimates estimates;
   const RunResult result =

@@ -9,14 +9,20 @@
 // the sweep across the ranks (sweeps/mpi_backend.h); without a launcher no MPI call is made.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "apps/command.h"
+#include "core/common/csv.h"
 #include "core/common/directory_lock.h"
 #include "core/common/error.h"
 #include "sweeps/analysis.h"
@@ -89,6 +95,36 @@ void PrintResult(const SweepArgs& args, const sweeps::StudyPlan& plan,
   std::printf(" (%zu of %zu design points with failed runs)\n", a.points_with_failures, a.points);
 }
 
+// A sweep whose rows all failed has no result to analyse: JobError (exit 1) with the most frequent
+// reasons, after the summary was printed.
+void FailIfEveryRowFailed(const sweeps::StudyPlan& plan, const sweeps::SweepSummary& s,
+                          const std::filesystem::path& dir) {
+  const std::uint64_t rows = s.runs_total * plan.estimators.size();
+  if (rows == 0 || s.rows_failed < rows) return;
+  const std::filesystem::path results = dir / "results.csv";
+  std::map<std::string, std::uint64_t> reasons;
+  auto reader = CsvReader::Open(results);
+  const std::size_t status = reader->RequireColumn("status");
+  const std::size_t reason = reader->RequireColumn("reason");
+  while (reader->Next()) {
+    ++reasons[reader->Cell(status) + ": " + reader->Cell(reason)];
+  }
+  std::vector<std::pair<std::uint64_t, std::string>> ranked;
+  for (const auto& [text, n] : reasons) ranked.emplace_back(n, text);
+  std::sort(ranked.begin(), ranked.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::string summary;
+  for (std::size_t i = 0; i < ranked.size() && i < 3; ++i) {
+    summary += "\n  " + std::to_string(ranked[i].first) + " rows: " + ranked[i].second;
+  }
+  if (ranked.size() > 3) {
+    summary += "\n  (" + std::to_string(ranked.size() - 3) + " other reasons)";
+  }
+  throw JobError("every one of the " + std::to_string(rows) + " rows (" +
+                 std::to_string(s.runs_total) + " runs) failed; no metric to analyse in " +
+                 results.string() + ":" + summary);
+}
+
 #ifdef AEROSENS_HAVE_MPI
 int RunMpiSweep(const SweepArgs& args) {
   sweeps::mpi::Session mpi(nullptr, nullptr);
@@ -146,6 +182,7 @@ int RunMpiSweep(const SweepArgs& args) {
       PrintResult(args, plan, options, s,
                   std::to_string(mpi.size()) + " MPI ranks (" + std::to_string(s.threads) +
                       " thread(s) on rank 0)");
+      FailIfEveryRowFailed(plan, s, std::filesystem::path(args.output));
     }
   } catch (const sweeps::mpi::PeerFailed& e) {
     return e.code;
@@ -181,6 +218,7 @@ int RunSweepCommand(const SweepArgs& args) {
   const sweeps::SweepSummary s =
       sweeps::RunSweep(plan, model.Functions(), model.Provenance(), options, dir);
   PrintResult(args, plan, options, s, std::to_string(s.threads) + " thread(s)");
+  FailIfEveryRowFailed(plan, s, dir);
   return kExitOk;
 }
 

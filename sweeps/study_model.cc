@@ -107,6 +107,21 @@ struct StudyModel::Impl {
 
 namespace {
 
+// A settling time at or beyond the end of the flight leaves no sample for the metrics: every run
+// would end no_data.
+void CheckSettlingTime(const StudySpec& spec, const Scenario& scenario,
+                       const std::filesystem::path& file) {
+  if (spec.settling_time_s < scenario.sim.duration_s) return;
+  const std::string where =
+      spec.source.string() +
+      (spec.settling_time_line > 0 ? ":" + std::to_string(spec.settling_time_line) : "");
+  throw InputError(where + ": key 'settling_time_s': " + FormatDouble(spec.settling_time_s) +
+                   " s" + (spec.settling_time_line > 0 ? "" : " (the default)") +
+                   " is not less than the flight's duration (sim.duration_s = " +
+                   FormatDouble(scenario.sim.duration_s) + " s in " + file.string() +
+                   "): no sample would be left for the metrics and every run would end no_data");
+}
+
 void SetPath(YAML::Node tree, const std::string& path, FactorMode mode, double v,
              const std::string& origin, const std::string& factor) {
   const std::optional<double> current = GetNumber(tree, path, origin);
@@ -134,6 +149,7 @@ std::shared_ptr<const Scenario> BuildScenario(const StudyModel::Impl& m, const S
   }
   auto scenario = std::make_shared<Scenario>(ParseScenario(base.scenario.Node(tree)));
   scenario->source = base.file;
+  CheckSettlingTime(spec, *scenario, base.file);
   for (const auto& [f, v] : s.values) {
     const FactorSpec& fs = spec.factors[f];
     if (fs.target != FactorTarget::kTruthCoefficient) continue;
@@ -204,6 +220,7 @@ StudyModel::StudyModel(StudySpec spec) : spec_(std::move(spec)), impl_(std::make
     b.scenario = LoadScenarioText(file);
     b.tree = b.scenario.Tree();
     b.parsed = ParseScenario(b.scenario.Node(b.scenario.Tree()));
+    CheckSettlingTime(spec_, b.parsed, file);
     // One hash per file, so that a refused --resume names the file that changed.
     m.config_hashes["scenario:" + rel(file)] = HashHex(CanonicalText(b.scenario.scenario.Parse()));
     for (const auto& [key, included] : b.scenario.included) {

@@ -362,6 +362,9 @@ StudySpec ParseStudySpec(const ConfigNode& root) {
   s.estimators = ReadSubset(root, "estimators", all_estimators);
   s.metrics = ReadSubset(root, "metrics", all_metrics);
   root.ReadInRange("settling_time_s", &s.settling_time_s, 0.0, 1e6);
+  if (root.Has("settling_time_s")) {
+    s.settling_time_line = root.yaml()["settling_time_s"].Mark().line + 1;
+  }
   s.design = ReadDesign(root);
   if (auto analysis = root.OptionalChild("analysis")) {
     analysis->ReadInRange("confidence", &s.analysis.confidence, 0.5, 0.999);

@@ -89,6 +89,7 @@ struct StudySpec {
   std::vector<std::string> estimators;        // subset of direct, ekf, ekf_amae, in that order
   std::vector<std::string> metrics;           // subset of kMetrics (core/metrics/metric_table.h), in that order
   double settling_time_s = 10.0;              // s, metrics exclude samples before it
+  int settling_time_line = 0;  // line of `settling_time_s` in the spec (0: not given, the default)
   std::vector<FactorSpec> factors;
   DesignSpec design;
   AnalysisSpec analysis;

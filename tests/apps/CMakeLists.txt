@@ -8,3 +8,8 @@ add_test(NAME apps_sweep_config_lines
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_config_lines_test.sh $<TARGET_FILE:aerosens>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_config_lines_work)
 set_tests_properties(apps_sweep_config_lines PROPERTIES TIMEOUT 120)
+
+add_test(NAME apps_impossible_settings
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/impossible_settings_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/impossible_settings_work)
+set_tests_properties(apps_impossible_settings PROPERTIES TIMEOUT 120)
