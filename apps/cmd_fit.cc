@@ -113,8 +113,8 @@ int RunFit(const FitArgs& args) {
       std::error_code ec;
       std::filesystem::create_directories(job.fitted.parent_path(), ec);
       if (ec)
-        throw InputError("cannot create the directory of '" + job.fitted.string() +
-                         "': " + ec.message());
+        throw JobError("cannot create the directory of '" + job.fitted.string() +
+                       "': " + ec.message());
     }
     SaveAircraft(result.fitted, job.fitted, header);
     std::cout << "fitted aircraft: " << job.fitted.string() << "\n";

@@ -181,7 +181,7 @@ int RunRun(const RunArgs& args) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec)
-      throw InputError("cannot create output directory '" + dir.string() + "': " + ec.message());
+      throw JobError("cannot create output directory '" + dir.string() + "': " + ec.message());
     WriteFlightLogCsv(log, dir / "log.csv");
     WriteEstimatesCsv(estimates, dir / "estimates.csv");
     WriteFileAtomically(dir / "metrics.json", json);

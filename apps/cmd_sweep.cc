@@ -14,10 +14,12 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -93,6 +95,34 @@ void PrintResult(const SweepArgs& args, const sweeps::StudyPlan& plan,
   for (std::size_t i = 0; i < a.files.size(); ++i)
     std::printf("%s%s", i ? ", " : "", a.files[i].c_str());
   std::printf(" (%zu of %zu design points with failed runs)\n", a.points_with_failures, a.points);
+}
+
+// What a sweep stopped by an error (a full disk, an unwritable file) left in its directory, for
+// its message. Every file there is whole: each is written atomically, results.csv holds whole
+// runs.
+std::string LeftInDirectory(const SweepArgs& args) {
+  const std::filesystem::path dir(args.output);
+  std::string files;
+  for (const char* name : {"results.csv", "study.json", "design.csv", "summary.csv", "oat.csv",
+                           "tornado.csv", "grid.csv", "morris.csv", "sobol.csv"}) {
+    const std::filesystem::path p = dir / name;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec)) continue;
+    files += files.empty() ? "" : ", ";
+    files += name;
+    if (std::string(name) == "results.csv") {
+      std::ifstream in(p, std::ios::binary);
+      std::string line;
+      long rows = -1;  // the header
+      while (std::getline(in, line)) rows += line.empty() ? 0 : 1;
+      files += " (" + std::to_string(std::max(rows, 0L)) + " rows)";
+    }
+  }
+  const std::string resume = "aerosens sweep " + args.study + " -o " + args.output + " --resume";
+  if (files.empty()) return "nothing of the study was written to " + dir.string();
+  return "left in " + dir.string() + ": " + files +
+         " (each file whole, no partial file); once the cause is fixed, `" + resume +
+         "` continues from them";
 }
 
 // A sweep whose rows all failed has no result to analyse: JobError (exit 1) with the most frequent
@@ -215,9 +245,14 @@ int RunSweepCommand(const SweepArgs& args) {
                static_cast<unsigned long long>(plan.num_runs()),
                options.shard.enabled() ? (", shard " + options.shard.ToString()).c_str() : "",
                threads.c_str(), args.no_crn ? ", common random numbers off" : "");
-  const sweeps::SweepSummary s =
-      sweeps::RunSweep(plan, model.Functions(), model.Provenance(), options, dir);
-  PrintResult(args, plan, options, s, std::to_string(s.threads) + " thread(s)");
+  sweeps::SweepSummary s;
+  try {
+    s = sweeps::RunSweep(plan, model.Functions(), model.Provenance(), options, dir);
+    PrintResult(args, plan, options, s, std::to_string(s.threads) + " thread(s)");
+  } catch (const JobError& e) {
+    std::fflush(stdout);
+    throw JobError(std::string(e.what()) + "\n" + LeftInDirectory(args));
+  }
   FailIfEveryRowFailed(plan, s, dir);
   return kExitOk;
 }

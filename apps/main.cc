@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
   TuneAllocatorForRepeatedRuns();
   CLI::App root{
       "aerosens: wind estimation with an aerodynamic-model EKF, model-error sweeps and aerodynamic "
-      "identification for small UAVs.\nExit codes: 0 success, 1 failed job, 2 bad usage or bad input."};
+      "identification for small UAVs.\nExit codes: 0 success, 1 failed job (an output that "
+      "cannot be written included), 2 bad usage or bad input."};
   root.require_subcommand(1);
   root.set_version_flag("--version", std::string("aerosens ") + Version() + " (" + GitRevision() + ")");
 

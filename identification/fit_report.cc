@@ -198,13 +198,13 @@ void WriteFitReport(const FitResult& r, const FitReportContext& c, const std::fi
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec)
-    throw InputError("cannot create the report directory '" + dir.string() + "': " + ec.message());
+    throw JobError("cannot create the report directory '" + dir.string() + "': " + ec.message());
   std::vector<std::string> plot_notes;
   std::vector<std::pair<std::string, std::string>> figures;  // (title, relative path)
   if (plots) {
     const std::filesystem::path pd = dir / "fit_plots";
     std::filesystem::create_directories(pd, ec);
-    if (ec) throw InputError("cannot create '" + pd.string() + "': " + ec.message());
+    if (ec) throw JobError("cannot create '" + pd.string() + "': " + ec.message());
     WriteText(pd / "fit_series.dat", SeriesData(r.fit_series, r.channels));
     WriteText(pd / "residuals.gp",
               ResidualScript((pd / "fit_series.dat").string(), (pd / "residuals.png").string(),

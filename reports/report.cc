@@ -991,16 +991,16 @@ ReportSummary WriteReport(const StudyDirectory& study, const std::filesystem::pa
   const std::filesystem::path parent = target_dir.parent_path();
   std::filesystem::create_directories(parent, ec);
   if (ec || !std::filesystem::is_directory(parent)) {
-    throw InputError(parent.string() + ": cannot create the directory of the report" +
-                     (ec ? ": " + ec.message() : ""));
+    throw JobError(parent.string() + ": cannot create the directory of the report" +
+                   (ec ? ": " + ec.message() : ""));
   }
   const std::filesystem::path tmp =
       parent / ("." + target_dir.filename().string() + ".tmp." + std::to_string(::getpid()));
   std::filesystem::remove_all(tmp, ec);
   std::filesystem::create_directory(tmp, ec);
   if (ec)
-    throw InputError(parent.string() + ": not writable (" + ec.message() +
-                     "); no report was written");
+    throw JobError(parent.string() + ": not writable (" + ec.message() +
+                   "); no report was written");
   try {
     ReportBuilder builder(study, options, tmp);
     ReportSummary summary = builder.Build();

@@ -502,8 +502,8 @@ SweepSession::SweepSession(const StudyPlan& plan, const StudyProvenance& provena
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec || !std::filesystem::is_directory(dir_)) {
-    throw InputError(dir_.string() + ": cannot create the results directory" +
-                     (ec ? ": " + ec.message() : ""));
+    throw JobError(dir_.string() + ": cannot create the results directory" +
+                   (ec ? ": " + ec.message() : ""));
   }
   // Before anything is read or written: a second sweep (new, --resume, another shard's command
   // given the same -o, or an MPI rank 0) into this directory would interleave its rows with ours.

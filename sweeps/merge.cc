@@ -435,8 +435,8 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
       parent / ("." + target.filename().string() + ".merge-tmp." + std::to_string(::getpid()));
   fs::remove_all(tmp, ec);
   if (!fs::create_directory(tmp, ec)) {
-    throw InputError(tmp.string() + ": cannot create the output directory" +
-                     (ec ? ": " + ec.message() : ""));
+    throw JobError(tmp.string() + ": cannot create the output directory" +
+                   (ec ? ": " + ec.message() : ""));
   }
   try {
     WriteFileAtomically(tmp / "results.csv", results);

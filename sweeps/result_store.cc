@@ -71,7 +71,7 @@ ResultStore::ResultStore(std::filesystem::path path, const std::string& header)
       !std::filesystem::exists(path_, ec) ||
       (std::filesystem::is_regular_file(path_, ec) && std::filesystem::file_size(path_, ec) == 0);
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError(path_.string() + ": cannot open for writing: " + ErrnoText());
+  if (fd_ < 0) throw JobError(path_.string() + ": cannot open for writing: " + ErrnoText());
   if (is_new) Append(header + "\n");
   last_sync_s_ = NowS();
 }
@@ -86,23 +86,23 @@ ResultStore::~ResultStore() {
 void ResultStore::Append(const std::string& lines) {
   std::lock_guard<std::mutex> lock(mutex_);
   struct stat st {};
-  if (::fstat(fd_, &st) != 0) throw InputError(path_.string() + ": " + ErrnoText());
+  if (::fstat(fd_, &st) != 0) throw JobError(path_.string() + ": " + ErrnoText());
   if (!WriteAll(fd_, lines.data(), lines.size())) {
     const std::string what = ErrnoText();
     // Leave only whole runs behind.
     if (::ftruncate(fd_, st.st_size) != 0) {
-      throw InputError(path_.string() + ": write failed (" + what +
-                       ") and the file could not be truncated back (" + ErrnoText() +
-                       "); rerun with --resume, which drops the torn row");
+      throw JobError(path_.string() + ": write failed (" + what +
+                     ") and the file could not be truncated back (" + ErrnoText() +
+                     "); rerun with --resume, which drops the torn row");
     }
-    throw InputError(path_.string() + ": write failed: " + what +
-                     "; the completed rows are kept, free space and rerun with --resume");
+    throw JobError(path_.string() + ": write failed: " + what +
+                   "; the completed rows are kept, free space and rerun with --resume");
   }
 }
 
 void ResultStore::SyncLocked() {
   if (::fdatasync(fd_) != 0)
-    throw InputError(path_.string() + ": fdatasync failed: " + ErrnoText());
+    throw JobError(path_.string() + ": fdatasync failed: " + ErrnoText());
   last_sync_s_ = NowS();
 }
 

@@ -7,7 +7,7 @@
 // periodically and at the end. Recovery keeps every run whose rows are all present and well formed
 // and drops the rest (a torn last line, a run cut short), rewriting the file atomically (temp +
 // rename), so no completed row is lost or duplicated. A failed append (full disk) truncates the
-// file back to its last whole run and throws InputError.
+// file back to its last whole run and throws JobError (an environment failure, exit code 1).
 #pragma once
 
 #include <cstdint>
@@ -29,10 +29,10 @@ class ResultStore {
   ResultStore(const ResultStore&) = delete;
   ResultStore& operator=(const ResultStore&) = delete;
 
-  // Appends whole lines (each ending in '\n'). Thread-safe. InputError on a write failure, after
+  // Appends whole lines (each ending in '\n'). Thread-safe. JobError on a write failure, after
   // truncating the file to its size before the call.
   void Append(const std::string& lines);
-  // fdatasync; InputError on failure.
+  // fdatasync; JobError on failure.
   void Sync();
   // Sync() at most every `interval_s` seconds (called after appends).
   void MaybeSync(double interval_s);

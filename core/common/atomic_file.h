@@ -12,7 +12,8 @@ namespace aerosens {
 
 class AtomicFile {
  public:
-  // Opens "<path>.tmp.<pid>" for writing. Throws InputError if the directory is not writable.
+  // Opens "<path>.tmp.<pid>" for writing. Throws JobError (an environment failure, exit code 1)
+  // if the directory does not exist or is not writable.
   explicit AtomicFile(std::filesystem::path path);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
@@ -20,6 +21,7 @@ class AtomicFile {
 
   std::ofstream& stream() { return out_; }
   // Flushes, checks the stream for errors (a full disk shows here) and renames onto the target.
+  // JobError when that fails; the target is then left as it was.
   void Commit();
 
  private:

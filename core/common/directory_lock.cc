@@ -53,8 +53,8 @@ DirectoryLock::DirectoryLock(const std::filesystem::path& dir,
     if (fd_ < 0 && errno == ENOENT && std::filesystem::is_directory(dir_)) return;
   }
   if (fd_ < 0) {
-    throw InputError(dir_.string() + ": cannot create the lock file " + lock_file_.string() + ": " +
-                     std::strerror(errno));
+    throw JobError(dir_.string() + ": cannot create the lock file " + lock_file_.string() + ": " +
+                   std::strerror(errno));
   }
   const int op = (mode_ == Mode::kExclusive ? LOCK_EX : LOCK_SH) | LOCK_NB;
   int rc;

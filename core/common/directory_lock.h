@@ -23,7 +23,8 @@ class DirectoryLock {
   static constexpr const char* kFileName = ".lock";
 
   // Locks `dir` (which must exist) through DIR/.lock without waiting. InputError naming `dir` and
-  // the holder's pid and host when another process (or another lock in this process) holds it.
+  // the holder's pid and host when another process (or another lock in this process) holds it;
+  // JobError when the lock file cannot be created (a read-only directory).
   explicit DirectoryLock(const std::filesystem::path& dir, Mode mode = Mode::kExclusive);
   // Locks `dir` through `lock_file` (for a directory that does not exist yet, e.g. a merge output,
   // locked through a file beside it).

@@ -13,3 +13,8 @@ add_test(NAME apps_impossible_settings
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/impossible_settings_test.sh $<TARGET_FILE:aerosens>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/impossible_settings_work)
 set_tests_properties(apps_impossible_settings PROPERTIES TIMEOUT 120)
+
+add_test(NAME apps_output_failure
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/output_failure_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/output_failure_work)
+set_tests_properties(apps_output_failure PROPERTIES TIMEOUT 180)

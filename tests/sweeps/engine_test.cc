@@ -281,12 +281,13 @@ TEST(Engine, PlainProgressLinesWhenNotATerminal) {
   EXPECT_EQ(text.find('\r'), std::string::npos);
 }
 
-TEST(Engine, UnwritableDirectoryAndFullDiskAreInputErrors) {
+TEST(Engine, UnwritableDirectoryAndFullDiskAreJobErrors) {
+  // Environment failures, exit code 1 (core/common/error.h), not bad input.
   const StudyPlan plan = fake::FakePlan();
-  EXPECT_THROW(RunFake(plan, "/dev/null/sweep", 1), InputError);
+  EXPECT_THROW(RunFake(plan, "/dev/null/sweep", 1), JobError);
   // /dev/full accepts open() and fails every write with ENOSPC.
   ResultStore full("/dev/full", "header");
-  EXPECT_THROW(full.Append("0,0,1,s,ekf,ok\n"), InputError);
+  EXPECT_THROW(full.Append("0,0,1,s,ekf,ok\n"), JobError);
 }
 
 }  // namespace

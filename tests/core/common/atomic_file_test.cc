@@ -1,5 +1,5 @@
 // Tests of core/common/atomic_file.h (the target changes only on Commit, no temporary file is left
-// behind, an unwritable place is an InputError) and of ExitCodeOf in core/common/error.h.
+// behind, an unwritable place is a JobError) and of ExitCodeOf in core/common/error.h.
 #include "core/common/atomic_file.h"
 
 #include <gtest/gtest.h>
@@ -81,14 +81,31 @@ TEST_F(AtomicFileTest, WithoutCommitTheTargetIsUntouchedAndTheTemporaryFileRemov
   EXPECT_EQ(Listing(), "study.json;");
 }
 
-TEST_F(AtomicFileTest, MissingDirectoryIsAnInputErrorNamingThePath) {
+TEST_F(AtomicFileTest, MissingDirectoryIsAJobErrorNamingThePath) {
+  // An environment failure (exit code 1), the same in every command.
   const fs::path target = dir_ / "no_such_dir" / "out.csv";
   try {
     AtomicFile f(target);
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const JobError& e) {
     EXPECT_NE(std::string(e.what()).find(target.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos)
+        << e.what();
   }
+}
+
+TEST_F(AtomicFileTest, AFailedWriteLeavesTheTargetAsItWasAndSaysSo) {
+  // A directory where the file goes: the rename fails (also as root), the target stays.
+  const fs::path target = dir_ / "summary.csv";
+  fs::create_directory(target);
+  try {
+    WriteFileAtomically(target, "text");
+    FAIL() << "no error";
+  } catch (const JobError& e) {
+    EXPECT_NE(std::string(e.what()).find("left as it was"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_directory(target));
+  EXPECT_EQ(Listing(), "summary.csv;");
 }
 
 TEST(ExitCodeOf, InputErrorIsTwoEverythingElseIsOne) {

@@ -115,8 +115,9 @@ TEST_F(DirectoryLockTest, LockFileBesideADirectoryIsRemovedOnRequest) {
   EXPECT_FALSE(fs::exists(lock_file));
 }
 
-TEST_F(DirectoryLockTest, MissingDirectoryIsAnInputError) {
-  EXPECT_THROW(DirectoryLock(dir_ / "no_such_dir"), InputError);
+TEST_F(DirectoryLockTest, MissingDirectoryIsAJobError) {
+  // No lock file can be made there: an environment failure (exit code 1), as for any output.
+  EXPECT_THROW(DirectoryLock(dir_ / "no_such_dir"), JobError);
 }
 
 }  // namespace
