@@ -95,7 +95,9 @@ ScenarioText LoadScenarioText(const std::filesystem::path& path) {
   for (const char* key : {"aircraft", "sensors"}) {
     const YAML::Node child = root[key];
     if (child.IsDefined() && child.IsScalar()) {
-      s.included[key] = LoadConfigText(scenario.ResolveFilePath(key, child.Scalar()));
+      const std::filesystem::path file = scenario.ResolveFilePath(key, child.Scalar());
+      if (!std::filesystem::exists(file)) scenario.Fail(key, "file not found: " + file.string());
+      s.included[key] = LoadConfigText(file);
     }
   }
   return s;
@@ -188,6 +190,30 @@ void SetNumber(YAML::Node root, const std::string& path, double value, const std
     }
     node.reset(next);
   }
+}
+
+namespace {
+void CollectNumberPaths(const YAML::Node& node, const std::string& path,
+                        std::vector<std::string>* out) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) continue;
+      const std::string& key = kv.first.Scalar();
+      CollectNumberPaths(kv.second, path.empty() ? key : path + "." + key, out);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      CollectNumberPaths(node[i], path + "[" + std::to_string(i) + "]", out);
+  } else if (node.IsScalar() && ParseDouble(node.Scalar())) {
+    out->push_back(path);
+  }
+}
+}  // namespace
+
+std::vector<std::string> NumberPaths(const YAML::Node& root) {
+  std::vector<std::string> paths;
+  CollectNumberPaths(root, "", &paths);
+  return paths;
 }
 
 std::string CanonicalText(const YAML::Node& node) {

@@ -3,7 +3,7 @@
 // ParseAircraft): validation is the same as for a file a user wrote.
 //
 // Key paths are dot-separated mapping keys; a list element is `key[i]` (0-based): e.g.
-// `sensors.ins.accel_noise_m_s2`, `ekf.q_wind_m_s2[2]`.
+// `sensors.ins.accel_noise_m_s2`, `wind.profile.wind_ned_m_s[2]`.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -12,6 +12,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace aerosens {
 class ConfigNode;
@@ -57,6 +58,9 @@ std::optional<double> GetNumber(const YAML::Node& root, const std::string& path,
 // rejects a key it does not know, listing the valid ones); a list index must exist. InputError when
 // an existing node on the path is not a number (or not a mapping / list where one is needed).
 void SetNumber(YAML::Node root, const std::string& path, double value, const std::string& origin);
+
+// The key path of every number in a tree, for suggestions ("wind.profile.wind_ned_m_s[2]").
+std::vector<std::string> NumberPaths(const YAML::Node& root);
 
 // Canonical text of a tree (comments and formatting dropped), for hashing and de-duplication.
 std::string CanonicalText(const YAML::Node& node);

@@ -10,6 +10,7 @@
 #include "core/aircraft/aircraft.h"
 #include "core/common/csv.h"
 #include "core/common/error.h"
+#include "core/common/suggest.h"
 #include "core/config/config_node.h"
 #include "core/estimation/estimator_options.h"
 #include "core/estimation/run_estimators.h"
@@ -126,8 +127,9 @@ void SetPath(YAML::Node tree, const std::string& path, FactorMode mode, double v
              const std::string& origin, const std::string& factor) {
   const std::optional<double> current = GetNumber(tree, path, origin);
   if (!current && mode != FactorMode::kValue) {
-    throw InputError(origin + ": factor '" + factor + "': key '" + path +
-                     "' is not set in this config, so an " + FactorModeName(mode) +
+    throw InputError(origin + ": factor '" + factor + "': key '" + path + "'" +
+                     DidYouMean(path, NumberPaths(tree)) + " is not set in this config, so an " +
+                     FactorModeName(mode) +
                      " error has no nominal value; write the key there or use mode: value");
   }
   SetNumber(tree, path, Applied(mode, current.value_or(0.0), v), origin);

@@ -8,6 +8,7 @@
 #include "core/aircraft/parameters.h"
 #include "core/common/csv.h"
 #include "core/common/error.h"
+#include "core/common/suggest.h"
 #include "core/config/config_node.h"
 #include "core/estimation/estimator_table.h"
 #include "core/metrics/metric_table.h"
@@ -143,8 +144,20 @@ void ResolveTarget(const ConfigNode& node, FactorSpec* f) {
     f->path = *r;
     f->target = FactorTarget::kEstimatorPath;
   } else {
+    // Suggestions: the coefficients, bare or behind a target prefix (a misspelt prefix included).
+    std::vector<std::string> candidates;
+    const std::size_t dot = t.find('.');
+    const std::string rest = dot == std::string::npos ? std::string() : t.substr(dot + 1);
+    for (const auto& name : kParamNames) {
+      candidates.emplace_back(name);
+      candidates.push_back("truth." + std::string(name));
+    }
+    if (!rest.empty()) {
+      for (const char* prefix : {"truth.", "model.", "scenario.", "estimator."})
+        candidates.push_back(prefix + rest);
+    }
     node.Fail(node.Has("target") ? "target" : "name",
-              "unknown factor '" + t + "'; " + FactorTargetHelp());
+              "unknown factor '" + t + "'" + DidYouMean(t, candidates) + "; " + FactorTargetHelp());
   }
 }
 
@@ -279,8 +292,8 @@ std::vector<std::string> ReadSubset(const ConfigNode& root, const std::string& k
     if (!ok) {
       std::string all;
       for (const auto& v : valid) all += (all.empty() ? "" : ", ") + v;
-      item.Fail(
-          "", "unknown " + key.substr(0, key.size() - 1) + " '" + name + "'; valid names: " + all);
+      item.Fail("", "unknown " + key.substr(0, key.size() - 1) + " '" + name + "'" +
+                        DidYouMean(name, valid) + "; valid names: " + all);
     }
     if (!chosen.insert(name).second) item.Fail("", "'" + name + "' listed twice");
   }
@@ -310,9 +323,8 @@ std::string FactorTargetHelp() {
   return "valid factors: a coefficient of the estimator's model (" + ParamNameList() +
          "), truth.<coefficient or aircraft key path>, model.<estimator aircraft key path>, "
          "scenario.<scenario key path> (e.g. scenario.sensors.ins.accel_noise_m_s2), "
-         "estimator.<estimator config key path> (e.g. estimator.ekf.q_wind_m_s2[2]), or 'scenario' "
-         "with a "
-         "'scenarios' list";
+         "estimator.<estimator config key path> (e.g. "
+         "estimator.ekf.process_noise.wind_d_m_s2), or 'scenario' with a 'scenarios' list";
 }
 
 StudySpec ParseStudySpec(const ConfigNode& root) {

@@ -12,7 +12,8 @@
 //   - `scenario.PATH`: any numeric value of the scenario tree, with the scenario's `aircraft:` and
 //     `sensors:` files inlined (`scenario.sensors.ins.accel_noise_m_s2`,
 //     `scenario.wind.turbulence.w20_m_s`);
-//   - `estimator.PATH`: any numeric value of the estimator config (`estimator.ekf.q_wind_m_s2[2]`);
+//   - `estimator.PATH`: any numeric value of the estimator config
+//     (`estimator.ekf.process_noise.wind_d_m_s2`);
 //   - `scenario` with a list of scenario files: a categorical factor (oat and grid designs only).
 // PATH is dot-separated keys, a list element as `key[i]`. A factor's value is an absolute error
 // (added to the nominal value), a relative error (nominal * (1 + value)) or the value itself.

@@ -22,6 +22,9 @@ void Aircraft::Set(std::string_view name, double value) { params[ParamFromNameOr
 
 Aircraft ParseAircraft(const ConfigNode& node) {
   Aircraft ac;
+  // Unknown keys first, so that a misspelt required key is reported as unknown with its near match.
+  node.CheckOnlyKeys(
+      {"format_version", "name", "mass_kg", "inertia", "geometry", "propulsion", "limits", "aero"});
   int version = 1;
   node.Read("format_version", &version);
   if (version != 1) node.Fail("format_version", "unsupported aircraft format_version " + std::to_string(version) + " (this aerosens reads 1)");
@@ -29,6 +32,7 @@ Aircraft ParseAircraft(const ConfigNode& node) {
   ac.mass_kg = node.RequirePositive("mass_kg");
 
   const ConfigNode inertia = node.Child("inertia");
+  inertia.CheckOnlyKeys({"Jx_kgm2", "Jy_kgm2", "Jz_kgm2", "Jxz_kgm2"});
   ac.jx_kgm2 = inertia.RequirePositive("Jx_kgm2");
   ac.jy_kgm2 = inertia.RequirePositive("Jy_kgm2");
   ac.jz_kgm2 = inertia.RequirePositive("Jz_kgm2");
@@ -39,6 +43,7 @@ Aircraft ParseAircraft(const ConfigNode& node) {
   }
 
   const ConfigNode geometry = node.Child("geometry");
+  geometry.CheckOnlyKeys({"S_m2", "b_m", "cbar_m"});
   ac.wing_area_m2 = geometry.RequirePositive("S_m2");
   ac.span_m = geometry.RequirePositive("b_m");
   ac.chord_m = geometry.RequirePositive("cbar_m");
@@ -69,6 +74,10 @@ Aircraft ParseAircraft(const ConfigNode& node) {
   aero.ReadChoice("model_form", &form, {"linear", "quadratic"});
   ac.form = form == "linear" ? ModelForm::kLinear : ModelForm::kQuadratic;
   const ConfigNode coef = aero.Child("coefficients");
+  std::vector<std::string> coefficient_names;
+  for (int i = 0; i < kNumAeroCoefficients; ++i)
+    coefficient_names.emplace_back(kParamNames[static_cast<std::size_t>(i)]);
+  coef.CheckOnlyKeys(coefficient_names);
   for (int i = 0; i < kNumAeroCoefficients; ++i) {
     const std::string name(kParamNames[static_cast<std::size_t>(i)]);
     if (ParamUsedInForm(i, ac.form)) {

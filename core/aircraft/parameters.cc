@@ -1,6 +1,7 @@
 #include "core/aircraft/parameters.h"
 
 #include "core/common/error.h"
+#include "core/common/suggest.h"
 
 namespace aerosens {
 
@@ -22,8 +23,11 @@ std::string ParamNameList() {
 
 int ParamFromNameOrThrow(std::string_view name, const std::string& context) {
   if (auto i = ParamFromName(name)) return *i;
-  throw InputError(context + (context.empty() ? "" : ": ") + "unknown coefficient '" + std::string(name) +
-                   "'; valid names: " + ParamNameList());
+  std::vector<std::string> names;
+  for (const auto& n : kParamNames) names.emplace_back(n);
+  throw InputError(context + (context.empty() ? "" : ": ") + "unknown coefficient '" +
+                   std::string(name) + "'" + DidYouMean(name, names) +
+                   "; valid names: " + ParamNameList());
 }
 
 std::vector<std::string> AeroCoefficientNames(ModelForm form) {

@@ -117,6 +117,19 @@ void CsvWriter::Row(const std::vector<std::string>& cells) {
 // CsvReader
 
 CsvReader::CsvReader(std::istream& in, std::string origin) : in_(in), origin_(std::move(origin)) {
+  // A UTF-8 byte-order mark (some editors and spreadsheets write one) would otherwise become part
+  // of the first line: the preamble or the first column name would not match.
+  if (in_.peek() == 0xEF) {
+    char bom[3] = {0, 0, 0};
+    in_.read(bom, 3);
+    if (in_.gcount() == 3 && bom[1] == '\xBB' && bom[2] == '\xBF') {
+      FailAt(1,
+             "the file starts with a UTF-8 byte-order mark (bytes EF BB BF); save it as UTF-8 "
+             "without a BOM (or remove the first three bytes)");
+    }
+    in_.clear();
+    in_.seekg(0);
+  }
   // Preamble: comment lines until the first non-empty line that does not start with '#'.
   std::vector<std::string> header;
   while (true) {

@@ -1,11 +1,13 @@
 #include "core/config/config_node.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/suggest.h"
 
 namespace aerosens {
 
@@ -298,7 +300,7 @@ void ConfigNode::ReadChoice(const std::string& key, std::string* out, const std:
   }
   std::string list;
   for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
-  Fail(key, "unknown value '" + v + "'; expected one of: " + list);
+  Fail(key, "unknown value '" + v + "'" + DidYouMean(v, choices) + "; expected one of: " + list);
 }
 
 double ConfigNode::RequireDouble(const std::string& key) const {
@@ -338,15 +340,23 @@ std::filesystem::path ConfigNode::ResolveFilePath(const std::string& key,
 }
 
 void ConfigNode::CheckNoUnknownKeys() const {
+  CheckOnlyKeys(std::vector<std::string>(allowed_->begin(), allowed_->end()));
+}
+
+void ConfigNode::CheckOnlyKeys(const std::vector<std::string>& keys) const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
-    if (allowed_->count(key) == 0) {
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+      std::vector<std::string> sorted = keys;
+      std::sort(sorted.begin(), sorted.end());
       std::string list;
-      for (const auto& a : *allowed_) list += (list.empty() ? "" : ", ") + a;
+      for (const auto& a : sorted) list += (list.empty() ? "" : ", ") + a;
       const YAML::Mark mark = kv.first.Mark();
-      throw InputError(*file_ + (mark.line >= 0 ? ":" + std::to_string(mark.line + 1) : std::string()) +
-                       ": unknown key '" + PathOf(key) + "'; allowed keys here: " + list);
+      throw InputError(*file_ +
+                       (mark.line >= 0 ? ":" + std::to_string(mark.line + 1) : std::string()) +
+                       ": unknown key '" + PathOf(key) + "'" + DidYouMean(key, keys) +
+                       "; allowed keys here: " + list);
     }
   }
 }

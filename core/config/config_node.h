@@ -93,8 +93,13 @@ class ConfigNode {
   // the key (or be read as an empty file). A missing file is left to the caller.
   std::filesystem::path ResolveFilePath(const std::string& key, const std::string& value) const;
 
-  // Throws an InputError naming any key that was not read or allowed, with the allowed keys.
+  // Throws an InputError naming any key that was not read or allowed, with the nearest allowed
+  // key (core/common/suggest.h) and the list of allowed keys.
   void CheckNoUnknownKeys() const;
+  // Throws the same InputError now for any key not in `keys`, without marking them as read: called
+  // before required keys are read, so that a typo ('CLO') is reported as an unknown key with its
+  // near match rather than as the required key ('CL0') missing.
+  void CheckOnlyKeys(const std::vector<std::string>& keys) const;
 
   // Throws an InputError located at `key` (or at this node when key is empty).
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;

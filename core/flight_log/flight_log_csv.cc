@@ -11,6 +11,7 @@
 #include "core/common/atomic_file.h"
 #include "core/common/csv.h"
 #include "core/common/error.h"
+#include "core/common/suggest.h"
 
 namespace aerosens {
 namespace {
@@ -323,9 +324,11 @@ FlightLog ReadFlightLogCsv(std::istream& in, const std::string& origin,
       }
     }
     if (!known) {
+      std::vector<std::string> names;
+      for (const auto& c : kColumns) names.emplace_back(c.name);
       csv.FailAt(csv.header_line(),
-                 "unknown column '" + name +
-                     "' (the columns are listed in docs/file-formats.md; prefix extra "
+                 "unknown column '" + name + "'" + DidYouMean(name, names) +
+                     " (the columns are listed in docs/file-formats.md; prefix extra "
                      "user columns with 'x_' to have them ignored)");
     }
   }

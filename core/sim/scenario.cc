@@ -18,13 +18,18 @@ auto ReadPathOrInline(const ConfigNode& node, const std::string& key, Parse pars
   const ConfigNode child = node.Child(key);
   if (child.IsMap()) return parse(child);
   if (!child.IsScalar()) node.Fail(key, "expected a file path or an inline mapping");
-  return load(node.ResolveFilePath(key, child.AsString()));
+  const std::filesystem::path path = node.ResolveFilePath(key, child.AsString());
+  // Named here, at the scenario's line that refers to the file.
+  if (!std::filesystem::exists(path)) node.Fail(key, "file not found: " + path.string());
+  return load(path);
 }
 
 std::string OptionalPath(const ConfigNode& node, const std::string& key) {
   if (!node.Has(key)) return "";
   const std::string value = node.RequireString(key);
-  return node.ResolveFilePath(key, value).string();
+  const std::filesystem::path path = node.ResolveFilePath(key, value);
+  if (!std::filesystem::exists(path)) node.Fail(key, "file not found: " + path.string());
+  return path.string();
 }
 
 }  // namespace

@@ -18,3 +18,8 @@ add_test(NAME apps_output_failure
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/output_failure_test.sh $<TARGET_FILE:aerosens>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/output_failure_work)
 set_tests_properties(apps_output_failure PROPERTIES TIMEOUT 180)
+
+add_test(NAME apps_messages
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/messages_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/messages_work)
+set_tests_properties(apps_messages PROPERTIES TIMEOUT 120)

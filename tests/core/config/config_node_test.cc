@@ -122,7 +122,8 @@ TEST(ConfigNodeTest, UnknownKeyListsAllowedKeys) {
   dryden.Read("sigma_w", &v);
   dryden.Allow("spec");
   EXPECT_EQ(ErrorOf([&] { dryden.CheckNoUnknownKeys(); }),
-            "cfg.yaml:4: unknown key 'wind.dryden.sigma_u'; allowed keys here: sigma_w, spec");
+            "cfg.yaml:4: unknown key 'wind.dryden.sigma_u' (did you mean 'sigma_w'?); allowed keys "
+            "here: sigma_w, spec");
   const ConfigNode top = ConfigNode::LoadString("a: 1\nb: 2\n\nc: 3\n", "u.yaml");
   int a = 0;
   top.Read("a", &a);
@@ -131,6 +132,19 @@ TEST(ConfigNodeTest, UnknownKeyListsAllowedKeys) {
             "u.yaml:4: unknown key 'c'; allowed keys here: a, b");
   top.Read("c", &a);
   EXPECT_EQ(ErrorOf([&] { top.CheckNoUnknownKeys(); }), "no InputError");
+  // CheckOnlyKeys: the same message before anything is read, and nothing marked as read.
+  const ConfigNode coef = ConfigNode::LoadString("CLO: 0.1\nCLq: 3\n", "c.yaml");
+  EXPECT_EQ(ErrorOf([&] { coef.CheckOnlyKeys({"CL0", "CLq", "CLalpha"}); }),
+            "c.yaml:1: unknown key 'CLO' (did you mean 'CL0'?); allowed keys here: CL0, CLalpha, "
+            "CLq");
+  EXPECT_EQ(ErrorOf([&] { coef.CheckOnlyKeys({"CLO", "CLq"}); }), "no InputError");
+  EXPECT_NE(ErrorOf([&] { coef.CheckNoUnknownKeys(); }), "no InputError");
+  // A choice: the nearest valid value.
+  const ConfigNode choice = ConfigNode::LoadString("form: quadratik\n", "f.yaml");
+  std::string form = "linear";
+  EXPECT_EQ(ErrorOf([&] { choice.ReadChoice("form", &form, {"linear", "quadratic"}); }),
+            "f.yaml:1: key 'form': unknown value 'quadratik' (did you mean 'quadratic'?); "
+            "expected one of: linear, quadratic");
 }
 
 TEST(ConfigNodeTest, SequencesCarryIndexedKeyPaths) {

@@ -369,6 +369,13 @@ TEST(FlightLogCsvTest, EachBadInputIsAnInputErrorNamingLineAndColumn) {
   }
 }
 
+TEST(FlightLogCsvTest, AByteOrderMarkIsNamed) {
+  const std::string ok = std::string(kHeader) + kColumns + kRow0;
+  EXPECT_EQ(ErrorOf([&] { Read("\xEF\xBB\xBF" + ok); }),
+            "test.csv:1: the file starts with a UTF-8 byte-order mark (bytes EF BB BF); save it "
+            "as UTF-8 without a BOM (or remove the first three bytes)");
+}
+
 TEST(FlightLogCsvTest, WriterRejectsInconsistentLogs) {
   FlightLog log = RandomLog(5, false, false, 10);
   log.gnss.ve.pop_back();

@@ -355,6 +355,9 @@ class ScenarioParsing : public ::testing::Test {
 };
 
 TEST_F(ScenarioParsing, ReadsKeysWithUnitsAndResolvesPaths) {
+  // The estimator file must exist (a missing one is refused at the scenario's line).
+  std::filesystem::create_directories(dir_ / "est");
+  std::ofstream(dir_ / "est" / "default.yaml") << "format_version: 1\n";
   const Scenario s = LoadScenario(Write(
       Base() +
       "estimator: est/default.yaml\n"
