@@ -186,7 +186,7 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
   const auto note_skipped = [&](std::size_t n, const char* what) {
     if (n > 0)
       rep.warnings.push_back("skipped " + std::to_string(n) + " " + what +
-                             " rows with non-finite values");
+                             " rows with non-finite or out-of-bounds values");
   };
   note_skipped(rep.skipped_ins_rows, "INS");
   note_skipped(rep.skipped_gnss_rows, "GNSS");

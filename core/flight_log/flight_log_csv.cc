@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <ostream>
 #include <sstream>
 
@@ -16,6 +17,7 @@
 namespace aerosens {
 namespace {
 
+constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 constexpr std::string_view kFirstLine = "aerosens flight log";
 constexpr std::string_view kUserColumnPrefix = "x_";
 constexpr std::size_t kNumGroups = 7;
@@ -31,31 +33,51 @@ struct ColumnDef {
   std::string_view name;
   FlightLogGroup group;
   Column get;
+  // Physical bounds of a sample (inclusive; docs/file-formats.md, "Physical bounds"): a value
+  // outside them is not a measurement (a corrupt or mis-scaled log) and would be estimated anyway
+  // (1e308 m/s of airspeed diverges the EKF). Unbounded for the truth and the autopilot's wind.
+  double lo = -kUnbounded;
+  double hi = kUnbounded;
 };
 
 using G = FlightLogGroup;
 using L = FlightLog;
 
-// The schema. Names carry the unit; keep them stable (docs/file-formats.md).
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kHalfPi = 0.5 * std::numbers::pi;
+constexpr double kMaxRate = 35.0;       // rad/s, about 2000 deg/s (a gyro's full range)
+constexpr double kMaxAccel = 50 * 9.80665;  // m/s^2, 50 g
+constexpr double kMaxGnssSpeed = 500.0;  // m/s, per component (GNSS receivers' velocity limit)
+constexpr double kMaxAirspeed = 200.0;   // m/s
+
+// The schema. Names carry the unit; keep them stable (docs/file-formats.md). The bounds are the
+// table "Physical bounds" of docs/file-formats.md.
 const std::array kColumns = {
-    ColumnDef{"ins_p_rad_s", G::kIns, &Get<&L::ins, &InsStream::p>},
-    ColumnDef{"ins_q_rad_s", G::kIns, &Get<&L::ins, &InsStream::q>},
-    ColumnDef{"ins_r_rad_s", G::kIns, &Get<&L::ins, &InsStream::r>},
-    ColumnDef{"ins_psi_rad", G::kIns, &Get<&L::ins, &InsStream::psi>},
-    ColumnDef{"ins_theta_rad", G::kIns, &Get<&L::ins, &InsStream::theta>},
-    ColumnDef{"ins_phi_rad", G::kIns, &Get<&L::ins, &InsStream::phi>},
-    ColumnDef{"ins_ax_m_s2", G::kIns, &Get<&L::ins, &InsStream::ax>},
-    ColumnDef{"ins_ay_m_s2", G::kIns, &Get<&L::ins, &InsStream::ay>},
-    ColumnDef{"ins_az_m_s2", G::kIns, &Get<&L::ins, &InsStream::az>},
-    ColumnDef{"gnss_vn_m_s", G::kGnss, &Get<&L::gnss, &GnssStream::vn>},
-    ColumnDef{"gnss_ve_m_s", G::kGnss, &Get<&L::gnss, &GnssStream::ve>},
-    ColumnDef{"gnss_vd_m_s", G::kGnss, &Get<&L::gnss, &GnssStream::vd>},
-    ColumnDef{"tas_m_s", G::kAirspeed, &Get<&L::airspeed, &AirspeedStream::v>},
-    ColumnDef{"ctrl_delta_a_rad", G::kControls, &Get<&L::controls, &ControlStream::delta_a>},
-    ColumnDef{"ctrl_delta_e_rad", G::kControls, &Get<&L::controls, &ControlStream::delta_e>},
-    ColumnDef{"ctrl_delta_p", G::kControls, &Get<&L::controls, &ControlStream::delta_p>},
-    ColumnDef{"vane_alpha_rad", G::kVanes, &Get<&L::vanes, &VaneStream::alpha>},
-    ColumnDef{"vane_beta_rad", G::kVanes, &Get<&L::vanes, &VaneStream::beta>},
+    ColumnDef{"ins_p_rad_s", G::kIns, &Get<&L::ins, &InsStream::p>, -kMaxRate, kMaxRate},
+    ColumnDef{"ins_q_rad_s", G::kIns, &Get<&L::ins, &InsStream::q>, -kMaxRate, kMaxRate},
+    ColumnDef{"ins_r_rad_s", G::kIns, &Get<&L::ins, &InsStream::r>, -kMaxRate, kMaxRate},
+    ColumnDef{"ins_psi_rad", G::kIns, &Get<&L::ins, &InsStream::psi>, -kTwoPi, kTwoPi},
+    ColumnDef{"ins_theta_rad", G::kIns, &Get<&L::ins, &InsStream::theta>, -kTwoPi, kTwoPi},
+    ColumnDef{"ins_phi_rad", G::kIns, &Get<&L::ins, &InsStream::phi>, -kTwoPi, kTwoPi},
+    ColumnDef{"ins_ax_m_s2", G::kIns, &Get<&L::ins, &InsStream::ax>, -kMaxAccel, kMaxAccel},
+    ColumnDef{"ins_ay_m_s2", G::kIns, &Get<&L::ins, &InsStream::ay>, -kMaxAccel, kMaxAccel},
+    ColumnDef{"ins_az_m_s2", G::kIns, &Get<&L::ins, &InsStream::az>, -kMaxAccel, kMaxAccel},
+    ColumnDef{"gnss_vn_m_s", G::kGnss, &Get<&L::gnss, &GnssStream::vn>,
+              -kMaxGnssSpeed, kMaxGnssSpeed},
+    ColumnDef{"gnss_ve_m_s", G::kGnss, &Get<&L::gnss, &GnssStream::ve>,
+              -kMaxGnssSpeed, kMaxGnssSpeed},
+    ColumnDef{"gnss_vd_m_s", G::kGnss, &Get<&L::gnss, &GnssStream::vd>,
+              -kMaxGnssSpeed, kMaxGnssSpeed},
+    ColumnDef{"tas_m_s", G::kAirspeed, &Get<&L::airspeed, &AirspeedStream::v>, 0.0, kMaxAirspeed},
+    ColumnDef{"ctrl_delta_a_rad", G::kControls, &Get<&L::controls, &ControlStream::delta_a>,
+              -kHalfPi, kHalfPi},
+    ColumnDef{"ctrl_delta_e_rad", G::kControls, &Get<&L::controls, &ControlStream::delta_e>,
+              -kHalfPi, kHalfPi},
+    ColumnDef{"ctrl_delta_p", G::kControls, &Get<&L::controls, &ControlStream::delta_p>, 0.0, 1.0},
+    ColumnDef{"vane_alpha_rad", G::kVanes, &Get<&L::vanes, &VaneStream::alpha>,
+              -std::numbers::pi, std::numbers::pi},
+    ColumnDef{"vane_beta_rad", G::kVanes, &Get<&L::vanes, &VaneStream::beta>,
+              -std::numbers::pi, std::numbers::pi},
     ColumnDef{"true_pn_m", G::kTruth, &Get<&L::truth, &TruthStream::pn>},
     ColumnDef{"true_pe_m", G::kTruth, &Get<&L::truth, &TruthStream::pe>},
     ColumnDef{"true_pd_m", G::kTruth, &Get<&L::truth, &TruthStream::pd>},
@@ -396,8 +418,20 @@ FlightLog ReadFlightLogCsv(std::istream& in, const std::string& origin,
       GroupTime(log, g).push_back(t);
       const bool finite = MustBeFinite(g) && !options.allow_non_finite_samples;
       for (std::size_t j = 0; j < gc.csv.size(); ++j) {
-        const double v = finite ? csv.FiniteDouble(gc.csv[j]) : csv.Double(gc.csv[j]);
-        kColumns[gc.schema[j]].get(log).push_back(v);
+        const ColumnDef& def = kColumns[gc.schema[j]];
+        double v = finite ? csv.FiniteDouble(gc.csv[j]) : csv.Double(gc.csv[j]);
+        if (v < def.lo || v > def.hi) {
+          // A reader that skips and counts non-finite samples (the fit) skips these too.
+          if (!options.allow_non_finite_samples) {
+            csv.Fail(gc.csv[j], "value " + csv.Cell(gc.csv[j]) +
+                                    " is outside the physical bounds [" + FormatDouble(def.lo) +
+                                    ", " + FormatDouble(def.hi) + "] of column '" +
+                                    std::string(def.name) +
+                                    "' (docs/file-formats.md, \"Physical bounds\")");
+          }
+          v = std::numeric_limits<double>::quiet_NaN();
+        }
+        def.get(log).push_back(v);
       }
     }
   }

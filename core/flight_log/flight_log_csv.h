@@ -55,9 +55,11 @@ void WriteFlightLogCsv(const FlightLog& log, std::ostream& out);
 void WriteFlightLogCsv(const FlightLog& log, const std::filesystem::path& path);
 
 struct FlightLogReadOptions {
-  // Accept nan/inf in the required streams too (every other check stays). For consumers that skip
-  // and count non-finite samples themselves, such as the identification fit; the estimators and
-  // CheckFlightLog need finite required streams.
+  // Accept nan/inf in the required streams too, and read a value outside its column's physical
+  // bounds as nan (every other check stays). For consumers that skip and count non-finite samples
+  // themselves, such as the identification fit; the estimators and CheckFlightLog need finite
+  // required streams. Without it a value outside the bounds is an InputError naming its line and
+  // column.
   bool allow_non_finite_samples = false;
 };
 

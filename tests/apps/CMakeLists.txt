@@ -23,3 +23,8 @@ add_test(NAME apps_messages
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/messages_test.sh $<TARGET_FILE:aerosens>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/messages_work)
 set_tests_properties(apps_messages PROPERTIES TIMEOUT 120)
+
+add_test(NAME apps_log_bounds
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/log_bounds_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/log_bounds_work)
+set_tests_properties(apps_log_bounds PROPERTIES TIMEOUT 120)

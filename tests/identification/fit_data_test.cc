@@ -91,7 +91,7 @@ TEST(PrepareFitData, SkipsAndCountsNonFiniteRows) {
   EXPECT_EQ(d.samples.size(), 2001u - 2u);
   bool found = false;
   for (const auto& w : d.report.warnings)
-    found = found || w == "skipped 2 INS rows with non-finite values";
+    found = found || w == "skipped 2 INS rows with non-finite or out-of-bounds values";
   EXPECT_TRUE(found);
   // The GNSS gap is bridged by interpolation between its neighbours.
   EXPECT_NEAR(d.samples[300].v_ground_ned(0), 15.0 + 0.1 * d.samples[300].t_s, 1e-9);
@@ -155,7 +155,7 @@ TEST(PrepareFitData, CsvLogWithNanRowsIsReadByTheFitAndTheRowsCounted) {
   EXPECT_EQ(d.samples.size(), 2001u - 2u);
   bool found = false;
   for (const auto& w : d.report.warnings)
-    found = found || w == "skipped 2 INS rows with non-finite values";
+    found = found || w == "skipped 2 INS rows with non-finite or out-of-bounds values";
   EXPECT_TRUE(found);
   std::filesystem::remove(path);
 }

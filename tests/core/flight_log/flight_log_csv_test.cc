@@ -122,9 +122,12 @@ void ExpectSameLog(const FlightLog& a, const FlightLog& b) {
 }
 
 // A value with random sign, magnitude over many decades and all 52 mantissa bits in use.
-double RandomValue(Rng* rng) {
+// A random value of random magnitude (2^-25 to 2^15), below `bound` in magnitude when one is given
+// (the column's physical bound: the reader refuses a value beyond it).
+double RandomValue(Rng* rng, double bound = 0.0) {
   const double mantissa = 1.0 + rng->Uniform();
-  const int exponent = static_cast<int>(rng->Uniform() * 40.0) - 25;
+  const int top = bound > 0.0 ? static_cast<int>(std::floor(std::log2(bound))) - 1 : 14;
+  const int exponent = static_cast<int>(rng->Uniform() * (top + 26)) - 25;
   const double v = std::ldexp(mantissa, exponent);
   return rng->Uniform() < 0.5 ? -v : v;
 }
@@ -143,20 +146,20 @@ FlightLog RandomLog(std::uint64_t seed, bool vanes, bool truth, int n = 400,
   for (int k = 0; k < n; ++k) {
     const double t = static_cast<double>(k * 10) * 0.001;
     Push(&log.ins.t, t);
-    for (auto* v : {&log.ins.p, &log.ins.q, &log.ins.r, &log.ins.psi, &log.ins.theta, &log.ins.phi,
-                    &log.ins.ax, &log.ins.ay, &log.ins.az}) {
-      Push(v, RandomValue(&rng));
-    }
+    // Within the physical bounds of docs/file-formats.md (35 rad/s, 2 pi rad, 50 g).
+    for (auto* v : {&log.ins.p, &log.ins.q, &log.ins.r}) Push(v, RandomValue(&rng, 35.0));
+    for (auto* v : {&log.ins.psi, &log.ins.theta, &log.ins.phi}) Push(v, RandomValue(&rng, 6.28));
+    for (auto* v : {&log.ins.ax, &log.ins.ay, &log.ins.az}) Push(v, RandomValue(&rng, 490.0));
     Push(&log.airspeed.t, t);
     Push(&log.airspeed.v, 16.8 + rng.Gaussian());
     Push(&log.controls.t, t);
-    Push(&log.controls.delta_a, RandomValue(&rng));
-    Push(&log.controls.delta_e, RandomValue(&rng));
+    Push(&log.controls.delta_a, RandomValue(&rng, 1.57));
+    Push(&log.controls.delta_e, RandomValue(&rng, 1.57));
     Push(&log.controls.delta_p, rng.Uniform());
     if (vanes && k % 2 == 0) {
       Push(&log.vanes.t, t);
-      Push(&log.vanes.alpha, RandomValue(&rng));
-      Push(&log.vanes.beta, RandomValue(&rng));
+      Push(&log.vanes.alpha, RandomValue(&rng, 3.14));
+      Push(&log.vanes.beta, RandomValue(&rng, 3.14));
     }
     if (truth) {
       TruthStream& tr = log.truth;
@@ -176,9 +179,9 @@ FlightLog RandomLog(std::uint64_t seed, bool vanes, bool truth, int n = 400,
   while (t < static_cast<double>(n) * 0.01) {
     if (!(t > 1.0 && t < 2.4)) {
       Push(&log.gnss.t, t);
-      Push(&log.gnss.vn, RandomValue(&rng));
-      Push(&log.gnss.ve, RandomValue(&rng));
-      Push(&log.gnss.vd, RandomValue(&rng));
+      Push(&log.gnss.vn, RandomValue(&rng, 500.0));
+      Push(&log.gnss.ve, RandomValue(&rng, 500.0));
+      Push(&log.gnss.vd, RandomValue(&rng, 500.0));
     }
     t += 0.2 + 0.013 * rng.Uniform();
   }
@@ -217,7 +220,8 @@ TEST(FlightLogCsvTest, RoundTripWithoutTruthOrVanes) {
 
 TEST(FlightLogCsvTest, RoundTripOfExtremeValuesAndEmptyStreams) {
   FlightLog log = RandomLog(3, true, true, 8);
-  log.ins.p = {0.0,
+  // In a truth column, which has no physical bounds.
+  log.truth.p = {0.0,
                -0.0,
                std::numeric_limits<double>::denorm_min(),
                -std::numeric_limits<double>::max(),
@@ -367,6 +371,37 @@ TEST(FlightLogCsvTest, EachBadInputIsAnInputErrorNamingLineAndColumn) {
               "test.csv:3: missing column 'vane_beta_rad' of the optional vanes stream (column "
               "'vane_alpha_rad' is present; give all of the stream's columns or none)");
   }
+}
+
+TEST(FlightLogCsvTest, AValueOutsideThePhysicalBoundsIsRefusedNamingLineAndColumn) {
+  const std::string ok = std::string(kHeader) + kColumns + kRow0;
+  // Columns: t_s, ins p q r psi theta phi ax ay az, gnss vn ve vd, tas, controls a e p.
+  EXPECT_EQ(ErrorOf([&] { Read(ok + "0.01,0,0,0,0,0,0,0,0,-9.8,,,,1e308,0,0.03,0.5\n"); }),
+            "test.csv:5: column 'tas_m_s': value 1e308 is outside the physical bounds [0, 200] "
+            "of column 'tas_m_s' (docs/file-formats.md, \"Physical bounds\")");
+  EXPECT_NE(ErrorOf([&] { Read(ok + "0.01,0,0,0,0,0,0,0,0,-9.8,,,,-0.5,0,0.03,0.5\n"); })
+                .find("test.csv:5: column 'tas_m_s': value -0.5 is outside"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { Read(ok + "0.01,0,0,0,0,0,0,0,0,-500,,,,17,0,0.03,0.5\n"); })
+                .find("test.csv:5: column 'ins_az_m_s2': value -500 is outside"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { Read(ok + "0.01,36,0,0,0,0,0,0,0,-9.8,,,,17,0,0.03,0.5\n"); })
+                .find("column 'ins_p_rad_s': value 36 is outside"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { Read(ok + "0.1,,,,,,,,,,600,0,0,,,,\n"); })
+                .find("column 'gnss_vn_m_s': value 600 is outside"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { Read(ok + "0.01,0,0,0,0,0,0,0,0,-9.8,,,,17,0,0.03,1.5\n"); })
+                .find("column 'ctrl_delta_p': value 1.5 is outside"),
+            std::string::npos);
+  // At the bounds: accepted.
+  EXPECT_EQ(Read(ok + "0.01,35,0,0,0,0,0,0,0,-9.8,,,,200,0,0.03,1\n").airspeed.v.back(), 200.0);
+  // The fit's reader reads it as nan (skipped and counted there, as nan is).
+  std::istringstream in(ok + "0.01,0,0,0,0,0,0,0,0,-9.8,,,,1e308,0,0.03,0.5\n");
+  const FlightLog log =
+      ReadFlightLogCsv(in, "test.csv", FlightLogReadOptions{.allow_non_finite_samples = true});
+  ASSERT_EQ(log.airspeed.v.size(), 2u);
+  EXPECT_TRUE(std::isnan(log.airspeed.v[1]));
 }
 
 TEST(FlightLogCsvTest, AByteOrderMarkIsNamed) {
