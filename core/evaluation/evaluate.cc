@@ -8,6 +8,7 @@
 #include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/common/json.h"
+#include "core/common/version.h"
 #include "core/estimation/estimator_table.h"
 #include "core/metrics/metric_table.h"
 
@@ -98,7 +99,18 @@ RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft,
   return r;
 }
 
-std::string RunResultToJson(const RunResult& result) {
+namespace {
+void WriteConfig(const std::string& key, const RunProvenance::Config& c, JsonWriter* j) {
+  j->Key(key);
+  j->BeginObject();
+  j->Field("source", c.source);
+  j->Field("path", c.path);
+  j->Field("hash", c.hash);
+  j->EndObject();
+}
+}  // namespace
+
+std::string RunResultToJson(const RunResult& result, const RunProvenance* provenance) {
   JsonWriter j(2);
   j.BeginObject();
   j.Field("format_version", kRunResultFormatVersion);
@@ -117,6 +129,22 @@ std::string RunResultToJson(const RunResult& result) {
   j.BeginObject();
   for (const auto& [sensor, nis] : result.ekf_mean_nis) j.Field(sensor, nis);
   j.EndObject();
+  if (provenance != nullptr) {
+    j.Key("provenance");
+    j.BeginObject();
+    j.Field("aerosens_version", std::string(Version()));
+    j.Field("git_revision", std::string(GitRevision()));
+    WriteConfig("scenario", provenance->scenario, &j);
+    WriteConfig("estimator_config", provenance->estimator_config, &j);
+    WriteConfig("estimator_aircraft", provenance->estimator_aircraft, &j);
+    j.Key("errors");
+    j.BeginArray(true);
+    for (const std::string& e : provenance->errors) j.Value(e);
+    j.EndArray();
+    j.Field("settling_time_s", provenance->settling_time_s);
+    j.Field("seed", provenance->seed);
+    j.EndObject();
+  }
   j.EndObject();
   return j.TakeString();
 }

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "core/aircraft/aircraft.h"
 #include "core/estimation/estimator_options.h"
@@ -54,6 +55,21 @@ RunResult RunScenario(const Scenario& scenario, const Aircraft& estimator_aircra
 // {"format_version": 1, "scenario": ..., "seed": ..., "estimators": {"direct": M, "ekf": M,
 //  "ekf_amae": M}, "ekf_mean_nis": {...}} with M the metrics of core/metrics/metric_table.h, then
 // samples, samples_all, status and reason (docs/file-formats.md).
-std::string RunResultToJson(const RunResult& result);
+// Where the numbers of one `aerosens run` come from: metrics.json's "provenance" (docs/file-formats.md,
+// "Run metrics JSON"), as study.json records it for a sweep.
+struct RunProvenance {
+  struct Config {
+    std::string source;  // how it was chosen, e.g. "--estimator", "scenario", "built-in defaults"
+    std::string path;    // the file ("" for built-in defaults or a mapping inline in the scenario)
+    std::string hash;    // FNV-1a of the file's canonical YAML tree, as study.json's config hashes
+  };
+  Config scenario, estimator_config, estimator_aircraft;
+  std::vector<std::string> errors;  // the --error values applied to the estimator's aircraft
+  double settling_time_s = 0.0;
+  std::uint64_t seed = 0;
+};
+
+// With `provenance`, the JSON gains a "provenance" object (and the aerosens version and revision).
+std::string RunResultToJson(const RunResult& result, const RunProvenance* provenance = nullptr);
 
 }  // namespace aerosens

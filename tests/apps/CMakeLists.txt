@@ -28,3 +28,8 @@ add_test(NAME apps_log_bounds
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/log_bounds_test.sh $<TARGET_FILE:aerosens>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/log_bounds_work)
 set_tests_properties(apps_log_bounds PROPERTIES TIMEOUT 120)
+
+add_test(NAME apps_run_provenance
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_provenance_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_provenance_work)
+set_tests_properties(apps_run_provenance PROPERTIES TIMEOUT 120)
