@@ -10,6 +10,7 @@
 
 #include "core/common/csv.h"
 #include "core/common/error.h"
+#include "core/config/config_node.h"
 
 namespace aerosens::reports {
 namespace {
@@ -317,7 +318,7 @@ StudyInfo ReadStudyJson(const std::filesystem::path& path) {
   }
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file);
+    root = LoadYamlFile(path);
   } catch (const YAML::Exception& e) {
     throw InputError(file + ": not valid JSON: " + e.msg + " (line " +
                      std::to_string(e.mark.line + 1) + ")");

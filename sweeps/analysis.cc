@@ -12,6 +12,7 @@
 #include "core/common/atomic_file.h"
 #include "core/common/csv.h"
 #include "core/common/error.h"
+#include "core/config/config_node.h"
 #include "sweeps/designs.h"
 #include "sweeps/sensitivity.h"
 
@@ -61,7 +62,7 @@ StudyData Load(const std::filesystem::path& dir) {
     throw InputError(dir.string() + ": no study.json: not a sweep directory");
   YAML::Node root;
   try {
-    root = YAML::LoadFile(json.string());
+    root = LoadYamlFile(json);
   } catch (const YAML::Exception& e) {
     throw InputError(json.string() + ": unreadable: " + e.msg);
   }

@@ -25,6 +25,7 @@
 #include "core/common/host_name.h"
 #include "core/common/json.h"
 #include "core/common/version.h"
+#include "core/config/config_node.h"
 #include "sweeps/progress.h"
 #include "sweeps/result_store.h"
 
@@ -241,7 +242,7 @@ std::string CheckSameStudy(const std::map<std::string, std::string>& expected,
                            const std::filesystem::path& dir) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(study_json.string());
+    root = LoadYamlFile(study_json);
   } catch (const YAML::Exception& e) {
     throw InputError(study_json.string() + ": unreadable study.json (" + e.msg +
                      "); refusing to resume into " + dir.string());

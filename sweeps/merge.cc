@@ -15,8 +15,9 @@
 #include "core/common/csv.h"
 #include "core/common/directory_lock.h"
 #include "core/common/error.h"
-#include "core/common/read_file.h"
 #include "core/common/json.h"
+#include "core/common/read_file.h"
+#include "core/config/config_node.h"
 #include "sweeps/analysis.h"
 #include "sweeps/result_store.h"
 #include "sweeps/shard.h"
@@ -103,7 +104,7 @@ Shard ReadShard(const fs::path& dir) {
                                     "of `aerosens sweep STUDY.yaml -o DIR --shard K/N`)");
   }
   try {
-    s.json = YAML::LoadFile(json.string());
+    s.json = LoadYamlFile(json);
   } catch (const YAML::Exception& e) {
     throw InputError(json.string() + ": not valid JSON: " + e.msg);
   }

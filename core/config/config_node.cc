@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/read_file.h"
 #include "core/common/suggest.h"
 
 namespace aerosens {
@@ -38,6 +39,10 @@ void CheckDuplicates(const YAML::Node& node, const std::string& file, const std:
 
 }  // namespace
 
+YAML::Node LoadYamlFile(const std::filesystem::path& path) {
+  return YAML::Load(ReadFileText(path));
+}
+
 void ConfigNode::CheckNoDuplicateKeys(const YAML::Node& root, const std::string& file) {
   CheckDuplicates(root, file, "");
 }
@@ -50,7 +55,7 @@ ConfigNode ConfigNode::LoadFile(const std::filesystem::path& path) {
     throw InputError(path.string() + ": is a directory; expected a YAML file");
   }
   try {
-    YAML::Node root = YAML::LoadFile(path.string());
+    YAML::Node root = LoadYamlFile(path);
     if (!root.IsMap()) {
       throw InputError(path.string() + ":1: expected a YAML mapping (key: value) at the top level");
     }

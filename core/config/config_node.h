@@ -21,6 +21,13 @@
 
 namespace aerosens {
 
+// YAML::LoadFile without its leak: yaml-cpp 0.7's input stream allocates its 2 kB prefetch buffer
+// with new[] in its constructor and loses it when the std::istream throws there, which libstdc++'s
+// filebuf does for a directory (EISDIR). The file is read with ReadFileText instead (an
+// InputError naming a directory or an unreadable file) and parsed from memory; a syntax error is
+// the YAML::ParserException of YAML::Load.
+YAML::Node LoadYamlFile(const std::filesystem::path& path);
+
 class ConfigNode {
  public:
   // Parses a YAML file; a syntax error or an unreadable file is an InputError naming the file.

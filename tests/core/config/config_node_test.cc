@@ -147,6 +147,18 @@ TEST(ConfigNodeTest, UnknownKeyListsAllowedKeys) {
             "expected one of: linear, quadratic");
 }
 
+TEST(ConfigNodeTest, LoadYamlFileRefusesADirectoryAsInputError) {
+  // yaml-cpp's own LoadFile throws std::ios_base::failure for a directory (and leaks its 2 kB
+  // read-ahead buffer); LoadYamlFile names the path instead.
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir());
+  EXPECT_EQ(ErrorOf([&] { LoadYamlFile(dir); }), dir.string() + ": is a directory, not a file");
+  const std::filesystem::path path = dir / "aerosens_load_yaml_file_test.yaml";
+  std::ofstream(path) << "a: [1, 2]\n";
+  EXPECT_EQ(LoadYamlFile(path)["a"][1].as<int>(), 2);
+  EXPECT_EQ(LoadYamlFile(path)["a"].Mark().line, 0);
+  std::filesystem::remove(path);
+}
+
 TEST(ConfigNodeTest, SequencesCarryIndexedKeyPaths) {
   const ConfigNode root =
       ConfigNode::LoadString("points:\n  - {t_s: 0}\n  - {t_s: bad}\n", "s.yaml");
