@@ -279,8 +279,9 @@ void WriteFitReport(const FitResult& r, const FitReportContext& c, const std::fi
   md << "| fitted window | " << F("%.3f", r.fit_t_begin_s) << " .. " << F("%.3f", r.fit_t_end_s)
      << " s, " << r.fit_samples << " samples |\n";
   md << "| validation | " << r.validation_samples << " held-out samples |\n";
-  md << "| skipped rows (non-finite or out of bounds) | INS " << r.data_report.skipped_ins_rows << ", GNSS "
-     << r.data_report.skipped_gnss_rows << ", airspeed " << r.data_report.skipped_airspeed_rows
+  md << "| skipped rows (non-finite or out of bounds) | INS " << r.data_report.skipped_ins_rows
+     << ", GNSS " << r.data_report.skipped_gnss_rows << ", airspeed "
+     << r.data_report.skipped_airspeed_rows
      << ", controls " << r.data_report.skipped_control_rows << ", vanes "
      << r.data_report.skipped_vane_rows << " |\n";
   md << "| air density | " << r.data_report.density_source << " |\n";

@@ -55,8 +55,8 @@ RunResult RunScenario(const Scenario& scenario, const Aircraft& estimator_aircra
 // {"format_version": 1, "scenario": ..., "seed": ..., "estimators": {"direct": M, "ekf": M,
 //  "ekf_amae": M}, "ekf_mean_nis": {...}} with M the metrics of core/metrics/metric_table.h, then
 // samples, samples_all, status and reason (docs/file-formats.md).
-// Where the numbers of one `aerosens run` come from: metrics.json's "provenance" (docs/file-formats.md,
-// "Run metrics JSON"), as study.json records it for a sweep.
+// Where the numbers of one `aerosens run` come from: metrics.json's "provenance"
+// (docs/file-formats.md, "Run metrics JSON"), as study.json records it for a sweep.
 struct RunProvenance {
   struct Config {
     std::string source;  // how it was chosen, e.g. "--estimator", "scenario", "built-in defaults"

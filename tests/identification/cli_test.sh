@@ -17,7 +17,8 @@ fail() {
 "$bin" fit "$src/configs/identification/refit_study.yaml" --free CL0,CLalfa -o "$work/unknown.yaml" 2> "$work/unknown.err"
 rc=$?
 [ $rc -eq 2 ] || fail "unknown coefficient: exit $rc, expected 2"
-grep -q "unknown coefficient 'CLalfa' (did you mean 'CLalpha'?); valid names: CL0, CLalpha" "$work/unknown.err" || fail "unknown coefficient: $(cat "$work/unknown.err")"
+grep -q "unknown coefficient 'CLalfa' (did you mean 'CLalpha'?); valid names: CL0, CLalpha" \
+  "$work/unknown.err" || fail "unknown coefficient: $(cat "$work/unknown.err")"
 [ ! -e "$work/unknown.yaml" ] || fail "unknown coefficient: a fitted file was written"
 
 # A prior that fails validation: exit 2 naming the file and key, nothing written.
