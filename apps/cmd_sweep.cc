@@ -9,14 +9,22 @@
 // the sweep across the ranks (sweeps/mpi_backend.h); without a launcher no MPI call is made.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
 
 #include "apps/command.h"
+#include "core/common/csv.h"
 #include "core/common/directory_lock.h"
 #include "core/common/error.h"
 #include "sweeps/analysis.h"
@@ -89,6 +97,64 @@ void PrintResult(const SweepArgs& args, const sweeps::StudyPlan& plan,
   std::printf(" (%zu of %zu design points with failed runs)\n", a.points_with_failures, a.points);
 }
 
+// What a sweep stopped by an error (a full disk, an unwritable file) left in its directory, for
+// its message. Every file there is whole: each is written atomically, results.csv holds whole
+// runs.
+std::string LeftInDirectory(const SweepArgs& args) {
+  const std::filesystem::path dir(args.output);
+  std::string files;
+  for (const char* name : {"results.csv", "study.json", "design.csv", "summary.csv", "oat.csv",
+                           "tornado.csv", "grid.csv", "morris.csv", "sobol.csv"}) {
+    const std::filesystem::path p = dir / name;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec)) continue;
+    files += files.empty() ? "" : ", ";
+    files += name;
+    if (std::string(name) == "results.csv") {
+      std::ifstream in(p, std::ios::binary);
+      std::string line;
+      long rows = -1;  // the header
+      while (std::getline(in, line)) rows += line.empty() ? 0 : 1;
+      files += " (" + std::to_string(std::max(rows, 0L)) + " rows)";
+    }
+  }
+  const std::string resume = "aerosens sweep " + args.study + " -o " + args.output + " --resume";
+  if (files.empty()) return "nothing of the study was written to " + dir.string();
+  return "left in " + dir.string() + ": " + files +
+         " (each file whole, no partial file); once the cause is fixed, `" + resume +
+         "` continues from them";
+}
+
+// A sweep whose rows all failed has no result to analyse: JobError (exit 1) with the most frequent
+// reasons, after the summary was printed.
+void FailIfEveryRowFailed(const sweeps::StudyPlan& plan, const sweeps::SweepSummary& s,
+                          const std::filesystem::path& dir) {
+  const std::uint64_t rows = s.runs_total * plan.estimators.size();
+  if (rows == 0 || s.rows_failed < rows) return;
+  const std::filesystem::path results = dir / "results.csv";
+  std::map<std::string, std::uint64_t> reasons;
+  auto reader = CsvReader::Open(results);
+  const std::size_t status = reader->RequireColumn("status");
+  const std::size_t reason = reader->RequireColumn("reason");
+  while (reader->Next()) {
+    ++reasons[reader->Cell(status) + ": " + reader->Cell(reason)];
+  }
+  std::vector<std::pair<std::uint64_t, std::string>> ranked;
+  for (const auto& [text, n] : reasons) ranked.emplace_back(n, text);
+  std::sort(ranked.begin(), ranked.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::string summary;
+  for (std::size_t i = 0; i < ranked.size() && i < 3; ++i) {
+    summary += "\n  " + std::to_string(ranked[i].first) + " rows: " + ranked[i].second;
+  }
+  if (ranked.size() > 3) {
+    summary += "\n  (" + std::to_string(ranked.size() - 3) + " other reasons)";
+  }
+  throw JobError("every one of the " + std::to_string(rows) + " rows (" +
+                 std::to_string(s.runs_total) + " runs) failed; no metric to analyse in " +
+                 results.string() + ":" + summary);
+}
+
 #ifdef AEROSENS_HAVE_MPI
 int RunMpiSweep(const SweepArgs& args) {
   sweeps::mpi::Session mpi(nullptr, nullptr);
@@ -146,6 +212,7 @@ int RunMpiSweep(const SweepArgs& args) {
       PrintResult(args, plan, options, s,
                   std::to_string(mpi.size()) + " MPI ranks (" + std::to_string(s.threads) +
                       " thread(s) on rank 0)");
+      FailIfEveryRowFailed(plan, s, std::filesystem::path(args.output));
     }
   } catch (const sweeps::mpi::PeerFailed& e) {
     return e.code;
@@ -178,9 +245,15 @@ int RunSweepCommand(const SweepArgs& args) {
                static_cast<unsigned long long>(plan.num_runs()),
                options.shard.enabled() ? (", shard " + options.shard.ToString()).c_str() : "",
                threads.c_str(), args.no_crn ? ", common random numbers off" : "");
-  const sweeps::SweepSummary s =
-      sweeps::RunSweep(plan, model.Functions(), model.Provenance(), options, dir);
-  PrintResult(args, plan, options, s, std::to_string(s.threads) + " thread(s)");
+  sweeps::SweepSummary s;
+  try {
+    s = sweeps::RunSweep(plan, model.Functions(), model.Provenance(), options, dir);
+    PrintResult(args, plan, options, s, std::to_string(s.threads) + " thread(s)");
+  } catch (const JobError& e) {
+    std::fflush(stdout);
+    throw JobError(std::string(e.what()) + "\n" + LeftInDirectory(args));
+  }
+  FailIfEveryRowFailed(plan, s, dir);
   return kExitOk;
 }
 

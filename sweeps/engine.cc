@@ -25,6 +25,7 @@
 #include "core/common/host_name.h"
 #include "core/common/json.h"
 #include "core/common/version.h"
+#include "core/config/config_node.h"
 #include "sweeps/progress.h"
 #include "sweeps/result_store.h"
 
@@ -246,7 +247,7 @@ std::string CheckSameStudy(const std::map<std::string, std::string>& expected,
                            const std::filesystem::path& dir) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(study_json.string());
+    root = LoadYamlFile(study_json);
   } catch (const YAML::Exception& e) {
     throw InputError(study_json.string() + ": unreadable study.json (" + e.msg +
                      "); refusing to resume into " + dir.string());
@@ -507,8 +508,8 @@ SweepSession::SweepSession(const StudyPlan& plan, const StudyProvenance& provena
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec || !std::filesystem::is_directory(dir_)) {
-    throw InputError(dir_.string() + ": cannot create the results directory" +
-                     (ec ? ": " + ec.message() : ""));
+    throw JobError(dir_.string() + ": cannot create the results directory" +
+                   (ec ? ": " + ec.message() : ""));
   }
   // Before anything is read or written: a second sweep (new, --resume, another shard's command
   // given the same -o, or an MPI rank 0) into this directory would interleave its rows with ours.

@@ -1,11 +1,14 @@
 #include "core/config/config_node.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/read_file.h"
+#include "core/common/suggest.h"
 
 namespace aerosens {
 
@@ -36,6 +39,10 @@ void CheckDuplicates(const YAML::Node& node, const std::string& file, const std:
 
 }  // namespace
 
+YAML::Node LoadYamlFile(const std::filesystem::path& path) {
+  return YAML::Load(ReadFileText(path));
+}
+
 void ConfigNode::CheckNoDuplicateKeys(const YAML::Node& root, const std::string& file) {
   CheckDuplicates(root, file, "");
 }
@@ -48,7 +55,7 @@ ConfigNode ConfigNode::LoadFile(const std::filesystem::path& path) {
     throw InputError(path.string() + ": is a directory; expected a YAML file");
   }
   try {
-    YAML::Node root = YAML::LoadFile(path.string());
+    YAML::Node root = LoadYamlFile(path);
     if (!root.IsMap()) {
       throw InputError(path.string() + ":1: expected a YAML mapping (key: value) at the top level");
     }
@@ -101,14 +108,40 @@ std::string ConfigNode::Where(const YAML::Node& node) const {
   return where;
 }
 
+std::string ConfigNode::WhereKey(const std::string& key) const {
+  if (node_.IsMap()) {
+    for (const auto& kv : node_) {
+      if (!kv.first.IsScalar() || kv.first.Scalar() != key) continue;
+      if (kv.second.Mark().line >= 0 && !SubstituteOf(key)) return Where(kv.second);
+      if (kv.first.Mark().line >= 0) return Where(kv.first);
+      break;
+    }
+  }
+  return Where(node_);
+}
+
+void ConfigNode::Substitute(const std::string& key, ConfigNode node) {
+  if (!substitutes_) {
+    substitutes_ = std::make_shared<std::map<std::string, std::shared_ptr<const ConfigNode>>>();
+  }
+  (*substitutes_)[key] = std::make_shared<const ConfigNode>(std::move(node));
+}
+
+const ConfigNode* ConfigNode::SubstituteOf(const std::string& key) const {
+  if (!substitutes_) return nullptr;
+  const auto it = substitutes_->find(key);
+  return it == substitutes_->end() ? nullptr : it->second.get();
+}
+
 void ConfigNode::FailMissing(const std::string& key) const {
   throw InputError(Where(node_) + ": missing required key '" + PathOf(key) + "'");
 }
 
 void ConfigNode::Fail(const std::string& key, const std::string& message) const {
-  YAML::Node at = key.empty() || !node_.IsMap() ? node_ : node_[key];
+  const std::string where = key.empty() || !node_.IsMap() ? Where(node_) : WhereKey(key);
   const std::string path = PathOf(key);
-  throw InputError(Where(at) + ": " + (path.empty() ? std::string() : "key '" + path + "': ") + message);
+  throw InputError(where + ": " + (path.empty() ? std::string() : "key '" + path + "': ") +
+                   message);
 }
 
 bool ConfigNode::Has(const std::string& key) const {
@@ -131,12 +164,20 @@ YAML::Node ConfigNode::Get(const std::string& key) const {
 }
 
 ConfigNode ConfigNode::Child(const std::string& key) const {
+  if (const ConfigNode* sub = SubstituteOf(key)) {
+    allowed_->insert(key);
+    return *sub;
+  }
   YAML::Node child = Get(key);
   if (!child.IsDefined() || child.IsNull()) FailMissing(key);
   return ConfigNode(child, file_, PathOf(key));
 }
 
 std::optional<ConfigNode> ConfigNode::OptionalChild(const std::string& key) const {
+  if (const ConfigNode* sub = SubstituteOf(key)) {
+    allowed_->insert(key);
+    return *sub;
+  }
   YAML::Node child = Get(key);
   if (!child.IsDefined() || child.IsNull()) return std::nullopt;
   return ConfigNode(child, file_, PathOf(key));
@@ -264,7 +305,7 @@ void ConfigNode::ReadChoice(const std::string& key, std::string* out, const std:
   }
   std::string list;
   for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
-  Fail(key, "unknown value '" + v + "'; expected one of: " + list);
+  Fail(key, "unknown value '" + v + "'" + DidYouMean(v, choices) + "; expected one of: " + list);
 }
 
 double ConfigNode::RequireDouble(const std::string& key) const {
@@ -304,15 +345,23 @@ std::filesystem::path ConfigNode::ResolveFilePath(const std::string& key,
 }
 
 void ConfigNode::CheckNoUnknownKeys() const {
+  CheckOnlyKeys(std::vector<std::string>(allowed_->begin(), allowed_->end()));
+}
+
+void ConfigNode::CheckOnlyKeys(const std::vector<std::string>& keys) const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
-    if (allowed_->count(key) == 0) {
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+      std::vector<std::string> sorted = keys;
+      std::sort(sorted.begin(), sorted.end());
       std::string list;
-      for (const auto& a : *allowed_) list += (list.empty() ? "" : ", ") + a;
+      for (const auto& a : sorted) list += (list.empty() ? "" : ", ") + a;
       const YAML::Mark mark = kv.first.Mark();
-      throw InputError(*file_ + (mark.line >= 0 ? ":" + std::to_string(mark.line + 1) : std::string()) +
-                       ": unknown key '" + PathOf(key) + "'; allowed keys here: " + list);
+      throw InputError(*file_ +
+                       (mark.line >= 0 ? ":" + std::to_string(mark.line + 1) : std::string()) +
+                       ": unknown key '" + PathOf(key) + "'" + DidYouMean(key, keys) +
+                       "; allowed keys here: " + list);
     }
   }
 }

@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -19,6 +20,13 @@
 #include <vector>
 
 namespace aerosens {
+
+// YAML::LoadFile without its leak: yaml-cpp 0.7's input stream allocates its 2 kB prefetch buffer
+// with new[] in its constructor and loses it when the std::istream throws there, which libstdc++'s
+// filebuf does for a directory (EISDIR). The file is read with ReadFileText instead (an
+// InputError naming a directory or an unreadable file) and parsed from memory; a syntax error is
+// the YAML::ParserException of YAML::Load.
+YAML::Node LoadYamlFile(const std::filesystem::path& path);
 
 class ConfigNode {
  public:
@@ -54,6 +62,10 @@ class ConfigNode {
   ConfigNode Child(const std::string& key) const;                   // required
   std::optional<ConfigNode> OptionalChild(const std::string& key) const;
   std::vector<ConfigNode> Items() const;                             // this node as a sequence
+  // Makes Child(key) and OptionalChild(key) return `node` instead of this mapping's own value: a
+  // mapping read from another file and inlined here (a sweep inlines a scenario's aircraft and
+  // sensors files), so that errors inside it name that file and its lines, and its own key paths.
+  void Substitute(const std::string& key, ConfigNode node);
   // Marks a key as allowed without reading it (a caller reads it through yaml()).
   void Allow(const std::string& key) const { allowed_->insert(key); }
 
@@ -88,8 +100,13 @@ class ConfigNode {
   // the key (or be read as an empty file). A missing file is left to the caller.
   std::filesystem::path ResolveFilePath(const std::string& key, const std::string& value) const;
 
-  // Throws an InputError naming any key that was not read or allowed, with the allowed keys.
+  // Throws an InputError naming any key that was not read or allowed, with the nearest allowed
+  // key (core/common/suggest.h) and the list of allowed keys.
   void CheckNoUnknownKeys() const;
+  // Throws the same InputError now for any key not in `keys`, without marking them as read: called
+  // before required keys are read, so that a typo ('CLO') is reported as an unknown key with its
+  // near match rather than as the required key ('CL0') missing.
+  void CheckOnlyKeys(const std::vector<std::string>& keys) const;
 
   // Throws an InputError located at `key` (or at this node when key is empty).
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
@@ -99,6 +116,10 @@ class ConfigNode {
   YAML::Node Get(const std::string& key) const;  // undefined node when absent; marks allowed
   std::string PathOf(const std::string& key) const;
   std::string Where(const YAML::Node& node) const;
+  // "file:line" of `key` in this mapping: its value's line, else the key's own (a value set by a
+  // program has no line), else this mapping's.
+  std::string WhereKey(const std::string& key) const;
+  const ConfigNode* SubstituteOf(const std::string& key) const;
   template <typename T>
   T Convert(const YAML::Node& node, const std::string& key, const char* expected) const;
 
@@ -106,6 +127,7 @@ class ConfigNode {
   std::shared_ptr<const std::string> file_;
   std::string key_path_;
   std::shared_ptr<std::set<std::string>> allowed_;
+  std::shared_ptr<std::map<std::string, std::shared_ptr<const ConfigNode>>> substitutes_;
 };
 
 }  // namespace aerosens

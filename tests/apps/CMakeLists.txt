@@ -3,3 +3,33 @@ add_test(NAME apps_seed_cli
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/seed_cli_test.sh $<TARGET_FILE:aerosens> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/seed_cli_work)
 set_tests_properties(apps_seed_cli PROPERTIES TIMEOUT 120)
+
+add_test(NAME apps_sweep_config_lines
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_config_lines_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_config_lines_work)
+set_tests_properties(apps_sweep_config_lines PROPERTIES TIMEOUT 120)
+
+add_test(NAME apps_impossible_settings
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/impossible_settings_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/impossible_settings_work)
+set_tests_properties(apps_impossible_settings PROPERTIES TIMEOUT 120)
+
+add_test(NAME apps_output_failure
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/output_failure_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/output_failure_work)
+set_tests_properties(apps_output_failure PROPERTIES TIMEOUT 180)
+
+add_test(NAME apps_messages
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/messages_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/messages_work)
+set_tests_properties(apps_messages PROPERTIES TIMEOUT 120)
+
+add_test(NAME apps_log_bounds
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/log_bounds_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/log_bounds_work)
+set_tests_properties(apps_log_bounds PROPERTIES TIMEOUT 120)
+
+add_test(NAME apps_run_provenance
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_provenance_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_provenance_work)
+set_tests_properties(apps_run_provenance PROPERTIES TIMEOUT 120)
