@@ -16,6 +16,14 @@ option(AEROSENS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(AEROSENS_BUILD_TESTS "Build the tests" ON)
 option(AEROSENS_BUILD_BENCH "Build the benchmarks" ON)
 
+# Install layout (docs/library.md): libraries in lib/, headers under include/aerosens/ with the
+# project's own include paths ("core/estimation/ekf.h"), the CMake package in lib/cmake/aerosens/.
+include(GNUInstallDirs)
+set(AEROSENS_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/aerosens)
+set(AEROSENS_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/aerosens)
+# Generated public headers (core/common/version_number.h) are written here, mirroring the sources.
+set(AEROSENS_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+
 add_library(aerosens_warnings INTERFACE)
 target_compile_options(aerosens_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(AEROSENS_WERROR)
@@ -59,6 +67,7 @@ add_subdirectory(sweeps)
 add_subdirectory(identification)
 add_subdirectory(reports)
 add_subdirectory(apps)
+include(cmake/install.cmake)
 if(AEROSENS_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

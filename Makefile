@@ -8,8 +8,9 @@ ifeq ($(CI),true)
 endif
 AEROSENS := $(BUILD_DIR)/apps/aerosens
 DEMO_DIR ?= out/demo
+PREFIX ?= /usr/local
 
-.PHONY: deps configure build test demo bench clean format
+.PHONY: deps configure build program test demo install bench clean format
 
 deps:
 	@bash scripts/install-deps.sh
@@ -20,11 +21,19 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
+# Only the aerosens program and the libraries it links (no tests, no benchmarks).
+program: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target aerosens
+
 test: build
 	@ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
 demo: build
 	@bash scripts/demo.sh $(AEROSENS) $(DEMO_DIR)
+
+# Libraries, headers, CMake package, program, configs and docs under PREFIX (docs/library.md).
+install: program
+	@cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 bench:
 	@$(MAKE) --no-print-directory PRESET=release build

@@ -13,6 +13,8 @@ add_library(aerosens_identification
   fit_report.cc
   fit_job.cc)
 add_library(aerosens::identification ALIAS aerosens_identification)
+set_target_properties(aerosens_identification PROPERTIES EXPORT_NAME identification)
+# Ceres is public: identification/fit_problem.h includes ceres/ceres.h.
 target_link_libraries(aerosens_identification
   PUBLIC aerosens::core Ceres::ceres
-  PRIVATE aerosens_warnings)
+  PRIVATE $<BUILD_INTERFACE:aerosens_warnings>)

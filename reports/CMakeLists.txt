@@ -6,4 +6,7 @@ add_library(aerosens_reports
   study_reader.cc
   report.cc)
 add_library(aerosens::reports ALIAS aerosens_reports)
-target_link_libraries(aerosens_reports PUBLIC aerosens::core PRIVATE aerosens_warnings)
+set_target_properties(aerosens_reports PROPERTIES EXPORT_NAME reports)
+target_link_libraries(aerosens_reports
+  PUBLIC aerosens::core
+  PRIVATE $<BUILD_INTERFACE:aerosens_warnings>)

@@ -17,11 +17,15 @@ add_library(aerosens_sweeps
   study_plan.cc
   study_spec.cc)
 add_library(aerosens::sweeps ALIAS aerosens_sweeps)
-target_include_directories(aerosens_sweeps PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(aerosens_sweeps PUBLIC aerosens::core TBB::tbb PRIVATE aerosens_warnings)
+set_target_properties(aerosens_sweeps PROPERTIES EXPORT_NAME sweeps)
+# oneTBB appears only in engine.cc, so it is private (the headers use none of it).
+target_link_libraries(aerosens_sweeps
+  PUBLIC aerosens::core
+  PRIVATE TBB::tbb $<BUILD_INTERFACE:aerosens_warnings>)
 if(AEROSENS_MPI)
   # The MPI backend (sweeps/mpi_backend.h); AEROSENS_HAVE_MPI tells apps/cmd_sweep.cc it exists.
   target_sources(aerosens_sweeps PRIVATE mpi_backend.cc)
-  target_link_libraries(aerosens_sweeps PUBLIC MPI::MPI_CXX)
+  # No public header includes mpi.h: MPI is private; the definition stays public.
+  target_link_libraries(aerosens_sweeps PRIVATE MPI::MPI_CXX)
   target_compile_definitions(aerosens_sweeps PUBLIC AEROSENS_HAVE_MPI=1)
 endif()

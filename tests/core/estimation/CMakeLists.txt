@@ -8,4 +8,5 @@ aerosens_add_test(test_core_estimation SOURCES
   estimator_options_test.cc
   estimates_csv_test.cc
   nis_consistency_test.cc
-  offsets_test.cc)
+  offsets_test.cc
+  LIBS Ceres::ceres)  # ekf_model_test checks the Jacobians with ceres::Jet
