@@ -1,0 +1,6 @@
+# tests/install: `cmake --install` of this build and examples/consumer built against it.
+add_test(NAME install_consumer
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/consumer_work
+          ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER} "${CMAKE_GENERATOR}")
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
