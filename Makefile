@@ -28,7 +28,8 @@ program: configure
 test: build
 	@ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
-demo: build
+# The demo runs only the program (scripts/demo.sh: sweep and report), so it builds only that.
+demo: program
 	@bash scripts/demo.sh $(AEROSENS) $(DEMO_DIR)
 
 # Libraries, headers, CMake package, program, configs and docs under PREFIX (docs/library.md).
