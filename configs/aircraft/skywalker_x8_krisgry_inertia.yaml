@@ -4,6 +4,7 @@
 # Inertia: the rough estimate of krisgry/x8 (Jxz > Jy is implausible for this airframe).
 # The published trim (krisgry/x8 simX8.m) for this set: V = 18 m/s, h = 200 m with rho = 1.2250 kg/m^3,
 # elevator 0.0370 rad, throttle 0.1219, theta = alpha = 0.0308 rad.
+# The sources in full, and the two inertia tensors compared: docs/aircraft.md.
 format_version: 1
 name: skywalker_x8_krisgry_inertia
 mass_kg: 3.364

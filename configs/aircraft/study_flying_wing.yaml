@@ -7,6 +7,7 @@
 #   [G]  Gryte et al., "Aerodynamic modeling of the Skywalker X8 fixed-wing UAV", ICUAS 2018,
 #        companion code krisgry/x8, x8_param.mat (damping derivatives)
 #   [F]  rukleiven/fcat, skywalker8.py (NTNU): inertia (preferred over [G], whose Jxz > Jy is implausible)
+# The sources in full, and this set beside the Skywalker X8 files: docs/aircraft.md.
 format_version: 1
 name: study_flying_wing
 mass_kg: 4.00            # [M]

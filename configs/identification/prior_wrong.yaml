@@ -8,6 +8,7 @@
 #   [G]  Gryte et al., "Aerodynamic modeling of the Skywalker X8 fixed-wing UAV", ICUAS 2018,
 #        companion code krisgry/x8, x8_param.mat (damping derivatives)
 #   [F]  rukleiven/fcat, skywalker8.py (NTNU): inertia
+# (in full, with the numbers of every shipped aircraft: docs/aircraft.md)
 format_version: 1
 name: study_flying_wing_prior_wrong
 mass_kg: 4.00            # [M]

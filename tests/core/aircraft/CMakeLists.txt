@@ -1,2 +1,4 @@
 aerosens_add_test(test_core_aircraft SOURCES aero_model_test.cc)
 aerosens_add_test(test_core_aircraft_yaml SOURCES aircraft_yaml_test.cc)
+# docs/aircraft.md's tables against the shipped aircraft files.
+aerosens_add_test(test_core_aircraft_doc SOURCES aircraft_doc_test.cc)
