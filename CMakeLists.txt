@@ -49,6 +49,29 @@ if(AEROSENS_MPI AND NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "AEROSENS_MPI=ON but no MPI C++ library was found (apt-get install libopenmpi-dev openmpi-bin)")
 endif()
 
+# Optional Python module (docs/python.md): ON when pybind11 and a Python 3 with its headers are
+# found. Debian's pybind11 and numpy belong to the Python of the same prefix (/usr/bin/python3), so
+# that one is preferred over a python3 earlier on PATH (pyenv); -DPython3_EXECUTABLE=... overrides.
+find_path(AEROSENS_PYBIND11_INCLUDE_DIR pybind11/pybind11.h)
+if(AEROSENS_PYBIND11_INCLUDE_DIR AND NOT DEFINED Python3_EXECUTABLE
+   AND NOT DEFINED Python3_ROOT_DIR)
+  cmake_path(GET AEROSENS_PYBIND11_INCLUDE_DIR PARENT_PATH Python3_ROOT_DIR)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(Python3_FOUND AND pybind11_FOUND)
+  set(_aerosens_python_default ON)
+else()
+  set(_aerosens_python_default OFF)
+endif()
+option(AEROSENS_PYTHON "Build the Python module (pybind11)" ${_aerosens_python_default})
+if(AEROSENS_PYTHON AND NOT (Python3_FOUND AND pybind11_FOUND))
+  message(FATAL_ERROR "AEROSENS_PYTHON=ON but pybind11 or the Python 3 headers were not found "
+                      "(apt-get install pybind11-dev python3-dev)")
+endif()
+
 # Git revision, recorded in study.json and logs for provenance.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                 OUTPUT_VARIABLE AEROSENS_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
@@ -67,6 +90,9 @@ add_subdirectory(sweeps)
 add_subdirectory(identification)
 add_subdirectory(reports)
 add_subdirectory(apps)
+if(AEROSENS_PYTHON)
+  add_subdirectory(python)
+endif()
 include(cmake/install.cmake)
 if(AEROSENS_BUILD_BENCH)
   find_package(benchmark REQUIRED)

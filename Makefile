@@ -32,8 +32,10 @@ test: build
 demo: program
 	@bash scripts/demo.sh $(AEROSENS) $(DEMO_DIR)
 
-# Libraries, headers, CMake package, program, configs and docs under PREFIX (docs/library.md).
-install: program
+# Libraries, headers, CMake package, program, Python module (when built), configs and docs under
+# PREFIX (docs/library.md); builds only what it installs.
+install: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target aerosens_installed
 	@cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 bench:

@@ -5,6 +5,13 @@
 # and the documentation in P/share/doc/aerosens. Nothing installed names the build or source tree.
 include(CMakePackageConfigHelpers)
 
+# What the install copies, for `make install` to build just that (the tests are not installed).
+add_custom_target(aerosens_installed)
+add_dependencies(aerosens_installed aerosens)
+if(AEROSENS_PYTHON)
+  add_dependencies(aerosens_installed aerosens_python)
+endif()
+
 install(TARGETS aerosens_core aerosens_sweeps aerosens_identification aerosens_reports
   EXPORT aerosensTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -15,6 +15,7 @@ packages=(
   libcli11-dev         # command line
   gnuplot-nox          # figures (SVG and PNG terminals)
   libopenmpi-dev openmpi-bin   # optional MPI sweep backend
+  pybind11-dev python3-pybind11 python3-dev python3-numpy   # optional Python module
 )
 
 missing=()

@@ -4,9 +4,10 @@
 # then examples/consumer configured and built against the prefix with find_package(aerosens) and
 # the same compiler, and run on the installed steady scenario shortened to 20 s: every estimator's
 # metrics finite, and its run JSON identical to the installed `aerosens run --json`.
-# Usage: consumer_test.sh BUILD_DIR SOURCE_DIR WORK_DIR CMAKE CXX_COMPILER CMAKE_GENERATOR
+# With PYTHON (the build has the Python module), the installed module must import from the prefix.
+# Usage: consumer_test.sh BUILD_DIR SOURCE_DIR WORK_DIR CMAKE CXX_COMPILER CMAKE_GENERATOR [PYTHON]
 set -eu
-build=$1 src=$2 work=$3 cmake=$4 cxx=$5 generator=$6
+build=$1 src=$2 work=$3 cmake=$4 cxx=$5 generator=$6 python=${7:-}
 prefix=$work/prefix
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
@@ -34,6 +35,15 @@ for tree in "$(cd "$build" && pwd -P)" "$(cd "$src" && pwd -P)"; do
     fail "installed files name $tree"
   fi
 done
+
+if [ -n "$python" ]; then
+  site=$(cd "$prefix" && ls -d lib/python3*/site-packages 2>/dev/null || true)
+  [ -n "$site" ] || fail "no Python module installed under lib/python3*/site-packages"
+  from=$(cd "$work" && PYTHONPATH="$prefix/$site" "$python" -c \
+         'import aerosens; print(aerosens.__file__, aerosens.__version__)') \
+    || fail "the installed Python module does not import"
+  case $from in "$prefix/$site/"*) ;; *) fail "aerosens imported from elsewhere: $from" ;; esac
+fi
 
 # Configure and build the example against the prefix only.
 "$cmake" -S "$src/examples/consumer" -B "$work/build" -G "$generator" \

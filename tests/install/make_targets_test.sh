@@ -1,6 +1,7 @@
 #!/bin/sh
 # What the Makefile's commands build (make -n: printed, not run): `make demo` and `make install`
-# build only the aerosens program (and the libraries it links), `make test` builds everything.
+# build only the aerosens program (and the libraries it links; install also the Python module when
+# it is configured), `make test` builds everything.
 # Usage: make_targets_test.sh SOURCE_DIR
 set -eu
 src=$1
@@ -22,7 +23,7 @@ plan demo | grep -q '^bash scripts/demo.sh build/release/apps/aerosens ' \
   || fail "make demo does not run scripts/demo.sh on the program"
 
 install=$(plan install PREFIX=/opt/x | builds)
-[ "$install" = "cmake --build build/release -j 2 --target aerosens" ] \
+[ "$install" = "cmake --build build/release -j 2 --target aerosens_installed" ] \
   || fail "make install builds: '$install'"
 plan install PREFIX=/opt/x | grep -q '^cmake --install build/release --prefix /opt/x$' \
   || fail "make install does not install into PREFIX"
