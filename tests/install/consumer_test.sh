@@ -5,17 +5,19 @@
 # the same compiler, and run on the installed steady scenario shortened to 20 s: every estimator's
 # metrics finite, and its run JSON identical to the installed `aerosens run --json`.
 # With PYTHON (the build has the Python module), the installed module must import from the prefix.
-# Usage: consumer_test.sh BUILD_DIR SOURCE_DIR WORK_DIR CMAKE CXX_COMPILER CMAKE_GENERATOR [PYTHON]
+# Usage: consumer_test.sh BUILD_DIR SOURCE_DIR WORK_DIR CMAKE CXX_COMPILER CMAKE_GENERATOR LIBDIR
+#        [PYTHON]   (LIBDIR: the build's CMAKE_INSTALL_LIBDIR, "lib" unless configured otherwise)
 set -eu
-build=$1 src=$2 work=$3 cmake=$4 cxx=$5 generator=$6 python=${7:-}
+build=$1 src=$2 work=$3 cmake=$4 cxx=$5 generator=$6 libdir=$7 python=${8:-}
 prefix=$work/prefix
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 rm -rf "$work" && mkdir -p "$work"
 "$cmake" --install "$build" --prefix "$prefix" >"$work/install.log" || fail "cmake --install failed"
 
-for f in lib/cmake/aerosens/aerosensConfig.cmake lib/cmake/aerosens/aerosensConfigVersion.cmake \
-         lib/cmake/aerosens/aerosensTargets.cmake bin/aerosens \
+package=$libdir/cmake/aerosens
+for f in $package/aerosensConfig.cmake $package/aerosensConfigVersion.cmake \
+         $package/aerosensTargets.cmake bin/aerosens \
          include/aerosens/core/estimation/ekf.h include/aerosens/core/evaluation/evaluate.h \
          include/aerosens/sweeps/engine.h include/aerosens/identification/fit.h \
          include/aerosens/reports/report.h include/aerosens/core/common/version_number.h \
@@ -25,7 +27,8 @@ for f in lib/cmake/aerosens/aerosensConfig.cmake lib/cmake/aerosens/aerosensConf
   [ -e "$prefix/$f" ] || fail "not installed: $f"
 done
 for lib in core sweeps identification reports; do
-  ls "$prefix"/lib/libaerosens_$lib.* >/dev/null 2>&1 || fail "library aerosens_$lib not installed"
+  ls "$prefix/$libdir"/libaerosens_$lib.* >/dev/null 2>&1 \
+    || fail "library aerosens_$lib not installed"
 done
 [ ! -e "$prefix/include/aerosens/apps" ] || fail "the program's own headers (apps/) were installed"
 # No installed text file names the build tree or the source tree of this machine.
@@ -37,8 +40,8 @@ for tree in "$(cd "$build" && pwd -P)" "$(cd "$src" && pwd -P)"; do
 done
 
 if [ -n "$python" ]; then
-  site=$(cd "$prefix" && ls -d lib/python3*/site-packages 2>/dev/null || true)
-  [ -n "$site" ] || fail "no Python module installed under lib/python3*/site-packages"
+  site=$(cd "$prefix" && ls -d "$libdir"/python3*/site-packages 2>/dev/null || true)
+  [ -n "$site" ] || fail "no Python module installed under $libdir/python3*/site-packages"
   from=$(cd "$work" && PYTHONPATH="$prefix/$site" "$python" -c \
          'import aerosens; print(aerosens.__file__, aerosens.__version__)') \
     || fail "the installed Python module does not import"
@@ -50,7 +53,7 @@ fi
       -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_PREFIX_PATH="$prefix" \
       -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF >"$work/configure.log" 2>&1 \
   || { cat "$work/configure.log" >&2; fail "configuring examples/consumer failed"; }
-grep -qE "aerosens [0-9]+\.[0-9]+\.[0-9]+ from $prefix/lib/cmake/aerosens" "$work/configure.log" \
+grep -qE "aerosens [0-9]+\.[0-9]+\.[0-9]+ from $prefix/$package" "$work/configure.log" \
   || { cat "$work/configure.log" >&2; fail "aerosens was not found in the prefix"; }
 "$cmake" --build "$work/build" >"$work/build.log" 2>&1 \
   || { cat "$work/build.log" >&2; fail "building examples/consumer failed"; }
