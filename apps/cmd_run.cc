@@ -31,7 +31,7 @@
 #include "core/flight_log/flight_log_csv.h"
 #include "core/metrics/metric_table.h"
 #include "core/sim/scenario.h"
-#include "sweeps/config_tree.h"
+#include "sweeps/run_setup.h"
 #include "sweeps/study_plan.h"
 
 namespace aerosens::cli {
@@ -137,72 +137,21 @@ void PrintMarkdown(const RunResult& r, const std::string& model_note, double set
   std::printf("\n");
 }
 
-// A config file for metrics.json's provenance: its path and the hash study.json gives it (FNV-1a
-// of the canonical YAML tree, sweeps/config_tree.h).
-RunProvenance::Config FileConfig(const std::string& source, const std::filesystem::path& path) {
-  return {source, path.string(),
-          sweeps::HashHex(sweeps::CanonicalText(sweeps::LoadTree(path)))};
-}
-
 int RunRun(const RunArgs& args) {
-  const Scenario scenario = LoadScenario(args.scenario);
-  RunProvenance provenance;
-  provenance.scenario = FileConfig("argument", args.scenario);
-  EstimatorOptions options;
-  if (!args.estimator.empty()) {
-    options = LoadEstimatorOptions(args.estimator);
-    provenance.estimator_config = FileConfig("--estimator", args.estimator);
-  } else if (!scenario.estimator_config.empty()) {
-    options = LoadEstimatorOptions(scenario.estimator_config);
-    provenance.estimator_config = FileConfig("scenario estimator", scenario.estimator_config);
-  } else {
-    options = DefaultEstimatorOptions();
-    provenance.estimator_config = {"built-in defaults", "", ""};
-  }
-  Aircraft aircraft = scenario.truth_aircraft;
-  std::string model_note = "the truth model (" + aircraft.name + ")";
-  if (!args.estimator_aircraft.empty()) {
-    aircraft = LoadAircraft(args.estimator_aircraft);
-    model_note = aircraft.name + " (" + args.estimator_aircraft + ")";
-    provenance.estimator_aircraft = FileConfig("--estimator-aircraft", args.estimator_aircraft);
-  } else if (!scenario.estimator_aircraft.empty()) {
-    aircraft = LoadAircraft(scenario.estimator_aircraft);
-    model_note = aircraft.name + " (" + scenario.estimator_aircraft + ")";
-    provenance.estimator_aircraft =
-        FileConfig("scenario estimator_aircraft", scenario.estimator_aircraft);
-  } else {
-    // The scenario's truth aircraft: its file, or the mapping inline in the scenario.
-    const sweeps::ScenarioText text = sweeps::LoadScenarioText(args.scenario);
-    const auto it = text.included.find("aircraft");
-    provenance.estimator_aircraft =
-        it != text.included.end()
-            ? FileConfig("truth aircraft", it->second.file)
-            : RunProvenance::Config{"truth aircraft (inline in the scenario)", "", ""};
-  }
-  std::vector<CoefficientError> errors;
-  for (const std::string& e : args.errors) errors.push_back(ParseCoefficientError(e));
-  ApplyCoefficientErrors(errors, &aircraft);
-  if (!errors.empty()) {
-    model_note += " with";
-    for (const std::string& e : args.errors) model_note += " " + e;
-  }
-
-  MetricsOptions metrics;
-  metrics.settling_time_s = args.settling_time_s;
-  if (metrics.settling_time_s >= scenario.sim.duration_s) {
-    throw InputError("--settling-time " + FormatDouble(metrics.settling_time_s) +
-                     " s is not less than the flight's duration (sim.duration_s = " +
-                     FormatDouble(scenario.sim.duration_s) + " s in " + args.scenario +
-                     "): no sample would be left for the metrics");
-  }
+  sweeps::RunRequest request;
+  request.scenario = args.scenario;
+  request.estimator = args.estimator;
+  request.estimator_aircraft = args.estimator_aircraft;
+  request.errors = args.errors;
+  request.settling_time_s = args.settling_time_s;
+  request.seed = args.seed;
+  const sweeps::RunSetup setup = sweeps::PrepareRun(request);
   FlightLog log;
   Estimates estimates;
-  const RunResult result =
-      RunScenario(scenario, aircraft, options, args.seed, metrics, &log, &estimates);
-  provenance.errors = args.errors;
-  provenance.settling_time_s = metrics.settling_time_s;
-  provenance.seed = args.seed;
-  const std::string json = RunResultToJson(result, &provenance);
+  const RunResult result = RunScenario(setup.scenario, setup.aircraft, setup.options, args.seed,
+                                       setup.metrics, &log, &estimates);
+  const std::string json = RunResultToJson(result, &setup.provenance);
+  const std::string& model_note = setup.model_note;
 
   if (!args.output_dir.empty()) {
     const std::filesystem::path dir(args.output_dir);

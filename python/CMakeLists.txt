@@ -2,7 +2,8 @@
 # NO_EXTRAS: no link-time optimisation (the libraries are not LTO objects anyway), no strip.
 pybind11_add_module(aerosens_python MODULE NO_EXTRAS aerosens_module.cc)
 set_target_properties(aerosens_python PROPERTIES OUTPUT_NAME aerosens)
-target_link_libraries(aerosens_python PRIVATE aerosens::core $<BUILD_INTERFACE:aerosens_warnings>)
+target_link_libraries(aerosens_python PRIVATE aerosens::core aerosens::sweeps
+                                             $<BUILD_INTERFACE:aerosens_warnings>)
 # The static libraries go into a shared object, so they are compiled as position-independent code;
 # -fno-semantic-interposition keeps the calls inside them inlinable as in a non-PIC build.
 foreach(lib IN ITEMS aerosens_core aerosens_sweeps aerosens_identification aerosens_reports)

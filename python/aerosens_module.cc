@@ -32,6 +32,7 @@
 #include "core/metrics/metrics.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulator.h"
+#include "sweeps/run_setup.h"
 
 namespace py = pybind11;
 
@@ -72,8 +73,8 @@ std::vector<std::string> ErrorTexts(const py::object& errors) {
   return texts;
 }
 
-// `aerosens run` (apps/cmd_run.cc) as a function: the same choice of estimator settings and
-// estimator aircraft, the same errors, the same metrics, so the same JSON.
+// `aerosens run` (apps/cmd_run.cc) as a function: the same set-up (sweeps/run_setup.h), so the
+// same JSON, provenance included.
 std::string RunJson(const std::filesystem::path& scenario_path, std::uint64_t seed,
                     const std::vector<std::string>& error_texts,
                     const std::optional<std::filesystem::path>& estimator,
@@ -82,27 +83,17 @@ std::string RunJson(const std::filesystem::path& scenario_path, std::uint64_t se
   if (!(settling_time_s >= 0.0) || !std::isfinite(settling_time_s)) {
     throw InputError("settling_time_s must be a non-negative number");
   }
-  const Scenario scenario = LoadScenario(scenario_path);
-  EstimatorOptions options;
-  if (estimator) {
-    options = LoadEstimatorOptions(*estimator);
-  } else if (!scenario.estimator_config.empty()) {
-    options = LoadEstimatorOptions(scenario.estimator_config);
-  } else {
-    options = DefaultEstimatorOptions();
-  }
-  Aircraft aircraft = scenario.truth_aircraft;
-  if (estimator_aircraft) {
-    aircraft = LoadAircraft(*estimator_aircraft);
-  } else if (!scenario.estimator_aircraft.empty()) {
-    aircraft = LoadAircraft(scenario.estimator_aircraft);
-  }
-  std::vector<CoefficientError> errors;
-  for (const std::string& e : error_texts) errors.push_back(ParseCoefficientError(e));
-  ApplyCoefficientErrors(errors, &aircraft);
-  MetricsOptions metrics;
-  metrics.settling_time_s = settling_time_s;
-  return RunResultToJson(RunScenario(scenario, aircraft, options, seed, metrics));
+  sweeps::RunRequest request;
+  request.scenario = scenario_path;
+  request.estimator = estimator.value_or(std::filesystem::path());
+  request.estimator_aircraft = estimator_aircraft.value_or(std::filesystem::path());
+  request.errors = error_texts;
+  request.settling_time_s = settling_time_s;
+  request.seed = seed;
+  const sweeps::RunSetup setup = sweeps::PrepareRun(request);
+  return RunResultToJson(
+      RunScenario(setup.scenario, setup.aircraft, setup.options, seed, setup.metrics),
+      &setup.provenance);
 }
 
 py::object Run(const std::filesystem::path& scenario, long long seed, const py::object& errors,

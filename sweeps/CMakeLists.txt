@@ -10,6 +10,7 @@ add_library(aerosens_sweeps
   mpi_launch.cc
   progress.cc
   result_store.cc
+  run_setup.cc
   sensitivity.cc
   shard.cc
   sobol_sequence.cc

@@ -76,11 +76,18 @@ for e in direct ekf ekf_amae ekf_offsets ekf_offsets_amae; do
 rmse_wind_vector=$number\$" "$work/metrics.txt" || fail "no finite metrics of $e"
 done
 
-# The library gives what the program gives: identical run JSON.
+# The library gives what the program gives: identical run JSON, but for the program's provenance
+# block (which names the shortened copy of the scenario the program was given).
 "$consumer" "$work/configs/scenarios/steady.yaml" --duration 20 --json >"$work/consumer.json"
 "$prefix/bin/aerosens" run "$work/configs/scenarios/steady_20s.yaml" --json >"$work/run.json" \
   || fail "installed aerosens run failed"
-cmp "$work/consumer.json" "$work/run.json" || fail "consumer and aerosens run --json differ"
+grep -q '"provenance"' "$work/run.json" || fail "aerosens run --json has no provenance"
+python3 - "$work/consumer.json" "$work/run.json" <<'PY' || fail "consumer and aerosens run --json differ"
+import json, sys
+consumer, run = (json.load(open(path)) for path in sys.argv[1:3])
+run.pop("provenance")
+sys.exit(0 if consumer == run else 1)
+PY
 
 # Bad input is refused with exit 2 and a message naming the file.
 status=0

@@ -1,0 +1,76 @@
+#include "sweeps/run_setup.h"
+
+#include "core/common/csv.h"
+#include "core/common/error.h"
+#include "core/estimation/default_configs.h"
+#include "core/evaluation/model_error.h"
+#include "sweeps/config_tree.h"
+#include "sweeps/study_plan.h"
+
+namespace aerosens::sweeps {
+namespace {
+
+// A config file for the provenance: its path and the hash study.json gives it (FNV-1a of the
+// canonical YAML tree, sweeps/config_tree.h).
+RunProvenance::Config FileConfig(const std::string& source, const std::filesystem::path& path) {
+  return {source, path.string(), HashHex(CanonicalText(LoadTree(path)))};
+}
+
+}  // namespace
+
+RunSetup PrepareRun(const RunRequest& request) {
+  RunSetup s;
+  s.scenario = LoadScenario(request.scenario);
+  RunProvenance& provenance = s.provenance;
+  provenance.scenario = FileConfig("argument", request.scenario);
+  if (!request.estimator.empty()) {
+    s.options = LoadEstimatorOptions(request.estimator);
+    provenance.estimator_config = FileConfig("--estimator", request.estimator);
+  } else if (!s.scenario.estimator_config.empty()) {
+    s.options = LoadEstimatorOptions(s.scenario.estimator_config);
+    provenance.estimator_config = FileConfig("scenario estimator", s.scenario.estimator_config);
+  } else {
+    s.options = DefaultEstimatorOptions();
+    provenance.estimator_config = {"built-in defaults", "", ""};
+  }
+  s.aircraft = s.scenario.truth_aircraft;
+  s.model_note = "the truth model (" + s.aircraft.name + ")";
+  if (!request.estimator_aircraft.empty()) {
+    s.aircraft = LoadAircraft(request.estimator_aircraft);
+    s.model_note = s.aircraft.name + " (" + request.estimator_aircraft.string() + ")";
+    provenance.estimator_aircraft = FileConfig("--estimator-aircraft", request.estimator_aircraft);
+  } else if (!s.scenario.estimator_aircraft.empty()) {
+    s.aircraft = LoadAircraft(s.scenario.estimator_aircraft);
+    s.model_note = s.aircraft.name + " (" + s.scenario.estimator_aircraft + ")";
+    provenance.estimator_aircraft =
+        FileConfig("scenario estimator_aircraft", s.scenario.estimator_aircraft);
+  } else {
+    // The scenario's truth aircraft: its file, or the mapping inline in the scenario.
+    const ScenarioText text = LoadScenarioText(request.scenario);
+    const auto it = text.included.find("aircraft");
+    provenance.estimator_aircraft =
+        it != text.included.end()
+            ? FileConfig("truth aircraft", it->second.file)
+            : RunProvenance::Config{"truth aircraft (inline in the scenario)", "", ""};
+  }
+  std::vector<CoefficientError> errors;
+  for (const std::string& e : request.errors) errors.push_back(ParseCoefficientError(e));
+  ApplyCoefficientErrors(errors, &s.aircraft);
+  if (!errors.empty()) {
+    s.model_note += " with";
+    for (const std::string& e : request.errors) s.model_note += " " + e;
+  }
+  s.metrics.settling_time_s = request.settling_time_s;
+  if (s.metrics.settling_time_s >= s.scenario.sim.duration_s) {
+    throw InputError("--settling-time " + FormatDouble(s.metrics.settling_time_s) +
+                     " s is not less than the flight's duration (sim.duration_s = " +
+                     FormatDouble(s.scenario.sim.duration_s) + " s in " +
+                     request.scenario.string() + "): no sample would be left for the metrics");
+  }
+  provenance.errors = request.errors;
+  provenance.settling_time_s = s.metrics.settling_time_s;
+  provenance.seed = request.seed;
+  return s;
+}
+
+}  // namespace aerosens::sweeps

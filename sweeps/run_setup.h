@@ -1,0 +1,48 @@
+// One run as `aerosens run` sets it up, for every front end that offers it (the command line, the
+// Python module): which estimator settings and which estimator model a run uses, the coefficient
+// errors applied to that model, the settling time, and the provenance that metrics.json records
+// (each config file with how it was chosen, its path and the hash study.json gives it).
+//
+//   estimator settings: the request's file, else the scenario's `estimator:`, else the built-in
+//                       defaults;
+//   estimator model:    the request's aircraft file, else the scenario's `estimator_aircraft:`,
+//                       else the scenario's truth aircraft (its file, or the mapping inline);
+//   errors:             "CL0=+0.05", "CD0=-10%" (core/evaluation/model_error.h), in order.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/aircraft/aircraft.h"
+#include "core/estimation/estimator_options.h"
+#include "core/evaluation/evaluate.h"
+#include "core/metrics/metrics.h"
+#include "core/sim/scenario.h"
+
+namespace aerosens::sweeps {
+
+struct RunRequest {
+  std::filesystem::path scenario;
+  std::filesystem::path estimator;           // "" : see the header comment
+  std::filesystem::path estimator_aircraft;  // "" : see the header comment
+  std::vector<std::string> errors;
+  double settling_time_s = MetricsOptions{}.settling_time_s;  // s
+  std::uint64_t seed = 1;
+};
+
+struct RunSetup {
+  Scenario scenario;
+  EstimatorOptions options;
+  Aircraft aircraft;       // the estimator's model, errors applied
+  std::string model_note;  // e.g. "the truth model (study flying wing) with CL0=+0.05"
+  MetricsOptions metrics;
+  RunProvenance provenance;  // complete but for nothing: ready for RunResultToJson
+};
+
+// InputError on bad input (a config's file:line, an unknown coefficient, a settling time not less
+// than the flight's duration).
+RunSetup PrepareRun(const RunRequest& request);
+
+}  // namespace aerosens::sweeps
