@@ -45,10 +45,10 @@ using L = FlightLog;
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
-constexpr double kMaxRate = 35.0;       // rad/s, about 2000 deg/s (a gyro's full range)
+constexpr double kMaxRate = 35.0;           // rad/s, about 2000 deg/s (a gyro's full range)
 constexpr double kMaxAccel = 50 * 9.80665;  // m/s^2, 50 g
-constexpr double kMaxGnssSpeed = 500.0;  // m/s, per component (GNSS receivers' velocity limit)
-constexpr double kMaxAirspeed = 200.0;   // m/s
+constexpr double kMaxGnssSpeed = 500.0;     // m/s, per component (GNSS receivers' velocity limit)
+constexpr double kMaxAirspeed = 200.0;      // m/s
 
 // The schema. Names carry the unit; keep them stable (docs/file-formats.md). The bounds are the
 // table "Physical bounds" of docs/file-formats.md.
@@ -62,22 +62,22 @@ const std::array kColumns = {
     ColumnDef{"ins_ax_m_s2", G::kIns, &Get<&L::ins, &InsStream::ax>, -kMaxAccel, kMaxAccel},
     ColumnDef{"ins_ay_m_s2", G::kIns, &Get<&L::ins, &InsStream::ay>, -kMaxAccel, kMaxAccel},
     ColumnDef{"ins_az_m_s2", G::kIns, &Get<&L::ins, &InsStream::az>, -kMaxAccel, kMaxAccel},
-    ColumnDef{"gnss_vn_m_s", G::kGnss, &Get<&L::gnss, &GnssStream::vn>,
-              -kMaxGnssSpeed, kMaxGnssSpeed},
-    ColumnDef{"gnss_ve_m_s", G::kGnss, &Get<&L::gnss, &GnssStream::ve>,
-              -kMaxGnssSpeed, kMaxGnssSpeed},
-    ColumnDef{"gnss_vd_m_s", G::kGnss, &Get<&L::gnss, &GnssStream::vd>,
-              -kMaxGnssSpeed, kMaxGnssSpeed},
+    ColumnDef{"gnss_vn_m_s", G::kGnss, &Get<&L::gnss, &GnssStream::vn>, -kMaxGnssSpeed,
+              kMaxGnssSpeed},
+    ColumnDef{"gnss_ve_m_s", G::kGnss, &Get<&L::gnss, &GnssStream::ve>, -kMaxGnssSpeed,
+              kMaxGnssSpeed},
+    ColumnDef{"gnss_vd_m_s", G::kGnss, &Get<&L::gnss, &GnssStream::vd>, -kMaxGnssSpeed,
+              kMaxGnssSpeed},
     ColumnDef{"tas_m_s", G::kAirspeed, &Get<&L::airspeed, &AirspeedStream::v>, 0.0, kMaxAirspeed},
     ColumnDef{"ctrl_delta_a_rad", G::kControls, &Get<&L::controls, &ControlStream::delta_a>,
               -kHalfPi, kHalfPi},
     ColumnDef{"ctrl_delta_e_rad", G::kControls, &Get<&L::controls, &ControlStream::delta_e>,
               -kHalfPi, kHalfPi},
     ColumnDef{"ctrl_delta_p", G::kControls, &Get<&L::controls, &ControlStream::delta_p>, 0.0, 1.0},
-    ColumnDef{"vane_alpha_rad", G::kVanes, &Get<&L::vanes, &VaneStream::alpha>,
-              -std::numbers::pi, std::numbers::pi},
-    ColumnDef{"vane_beta_rad", G::kVanes, &Get<&L::vanes, &VaneStream::beta>,
-              -std::numbers::pi, std::numbers::pi},
+    ColumnDef{"vane_alpha_rad", G::kVanes, &Get<&L::vanes, &VaneStream::alpha>, -std::numbers::pi,
+              std::numbers::pi},
+    ColumnDef{"vane_beta_rad", G::kVanes, &Get<&L::vanes, &VaneStream::beta>, -std::numbers::pi,
+              std::numbers::pi},
     ColumnDef{"true_pn_m", G::kTruth, &Get<&L::truth, &TruthStream::pn>},
     ColumnDef{"true_pe_m", G::kTruth, &Get<&L::truth, &TruthStream::pe>},
     ColumnDef{"true_pd_m", G::kTruth, &Get<&L::truth, &TruthStream::pd>},
@@ -423,11 +423,10 @@ FlightLog ReadFlightLogCsv(std::istream& in, const std::string& origin,
         if (v < def.lo || v > def.hi) {
           // A reader that skips and counts non-finite samples (the fit) skips these too.
           if (!options.allow_non_finite_samples) {
-            csv.Fail(gc.csv[j], "value " + csv.Cell(gc.csv[j]) +
-                                    " is outside the physical bounds [" + FormatDouble(def.lo) +
-                                    ", " + FormatDouble(def.hi) + "] of column '" +
-                                    std::string(def.name) +
-                                    "' (docs/file-formats.md, \"Physical bounds\")");
+            csv.Fail(gc.csv[j],
+                     "value " + csv.Cell(gc.csv[j]) + " is outside the physical bounds [" +
+                         FormatDouble(def.lo) + ", " + FormatDouble(def.hi) + "] of column '" +
+                         std::string(def.name) + "' (docs/file-formats.md, \"Physical bounds\")");
           }
           v = std::numeric_limits<double>::quiet_NaN();
         }
@@ -439,8 +438,27 @@ FlightLog ReadFlightLogCsv(std::istream& in, const std::string& origin,
   return log;
 }
 
-FlightLog ReadFlightLogCsv(const std::filesystem::path& path,
-                           const FlightLogReadOptions& options) {
+void ApplyPhysicalBounds(FlightLog* log, const std::string& origin,
+                         const FlightLogReadOptions& options) {
+  for (const ColumnDef& def : kColumns) {
+    if (def.lo == -kUnbounded && def.hi == kUnbounded) continue;
+    std::vector<double>& values = def.get(*log);
+    const std::vector<double>& t = GroupTime(*log, def.group);
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (!(values[i] < def.lo || values[i] > def.hi)) continue;
+      if (!options.allow_non_finite_samples) {
+        throw InputError(
+            origin + ": column '" + std::string(def.name) + "', sample " + std::to_string(i + 1) +
+            (i < t.size() ? " (t = " + FormatDouble(t[i]) + " s)" : std::string()) + ": value " +
+            FormatDouble(values[i]) + " is outside the physical bounds [" + FormatDouble(def.lo) +
+            ", " + FormatDouble(def.hi) + "] (docs/file-formats.md, \"Physical bounds\")");
+      }
+      values[i] = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+}
+
+FlightLog ReadFlightLogCsv(const std::filesystem::path& path, const FlightLogReadOptions& options) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path.string() + ": file not found");
   if (std::filesystem::is_directory(path, ec))

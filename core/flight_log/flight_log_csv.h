@@ -63,6 +63,12 @@ struct FlightLogReadOptions {
   bool allow_non_finite_samples = false;
 };
 
+// The physical-bounds check of the CSV reader for a log made another way (a converted ULog): a
+// sample outside its column's bounds is an InputError naming `origin`, the column, the sample's
+// index and time, or, with allow_non_finite_samples, becomes nan.
+void ApplyPhysicalBounds(FlightLog* log, const std::string& origin,
+                         const FlightLogReadOptions& options = {});
+
 // Strict readers; `origin` names the source in errors.
 FlightLog ReadFlightLogCsv(std::istream& in, const std::string& origin,
                            const FlightLogReadOptions& options = {});

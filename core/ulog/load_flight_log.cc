@@ -33,7 +33,9 @@ FlightLog LoadFlightLog(const std::filesystem::path& path, const std::filesystem
   std::vector<std::string> local;
   std::vector<std::string>* out = notes != nullptr ? notes : &local;
   for (const std::string& w : ulog.warnings()) out->push_back("warning: " + w);
-  return ConvertUlogToFlightLog(ulog, map, out);
+  FlightLog log = ConvertUlogToFlightLog(ulog, map, out);
+  ApplyPhysicalBounds(&log, path.string(), csv_options);
+  return log;
 }
 
 }  // namespace aerosens

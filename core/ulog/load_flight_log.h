@@ -18,7 +18,8 @@ bool IsUlogFile(const std::filesystem::path& path);
 
 // InputError on unreadable or bad input (naming the file and the offset, line, topic or field).
 // `notes`, when given, receives the ULog conversion notes and reader warnings (nothing for a CSV).
-// `csv_options` applies to a CSV log.
+// `csv_options` applies to a CSV log, and to the physical bounds of a converted ULog (the same
+// bounds as the CSV reader's: ApplyPhysicalBounds).
 FlightLog LoadFlightLog(const std::filesystem::path& path,
                         const std::filesystem::path& ulog_map = {},
                         std::vector<std::string>* notes = nullptr,

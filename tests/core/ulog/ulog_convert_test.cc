@@ -52,6 +52,7 @@ struct LogOptions {
   bool controls_0 = false;  // PX4 <= 1.13 actuator_controls_0
   bool airspeed = true;
   bool wind = true;
+  bool airspeed_spike = false;  // one true airspeed of 1e30 m/s (a corrupt sample) at t = 1.004 s
 };
 
 // Rates at 100 Hz, attitude at 50 Hz (offset 3 ms), accelerometer at 100 Hz (offset 1 ms), GNSS at
@@ -138,7 +139,10 @@ UlogWriter SyntheticLog(const LogOptions& o = {}) {
       w.Data(3, Packer().U64(Us(t + 0.002)).F32(15.0f).F32(-2.0f + 0.1f * k).F32(0.5f).Bool(valid));
     }
     if (o.airspeed && k % 5 == 0)
-      w.Data(4, Packer().U64(Us(t + 0.004)).F32(16.0f).F32(16.5f + 0.01f * k));
+      w.Data(4, Packer()
+                    .U64(Us(t + 0.004))
+                    .F32(16.0f)
+                    .F32(o.airspeed_spike && k == 100 ? 1e30f : 16.5f + 0.01f * k));
     if (o.wind && k % 20 == 0) w.Data(8, Packer().U64(Us(t + 0.005)).F32(3.0f).F32(-1.5f));
     if (k % 10 == 5) w.Data(9, Packer().U64(Us(t)).F32(100.0f + 0.1f * k).F32(1.1f + 0.001f * k));
   }
@@ -328,6 +332,32 @@ TEST(UlogConvert, LoadFlightLogReadsULogAndCsv) {
   EXPECT_EQ(from_csv.autopilot_wind.t, from_ulog.autopilot_wind.t);
   EXPECT_EQ(from_csv.autopilot_wind.we, from_ulog.autopilot_wind.we);
   EXPECT_EQ(from_csv.metadata.at("ulog_t0_us"), std::to_string(kT0));
+
+  // A ULog sample outside the physical bounds is refused as the CSV reader refuses it, naming the
+  // column, the sample and its time; the lenient reading of the fit makes it nan.
+  const std::filesystem::path spiked = dir / "spike.ulg";
+  {
+    LogOptions o;
+    o.airspeed_spike = true;
+    const UlogWriter w = SyntheticLog(o);
+    std::ofstream out(spiked, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(w.bytes().data()),
+              static_cast<std::streamsize>(w.size()));
+  }
+  try {
+    LoadFlightLog(spiked);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.find(spiked.string() + ": column 'tas_m_s', sample 21 (t = 1.004 s): value 1"), 0u)
+        << m;
+    EXPECT_NE(m.find("e+30 is outside the physical bounds [0, 200]"), std::string::npos) << m;
+  }
+  FlightLogReadOptions lenient;
+  lenient.allow_non_finite_samples = true;
+  const FlightLog lenient_log = LoadFlightLog(spiked, {}, nullptr, lenient);
+  EXPECT_TRUE(std::isnan(lenient_log.airspeed.v[20]));
+  EXPECT_FALSE(std::isnan(lenient_log.airspeed.v[19]));
 
   // A .ulg that is not ULog is refused as such.
   const std::filesystem::path fake = dir / "fake.ulg";
