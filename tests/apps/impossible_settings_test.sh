@@ -3,27 +3,7 @@
 # refused with exit 2 naming the file, line and key (sweep) or the option (run), instead of every
 # run ending no_data with exit 0; a sweep in which every row failed exits 1 with the reasons.
 # Usage: impossible_settings_test.sh AEROSENS_BINARY SOURCE_DIR WORK_DIR
-set -u
-bin=$1
-src=$2
-work=$3
-rm -rf "$work"
-mkdir -p "$work"
-fail() {
-  echo "FAIL: $*"
-  exit 1
-}
-expect() {  # expect NAME CODE TEXT ARGS...: exit CODE and TEXT in stderr
-  name=$1
-  code=$2
-  text=$3
-  shift 3
-  "$bin" "$@" > "$work/$name.out" 2> "$work/$name.err"
-  rc=$?
-  [ $rc -eq "$code" ] || fail "$name: exit $rc, expected $code: $(cat "$work/$name.err")"
-  grep -qF -- "$text" "$work/$name.err" ||
-    fail "$name: expected '$text' in: $(cat "$work/$name.err")"
-}
+. "$(dirname "$0")/common.sh"
 study() {  # study FILE SCENARIO LINE5 MORE...: line 5 is LINE5 (settling_time_s when given)
   file=$1
   shift

@@ -3,16 +3,7 @@
 # column, exit 2, instead of being estimated (the EKF diverged, the direct calculation printed a
 # 300-digit mean wind). `fit` reads it as nan and skips it (tests/identification covers that).
 # Usage: log_bounds_test.sh AEROSENS_BINARY SOURCE_DIR WORK_DIR
-set -u
-bin=$1
-src=$2
-work=$3
-rm -rf "$work"
-mkdir -p "$work"
-fail() {
-  echo "FAIL: $*"
-  exit 1
-}
+. "$(dirname "$0")/common.sh"
 cat > "$work/scenario.yaml" <<YAML
 format_version: 1
 name: short

@@ -4,26 +4,7 @@
 # byte-order mark in a CSV log is named; a missing aircraft file names the scenario line that
 # refers to it.
 # Usage: messages_test.sh AEROSENS_BINARY SOURCE_DIR WORK_DIR
-set -u
-bin=$1
-src=$2
-work=$3
-rm -rf "$work"
-mkdir -p "$work"
-fail() {
-  echo "FAIL: $*"
-  exit 1
-}
-expect() {  # expect NAME TEXT ARGS...: exit 2 and TEXT in stderr
-  name=$1
-  text=$2
-  shift 2
-  "$bin" "$@" > "$work/$name.out" 2> "$work/$name.err"
-  rc=$?
-  [ $rc -eq 2 ] || fail "$name: exit $rc, expected 2: $(cat "$work/$name.err")"
-  grep -qF -- "$text" "$work/$name.err" ||
-    fail "$name: expected '$text' in: $(cat "$work/$name.err")"
-}
+. "$(dirname "$0")/common.sh"
 
 scenario() {  # scenario FILE AIRCRAFT: line 3 holds aircraft
   cat > "$1" <<YAML
@@ -45,39 +26,41 @@ scenario "$work/good.yaml" "$src/configs/aircraft/study_flying_wing.yaml"
 
 # A misspelt factor: the nearest coefficient, and no example key that does not exist.
 study "$work/s_clo.yaml" "  - {name: CLO, levels: [0.1]}"
-expect factor "unknown factor 'CLO' (did you mean 'CL0'?)" sweep "$work/s_clo.yaml" -o "$work/o1"
+expect factor 2 "unknown factor 'CLO' (did you mean 'CL0'?)" sweep "$work/s_clo.yaml" -o "$work/o1"
 grep -q "q_wind_m_s2" "$work/factor.err" && fail "factor: suggests a key that does not exist"
 # A misspelt estimator key path (absolute mode needs the key in the file): the nearest real key.
 study "$work/s_path.yaml" \
   "  - {name: q, target: estimator.ekf.process_noise.wind_dd_m_s2, levels: [0.1]}"
-expect factor_path "(did you mean 'ekf.process_noise.wind_d_m_s2'?)" \
+expect factor_path 2 "(did you mean 'ekf.process_noise.wind_d_m_s2'?)" \
   sweep "$work/s_path.yaml" -o "$work/o2"
 
-# A typo CLO for CL0 in an aircraft (line 32): an unknown key with the near match, not CL0
+# A typo CLO for CL0 in an aircraft (the line grep finds): an unknown key with the near match, not CL0
 # missing.
 sed 's/^    CL0: /    CLO: /' "$src/configs/aircraft/study_flying_wing.yaml" > "$work/typo.yaml"
-grep -n '^    CLO: ' "$work/typo.yaml" | grep -q '^32:' || fail "typo.yaml: CLO not on line 32"
+clo_line=$(grep -n '^    CLO: ' "$work/typo.yaml" | cut -d: -f1)
+[ -n "$clo_line" ] || fail "typo.yaml: no CLO line"
 scenario "$work/typo_scenario.yaml" typo.yaml
-expect aircraft_typo \
-  "$work/typo.yaml:32: unknown key 'aero.coefficients.CLO' (did you mean 'CL0'?)" \
+expect aircraft_typo 2 \
+  "$work/typo.yaml:$clo_line: unknown key 'aero.coefficients.CLO' (did you mean 'CL0'?)" \
   run "$work/typo_scenario.yaml" --settling-time 1
 grep -q "missing required key" "$work/aircraft_typo.err" &&
   fail "aircraft_typo: reported as missing"
 # And a misspelt top-level key.
 sed 's/^mass_kg: /mas_kg: /' "$src/configs/aircraft/study_flying_wing.yaml" > "$work/mass.yaml"
+mas_line=$(grep -n '^mas_kg: ' "$work/mass.yaml" | cut -d: -f1)
 scenario "$work/mass_scenario.yaml" mass.yaml
-expect aircraft_mass "$work/mass.yaml:12: unknown key 'mas_kg' (did you mean 'mass_kg'?)" \
+expect aircraft_mass 2 "$work/mass.yaml:$mas_line: unknown key 'mas_kg' (did you mean 'mass_kg'?)" \
   run "$work/mass_scenario.yaml" --settling-time 1
 
 # A missing aircraft file: the scenario's line 3 that names it.
 scenario "$work/missing.yaml" no_such_aircraft.yaml
-expect missing_run \
+expect missing_run 2 \
   "$work/missing.yaml:3: key 'aircraft': file not found: $work/no_such_aircraft.yaml" \
   run "$work/missing.yaml"
 printf 'format_version: 1\nname: m\nscenario: missing.yaml\nsettling_time_s: 1\n' \
   > "$work/s_missing.yaml"
 printf 'design: {type: oat}\n' >> "$work/s_missing.yaml"
-expect missing_sweep "$work/missing.yaml:3: key 'aircraft': file not found" \
+expect missing_sweep 2 "$work/missing.yaml:3: key 'aircraft': file not found" \
   sweep "$work/s_missing.yaml" -o "$work/o3"
 
 # A UTF-8 byte-order mark before the first line of a CSV log.
@@ -85,5 +68,5 @@ expect missing_sweep "$work/missing.yaml:3: key 'aircraft': file not found" \
   fail "simulate: $(cat "$work/sim.err")"
 printf '\357\273\277' > "$work/bom.csv"
 cat "$work/log.csv" >> "$work/bom.csv"
-expect bom "$work/bom.csv:1: the file starts with a UTF-8 byte-order mark" estimate "$work/bom.csv"
+expect bom 2 "$work/bom.csv:1: the file starts with a UTF-8 byte-order mark" estimate "$work/bom.csv"
 echo "ok"

@@ -6,27 +6,7 @@
 # file goes, and a file-size limit (prlimit --fsize, which binds root too; skipped with a message
 # when prlimit is not installed).
 # Usage: output_failure_test.sh AEROSENS_BINARY SOURCE_DIR WORK_DIR
-set -u
-bin=$1
-src=$2
-work=$3
-rm -rf "$work"
-mkdir -p "$work"
-fail() {
-  echo "FAIL: $*"
-  exit 1
-}
-expect() {  # expect NAME CODE TEXT ARGS...: exit CODE and TEXT in stderr
-  name=$1
-  code=$2
-  text=$3
-  shift 3
-  "$bin" "$@" > "$work/$name.out" 2> "$work/$name.err"
-  rc=$?
-  [ $rc -eq "$code" ] || fail "$name: exit $rc, expected $code: $(cat "$work/$name.err")"
-  grep -qF -- "$text" "$work/$name.err" ||
-    fail "$name: expected '$text' in: $(cat "$work/$name.err")"
-}
+. "$(dirname "$0")/common.sh"
 no_temporaries() {  # no_temporaries DIR: no *.tmp.* file left behind
   left=$(find "$1" -name '*.tmp.*' 2> /dev/null)
   [ -z "$left" ] || fail "temporary files left: $left"

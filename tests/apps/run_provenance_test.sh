@@ -3,16 +3,7 @@
 # values, the estimator aircraft and estimator config (path and the content hash study.json gives
 # the same file), the settling time, the seed and the version.
 # Usage: run_provenance_test.sh AEROSENS_BINARY SOURCE_DIR WORK_DIR
-set -u
-bin=$1
-src=$2
-work=$3
-rm -rf "$work"
-mkdir -p "$work"
-fail() {
-  echo "FAIL: $*"
-  exit 1
-}
+. "$(dirname "$0")/common.sh"
 cp "$src/configs/estimators/default.yaml" "$work/est.yaml"
 cp "$src/configs/aircraft/skywalker_x8.yaml" "$work/model.yaml"
 cat > "$work/scenario.yaml" <<YAML

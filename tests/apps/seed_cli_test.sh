@@ -3,16 +3,7 @@
 # CLI11 would read -1 into an unsigned seed as 2^64-1, and `fit` took any negative value for
 # "not given" and used the config's seed.
 # Usage: seed_cli_test.sh AEROSENS_BINARY SOURCE_DIR WORK_DIR
-set -u
-bin=$1
-src=$2
-work=$3
-rm -rf "$work"
-mkdir -p "$work"
-fail() {
-  echo "FAIL: $*"
-  exit 1
-}
+. "$(dirname "$0")/common.sh"
 
 check() {  # check NAME ARGS...: exit 2 and a message naming --seed, nothing written
   name=$1

@@ -1,0 +1,24 @@
+# The shared start of the command-line tests, sourced first by each (`. "$(dirname "$0")/common.sh"`)
+# with the test's own arguments: AEROSENS_BINARY SOURCE_DIR WORK_DIR. Sets bin, src and work (made
+# fresh and empty) and defines fail and expect.
+set -u
+bin=$1
+src=$2
+work=$3
+rm -rf "$work"
+mkdir -p "$work"
+fail() {
+  echo "FAIL: $*"
+  exit 1
+}
+expect() {  # expect NAME CODE TEXT ARGS...: `aerosens ARGS...` exits CODE with TEXT in stderr
+  name=$1
+  code=$2
+  text=$3
+  shift 3
+  "$bin" "$@" > "$work/$name.out" 2> "$work/$name.err"
+  rc=$?
+  [ $rc -eq "$code" ] || fail "$name: exit $rc, expected $code: $(cat "$work/$name.err")"
+  grep -qF -- "$text" "$work/$name.err" ||
+    fail "$name: expected '$text' in: $(cat "$work/$name.err")"
+}
