@@ -135,6 +135,7 @@ class ReportBuilder {
   void StudySummary();
   void Failures();
   void PointStatistics();
+  void References();
   void Oat();
   void Tornado();
   void Grid();
@@ -358,6 +359,72 @@ void ReportBuilder::Failures() {
                  EstimatorLabel(f.estimator), f.status, f.reason});
   }
   EmitTable(rows, "failed_rows");
+}
+
+void ReportBuilder::References() {
+  Heading(2, "Comparison with published values");
+  Paragraph(
+      "The published values of the spec's `reference:` block beside this study's mean (with " +
+      Ci() +
+      " over seeds) at the matching design point: the named scenario, the named factors "
+      "at the given levels, every other factor at its nominal value. Ratio: this study's "
+      "mean over the published value.");
+  Table t("This study against published values");
+  t.AddColumn("source");
+  t.AddColumn("point");
+  t.AddColumn("estimator");
+  t.AddColumn("metric");
+  t.AddColumn("published", "", NumberFormat::General(4));
+  t.AddColumn("this study", "", NumberFormat::General(4));
+  t.AddColumn("CI low", "", NumberFormat::General(4));
+  t.AddColumn("CI high", "", NumberFormat::General(4));
+  t.AddColumn("ratio", "", NumberFormat::Fixed(2));
+  std::size_t unmatched = 0;
+  for (const ReferenceInfo& r : s_.info.references) {
+    std::string point = r.scenario.empty() ? "" : r.scenario;
+    for (const auto& [name, level] : r.factors)
+      point += (point.empty() ? "" : ", ") + name + " = " + FormatDouble(level);
+    if (point.empty()) point = "nominal";
+    const PointStats* match = nullptr;
+    for (const PointStats& p : s_.summary) {
+      if (p.estimator != r.estimator || (!r.scenario.empty() && p.scenario != r.scenario)) continue;
+      bool ok = true;
+      for (std::size_t f = 0; f < s_.factor_columns.size() && ok; ++f) {
+        const std::string& name = s_.factor_columns[f];
+        double want = kNaN;
+        for (const auto& [n, level] : r.factors) {
+          if (n == name) want = level;
+        }
+        if (std::isnan(want)) {
+          const StudyFactorInfo* info = FindFactor(s_.info, name);
+          want = info ? info->nominal : kNaN;
+        }
+        if (std::isnan(want)) continue;  // no nominal value (mode value): any level
+        ok = std::abs(p.factor_values[f] - want) <= 1e-9 * std::max(1.0, std::abs(want));
+      }
+      if (ok) {
+        match = &p;
+        break;
+      }
+    }
+    const MetricDescription d = DescribeMetric(r.metric);
+    const std::string metric = d.label + (d.unit.empty() ? "" : " (" + d.unit + ")");
+    if (match == nullptr || !match->metrics.count(r.metric)) {
+      ++unmatched;
+      t.AddRow({r.citation, point, EstimatorLabel(r.estimator), metric, r.value, TableCell(),
+                TableCell(), TableCell(), TableCell()});
+      continue;
+    }
+    const MetricStats& st = match->metrics.at(r.metric);
+    t.AddRow({r.citation, point, EstimatorLabel(r.estimator), metric, r.value, st.mean, st.ci_low,
+              st.ci_high, st.mean / r.value});
+  }
+  EmitTable(t, "reference");
+  if (unmatched > 0) {
+    Paragraph("**No matching design point** for " + std::to_string(unmatched) +
+              " published value(s) (empty cells): the study does not fly that scenario and those "
+              "factor levels.");
+  }
 }
 
 void ReportBuilder::PointStatistics() {
@@ -1164,6 +1231,10 @@ ReportSummary ReportBuilder::Build() {
   StudySummary();
   Failures();
   PointStatistics();
+  if (!info.references.empty()) {
+    References();
+    sections.push_back("Comparison with published values");
+  }
   if (info.design_type == "oat") {
     Oat();
     Tornado();

@@ -427,6 +427,26 @@ StudyInfo ReadStudyJson(const std::filesystem::path& path) {
     f.nominal = j.Double(factors[i], "nominal", at + ".nominal", false);
     info.factors.push_back(std::move(f));
   }
+  if (const YAML::Node refs = j.Child(root, "reference", "reference", false); refs) {
+    if (!refs.IsSequence()) j.Fail("reference", "expected a list");
+    for (std::size_t i = 0; i < refs.size(); ++i) {
+      const std::string at = "reference[" + std::to_string(i) + "]";
+      ReferenceInfo r;
+      r.citation = j.String(refs[i], "citation", at + ".citation");
+      r.scenario = j.String(refs[i], "scenario", at + ".scenario", false);
+      r.estimator = j.String(refs[i], "estimator", at + ".estimator");
+      r.metric = j.String(refs[i], "metric", at + ".metric");
+      r.value = j.Double(refs[i], "value", at + ".value");
+      if (const YAML::Node f = j.Child(refs[i], "factors", at + ".factors", false);
+          f && f.IsMap()) {
+        for (const auto& kv : f) {
+          const std::string name = kv.first.Scalar();
+          r.factors.emplace_back(name, j.Double(f, name, at + ".factors." + name));
+        }
+      }
+      info.references.push_back(std::move(r));
+    }
+  }
   info.estimators = j.Strings(root, "estimators", "estimators");
   info.metrics = j.Strings(root, "metrics", "metrics");
   if (info.estimators.empty()) j.Fail("estimators", "empty");

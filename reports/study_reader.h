@@ -31,6 +31,13 @@ struct StudyFactorInfo {
   double nominal = 0.0;  // NaN when none (null)
 };
 
+// A published value of study.json's "reference" (the spec's `reference:` block).
+struct ReferenceInfo {
+  std::string citation, scenario, estimator, metric;
+  std::vector<std::pair<std::string, double>> factors;  // factor -> level
+  double value = 0.0;
+};
+
 // study.json.
 struct StudyInfo {
   int format_version = 0;
@@ -54,6 +61,7 @@ struct StudyInfo {
   std::string start_time, end_time;
   std::uint64_t runs_total = 0, runs_done = 0, runs_failed = 0, rows_failed = 0;
   std::optional<double> wall_s;  // s
+  std::vector<ReferenceInfo> references;
 };
 
 // Mean, standard deviation and confidence interval of one metric over the ok seeds of a point.

@@ -78,7 +78,6 @@ void WriteDesignCsv(const StudyPlan& plan, const std::filesystem::path& path) {
   WriteFileAtomically(path, text);
 }
 
-
 Counts CountResults(const std::filesystem::path& path) {
   Counts c;
   std::ifstream in(path);
@@ -179,6 +178,22 @@ void WriteStudyJson(const StudyPlan& plan, const StudyProvenance& prov, const St
   j.Key("estimators").BeginArray(true);
   for (const auto& e : plan.estimators) j.Value(e);
   j.EndArray();
+  if (!prov.references.empty()) {
+    j.Key("reference").BeginArray();
+    for (const auto& r : prov.references) {
+      j.BeginObject();
+      j.Field("citation", r.citation);
+      j.Field("scenario", r.scenario);
+      j.Key("factors").BeginObject();
+      for (const auto& [name, level] : r.factors) j.Field(name, level);
+      j.EndObject();
+      j.Field("estimator", r.estimator);
+      j.Field("metric", r.metric);
+      j.Field("value", r.value);
+      j.EndObject();
+    }
+    j.EndArray();
+  }
   j.Key("metrics").BeginArray(true);
   for (const auto& m : plan.metrics) j.Value(m);
   j.EndArray();
@@ -280,10 +295,10 @@ std::string CheckSameStudy(const std::map<std::string, std::string>& expected,
   for (const auto& kv : identity) {
     const std::string key = kv.first.as<std::string>();
     if (!expected.count(key)) {
-      const std::string hint =
-          key == "shard" ? "; it is a shard directory: resume it with --shard " +
-                               kv.second.as<std::string>("K/N")
-                         : "; use another output directory";
+      const std::string hint = key == "shard"
+                                   ? "; it is a shard directory: resume it with --shard " +
+                                         kv.second.as<std::string>("K/N")
+                                   : "; use another output directory";
       throw InputError(dir.string() + " holds a different study: it records " + key +
                        " which this run does not use" + hint + " (nothing was changed)");
     }
@@ -439,9 +454,7 @@ GroupRunner::Stats GroupRunner::stats() const {
   return s;
 }
 
-int ResolveThreads(int threads) {
-  return threads > 0 ? threads : tbb::info::default_concurrency();
-}
+int ResolveThreads(int threads) { return threads > 0 ? threads : tbb::info::default_concurrency(); }
 
 void RunPulledGroups(int threads, const std::function<bool(WorkGroup*)>& next,
                      const std::function<void(const WorkGroup&)>& process) {
@@ -486,17 +499,20 @@ struct SweepSession::State {
   std::chrono::steady_clock::time_point t_start;
   std::unique_ptr<ResultStore> store;
   std::unique_ptr<Progress> progress;
-  mutable std::mutex mutex;       // guards the fields below and study.json writes
-  std::vector<char> in_scope;     // per run_id
-  std::vector<char> done;         // per run_id
-  std::uint64_t done_count = 0;   // in scope, resumed included
+  mutable std::mutex mutex;      // guards the fields below and study.json writes
+  std::vector<char> in_scope;    // per run_id
+  std::vector<char> done;        // per run_id
+  std::uint64_t done_count = 0;  // in scope, resumed included
   std::uint64_t executed = 0;
   std::vector<RankRecord> ranks;
 };
 
 SweepSession::SweepSession(const StudyPlan& plan, const StudyProvenance& provenance,
                            const EngineOptions& options, std::filesystem::path dir)
-    : plan_(plan), provenance_(provenance), options_(options), dir_(std::move(dir)),
+    : plan_(plan),
+      provenance_(provenance),
+      options_(options),
+      dir_(std::move(dir)),
       state_(std::make_unique<State>()) {
   State& st = *state_;
   st.t_start = std::chrono::steady_clock::now();
@@ -691,8 +707,8 @@ SweepSummary SweepSession::Finish(const GroupRunner::Stats& stats) {
   summary.runs_failed = counts.runs_failed;
   summary.rows_failed = counts.rows_failed;
   if (counts.runs != runs_in_scope_) {
-    throw JobError(results_path.string() + ": " + std::to_string(counts.runs) +
-                   " runs recorded, " + std::to_string(runs_in_scope_) + " expected");
+    throw JobError(results_path.string() + ": " + std::to_string(counts.runs) + " runs recorded, " +
+                   std::to_string(runs_in_scope_) + " expected");
   }
   summary.wall_s = SecondsSince(st.t_start);
   std::lock_guard<std::mutex> lock(st.mutex);
@@ -721,7 +737,8 @@ SweepSummary RunSweep(const StudyPlan& plan, const RunFunctions& functions,
         },
         [&](const WorkGroup& g) {
           try {
-            runner.Run(g, [&](RunRows&& rows) { session.Accept(std::move(rows)); }, cancelled);
+            runner.Run(
+                g, [&](RunRows&& rows) { session.Accept(std::move(rows)); }, cancelled);
           } catch (...) {
             cancelled = true;
             throw;

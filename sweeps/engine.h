@@ -64,6 +64,12 @@ struct StudyProvenance {
   };
   std::vector<Factor> factors;
   std::map<std::string, std::string> config_hashes;  // config file -> FNV-1a of its canonical tree
+  struct Reference {  // a published value to compare with (StudySpec::references)
+    std::string citation, scenario, estimator, metric;
+    std::vector<std::pair<std::string, double>> factors;
+    double value = 0.0;
+  };
+  std::vector<Reference> references;
 };
 
 struct EngineOptions {

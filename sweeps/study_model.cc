@@ -71,9 +71,9 @@ struct StudyModel::Impl {
   // A config tree that is parsed afresh from its file's text for every variant (ConfigText), so
   // that the strict parser's messages name the file and line of a bad value.
   struct Source {
-    ConfigText text;       // file "" and no text: an empty mapping (the built-in defaults)
-    std::string sub_key;   // the tree is this key of the file's mapping ("" for all of it)
-    std::string origin;    // the file as messages name it
+    ConfigText text;      // file "" and no text: an empty mapping (the built-in defaults)
+    std::string sub_key;  // the tree is this key of the file's mapping ("" for all of it)
+    std::string origin;   // the file as messages name it
     YAML::Node Tree() const {
       if (text.file.empty()) return YAML::Node(YAML::NodeType::Map);
       YAML::Node root = text.Parse();
@@ -117,8 +117,8 @@ void CheckSettlingTime(const StudySpec& spec, const Scenario& scenario,
   const std::string where =
       spec.source.string() +
       (spec.settling_time_line > 0 ? ":" + std::to_string(spec.settling_time_line) : "");
-  throw InputError(where + ": key 'settling_time_s': " + FormatDouble(spec.settling_time_s) +
-                   " s" + (spec.settling_time_line > 0 ? "" : " (the default)") +
+  throw InputError(where + ": key 'settling_time_s': " + FormatDouble(spec.settling_time_s) + " s" +
+                   (spec.settling_time_line > 0 ? "" : " (the default)") +
                    " is not less than the flight's duration (sim.duration_s = " +
                    FormatDouble(scenario.sim.duration_s) + " s in " + file.string() +
                    "): no sample would be left for the metrics and every run would end no_data");
@@ -506,6 +506,8 @@ StudyProvenance StudyModel::Provenance() const {
     case DesignType::kGrid:
       break;
   }
+  for (const ReferenceValue& r : spec_.references)
+    p.references.push_back({r.citation, r.scenario, r.estimator, r.metric, r.factors, r.value});
   p.design_parameters["replications"] = spec_.replications;
   p.design_parameters["confidence"] = spec_.analysis.confidence;
   p.design_parameters["bootstrap"] = spec_.analysis.bootstrap;

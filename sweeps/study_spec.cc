@@ -1,5 +1,6 @@
 #include "sweeps/study_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -414,6 +415,34 @@ StudySpec ParseStudySpec(const ConfigNode& root) {
       const std::string& name = s.design.across[i];
       if (!names.count(name)) items[i].Fail("", "'" + name + "' is not a factor of this study");
       if (!seen.insert(name).second) items[i].Fail("", "'" + name + "' listed twice");
+    }
+  }
+  if (root.Has("reference")) {
+    // reference: [{citation, estimator, metric, value, scenario?, factors?: {name: level}}]
+    for (const ConfigNode& item : root.Child("reference").Items()) {
+      ReferenceValue r;
+      r.line = item.line();
+      r.citation = item.RequireString("citation");
+      if (r.citation.empty()) item.Fail("citation", "must not be empty");
+      item.Read("scenario", &r.scenario);
+      r.estimator = item.RequireString("estimator");
+      if (std::find(s.estimators.begin(), s.estimators.end(), r.estimator) == s.estimators.end())
+        item.Fail("estimator", "'" + r.estimator + "' is not an estimator of this study");
+      r.metric = item.RequireString("metric");
+      if (std::find(s.metrics.begin(), s.metrics.end(), r.metric) == s.metrics.end())
+        item.Fail("metric", "'" + r.metric + "' is not a metric of this study");
+      r.value = item.RequireDouble("value");
+      if (auto factors = item.OptionalChild("factors")) {
+        for (const std::string& name : factors->Keys()) {
+          if (name == "scenario")
+            factors->Fail(name, "give the scenario as the reference's 'scenario: NAME'");
+          if (!names.count(name))
+            factors->Fail(name, "'" + name + "' is not a factor of this study");
+          r.factors.emplace_back(name, factors->RequireDouble(name));
+        }
+      }
+      item.CheckNoUnknownKeys();
+      s.references.push_back(std::move(r));
     }
   }
   if (s.factors.empty() && s.design.type != DesignType::kOat) {

@@ -78,6 +78,18 @@ struct AnalysisSpec {
   int bootstrap = 1000;      // bootstrap resamples (Morris mu*, Sobol indices)
 };
 
+// One published value to compare with (`reference:`): the mean of `metric` for `estimator` at the
+// design point of `scenario` (empty: any) whose factors named in `factors` take those values and
+// whose other factors are at their nominal values.
+struct ReferenceValue {
+  std::string citation;  // e.g. "Cheng et al., Table 3"
+  std::string scenario;
+  std::vector<std::pair<std::string, double>> factors;
+  std::string estimator, metric;
+  double value = 0.0;
+  int line = 0;
+};
+
 struct StudySpec {
   std::string name;
   std::string description;
@@ -95,6 +107,7 @@ struct StudySpec {
   std::vector<FactorSpec> factors;
   DesignSpec design;
   AnalysisSpec analysis;
+  std::vector<ReferenceValue> references;  // `reference:`, shown beside the study's means
 };
 
 StudySpec ParseStudySpec(const ConfigNode& node);

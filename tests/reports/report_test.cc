@@ -54,6 +54,7 @@ struct Fixture {
   std::string study = "tiny_study";
   std::string design = "oat";
   std::string design_extra;          // more "key": value pairs of "design"
+  std::string reference_json;        // "reference": [...] of study.json ("" for none)
   std::vector<std::string> factors;  // numeric factor columns
   std::string factors_json;          // the "factors" array of study.json
   std::vector<std::string> estimators = {"ekf", "ekf_amae"};
@@ -173,7 +174,9 @@ struct Fixture {
               factors_json +
               ",\n"
               "  \"estimators\": " +
-              list(estimators) + ",\n  \"metrics\": " + list(metrics) +
+              list(estimators) +
+              (reference_json.empty() ? "" : ",\n  \"reference\": " + reference_json) +
+              ",\n  \"metrics\": " + list(metrics) +
               ",\n"
               "  \"threads\": 2,\n  \"common_random_numbers\": true,\n"
               "  \"start_time\": \"2024-05-01T10:00:00Z\",\n  \"end_time\": "
@@ -410,6 +413,35 @@ TEST_F(ReportTest, OatStudyReport) {
   for (const auto& entry : fs::directory_iterator(study_)) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
   }
+}
+
+TEST_F(ReportTest, PublishedValuesBesideTheStudysMeans) {
+  // Two published values: the EKF's vertical RMSE at CL0 = +0.1 in the steady scenario (point 2),
+  // and one at a level the study does not fly (no match, empty cells).
+  Fixture f = OatFixture();
+  f.reference_json =
+      "[{\"citation\": \"Paper A (Table 3)\", \"scenario\": \"steady\", \"factors\": {\"CL0\": "
+      "0.1}, "
+      "\"estimator\": \"ekf\", \"metric\": \"rmse_vertical\", \"value\": 0.5},\n"
+      " {\"citation\": \"Paper B\", \"scenario\": \"\", \"factors\": {\"CL0\": 0.3}, "
+      "\"estimator\": \"ekf\", \"metric\": \"rmse_vertical\", \"value\": 0.7}]";
+  f.WriteTo(study_);
+  WriteOatAnalysis(f, study_);
+  ReportOptions options;
+  options.figures = false;
+  const fs::path report = root_ / "report";
+  WriteReport(study_, report, options);
+  const std::string md = ReadAll(report / "report.md");
+  EXPECT_NE(md.find("## Comparison with published values\n"), std::string::npos);
+  EXPECT_NE(md.find("**No matching design point** for 1 published value(s)"), std::string::npos);
+  const auto t = CsvRows(report / "tables" / "reference.csv");
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(t[1][0], "Paper A (Table 3)");
+  const double v = Value(2, "rmse_vertical", 2, 0);  // kOatMetrics[2] at point 2, the EKF
+  ExpectNear(t[1][t[1].size() - 4], v);
+  ExpectNear(t[1].back(), v / 0.5);
+  EXPECT_EQ(t[2].back(), "");
+  CheckLinks(report);
 }
 
 TEST_F(ReportTest, AFactorThatDoesNotReachAnEstimatorIsNamedNotDrawn) {

@@ -58,6 +58,40 @@ TEST(StudySpec, LevelsFromToStepAreTheWrittenDecimals) {
                                                     "ekf_offsets_amae"}));
 }
 
+TEST(StudySpec, ReferenceValuesAreParsedAndChecked) {
+  const StudySpec s = Parse(
+      "design: {type: oat}\nestimators: [ekf]\nfactors:\n  - {name: CL0, levels: [0, 0.1]}\n"
+      "reference:\n  - {citation: 'Paper A, Table 3', scenario: steady, factors: {CL0: 0.1},\n"
+      "     estimator: ekf, metric: rmse_vertical, value: 0.5}\n");
+  ASSERT_EQ(s.references.size(), 1u);
+  EXPECT_EQ(s.references[0].citation, "Paper A, Table 3");
+  EXPECT_EQ(s.references[0].scenario, "steady");
+  EXPECT_EQ(s.references[0].factors, (std::vector<std::pair<std::string, double>>{{"CL0", 0.1}}));
+  EXPECT_EQ(s.references[0].value, 0.5);
+  const std::string head =
+      "design: {type: oat}\nestimators: [ekf]\nfactors:\n"
+      "  - {name: CL0, levels: [0, 0.1]}\nreference:\n";
+  const std::string wrong_estimator =
+      ErrorOf(head + "  - {citation: A, estimator: direct, metric: rmse_vertical, value: 1}\n");
+  EXPECT_NE(wrong_estimator.find("study.yaml:8"), std::string::npos) << wrong_estimator;
+  EXPECT_NE(wrong_estimator.find("'direct' is not an estimator of this study"), std::string::npos)
+      << wrong_estimator;
+  EXPECT_NE(ErrorOf(head + "  - {citation: A, estimator: ekf, metric: rmse, value: 1}\n")
+                .find("'rmse' is not a metric of this study"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(head + "  - {citation: A, estimator: ekf, metric: rmse_vertical, value: 1, "
+                           "factors: {CD0: 0.1}}\n")
+                .find("'CD0' is not a factor of this study"),
+            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(head + "  - {citation: A, estimator: ekf, metric: rmse_vertical}\n").find("value"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf(head + "  - {citation: A, estimator: ekf, metric: rmse_vertical, value: 1, "
+                           "page: 4}\n")
+                .find("page"),
+            std::string::npos);
+}
+
 TEST(StudySpec, FactorTargets) {
   const StudySpec s = Parse(
       "design: {type: sobol, base_samples: 64}\n"
