@@ -97,8 +97,8 @@ int RunEstimate(const EstimateArgs& args) {
     const EstimateSeries& series = diag == &e.ekf_diagnostics ? e.ekf : e.ekf_offsets;
     if (series.status != "ok") continue;
     const double settling_s = MetricsOptions{}.settling_time_s;
-    const NisConsistency c = AssessNisConsistency(series.t, diag->nis, series.t.front() + settling_s,
-                                                  NisConsistencyOptions{});
+    const NisConsistency c = AssessNisConsistency(
+        series.t, diag->nis, series.t.front() + settling_s, NisConsistencyOptions{});
     std::printf("%-16s consistency %s (NIS ratios after the first %.0f s:", name, c.verdict.c_str(),
                 settling_s);
     for (int s = 0; s < kNumEkfSensors; ++s) {

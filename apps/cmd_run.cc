@@ -109,7 +109,8 @@ void PrintMarkdown(const RunResult& r, const std::string& model_note, double set
       it != r.estimators.end() && it->second.status == "ok") {
     const WindMetrics& m = it->second;
     std::printf(
-        "\nCoefficient offsets of ekf_offsets (mean after settling +- final 1-sigma; sigma over the "
+        "\nCoefficient offsets of ekf_offsets (mean after settling +- final 1-sigma; sigma over "
+        "the "
         "prior's;\ntrue offset = truth - estimator model):\n");
     for (const char* c : {"CL0", "CD0", "CLalpha", "Cm0", "CYbeta"}) {
       const std::string n = std::string("offset_") + c;
@@ -117,8 +118,9 @@ void PrintMarkdown(const RunResult& r, const std::string& model_note, double set
       const double v = m.*mean.field, sigma = m.*FindMetric(n + "_sigma")->field;
       if (!std::isfinite(v)) continue;
       const double ratio = m.*FindMetric(n + "_sigma_ratio")->field;
-      std::printf("- %s: %s +- %s (sigma / prior %s: %s); true %s\n", c, Num(v, mean.digits).c_str(),
-                  Num(sigma, mean.digits).c_str(), Num(ratio, 3).c_str(),
+      std::printf("- %s: %s +- %s (sigma / prior %s: %s); true %s\n", c,
+                  Num(v, mean.digits).c_str(), Num(sigma, mean.digits).c_str(),
+                  Num(ratio, 3).c_str(),
                   ratio < kOffsetLearnedSigmaRatio ? "learned"
                                                    : "not learned, the flight does not separate it",
                   Num(m.*FindMetric(n + "_true")->field, mean.digits).c_str());

@@ -46,7 +46,7 @@ struct SweepArgs {
   bool resume = false;
   bool no_crn = false;
   double progress_interval_s = 5.0;
-  std::string shard;           // "K/N" or empty
+  std::string shard;             // "K/N" or empty
   double rank_timeout_s = 60.0;  // s, MPI only
 };
 
@@ -67,8 +67,7 @@ void PrintResult(const SweepArgs& args, const sweeps::StudyPlan& plan,
                  const std::string& where) {
   const std::filesystem::path dir(args.output);
   std::printf("study         %s%s\n", plan.study_name.c_str(),
-              options.shard.enabled() ? (" (shard " + options.shard.ToString() + ")").c_str()
-                                      : "");
+              options.shard.enabled() ? (" (shard " + options.shard.ToString() + ")").c_str() : "");
   std::printf(
       "runs          %llu total: %llu run now, %llu kept from before; %llu failed (%llu rows)\n",
       static_cast<unsigned long long>(s.runs_total),
@@ -79,8 +78,8 @@ void PrintResult(const SweepArgs& args, const sweeps::StudyPlan& plan,
   std::printf(
       "time          %.2f s wall on %s (%llu truth flights simulated, %.2f s; estimators "
       "%.2f s, thread-seconds)\n",
-      s.wall_s, where.c_str(), static_cast<unsigned long long>(s.simulations),
-      s.simulate_thread_s, s.evaluate_thread_s);
+      s.wall_s, where.c_str(), static_cast<unsigned long long>(s.simulations), s.simulate_thread_s,
+      s.evaluate_thread_s);
   std::printf("results       %s\n", (dir / "results.csv").string().c_str());
   if (options.shard.enabled()) {
     std::printf("next          when all %d shards are done: aerosens merge DIR... -o OUT\n",
@@ -189,25 +188,24 @@ int RunMpiSweep(const SweepArgs& args) {
     return all;
   }
   if (mpi.rank() == 0) {
-    std::fprintf(stderr,
-                 "sweep: study '%s': %zu design points x %zu seeds = %llu runs%s on %d MPI "
-                 "ranks (%s each)%s\n",
-                 plan.study_name.c_str(), plan.num_points(), plan.replications(),
-                 static_cast<unsigned long long>(plan.num_runs()),
-                 options.shard.enabled() ? (", shard " + options.shard.ToString()).c_str() : "",
-                 mpi.size(),
-                 args.threads > 0 ? (std::to_string(args.threads) + " threads").c_str()
-                                  : "all their cores",
-                 args.no_crn ? ", common random numbers off" : "");
+    std::fprintf(
+        stderr,
+        "sweep: study '%s': %zu design points x %zu seeds = %llu runs%s on %d MPI "
+        "ranks (%s each)%s\n",
+        plan.study_name.c_str(), plan.num_points(), plan.replications(),
+        static_cast<unsigned long long>(plan.num_runs()),
+        options.shard.enabled() ? (", shard " + options.shard.ToString()).c_str() : "", mpi.size(),
+        args.threads > 0 ? (std::to_string(args.threads) + " threads").c_str() : "all their cores",
+        args.no_crn ? ", common random numbers off" : "");
   } else {
     options.progress = nullptr;
   }
   sweeps::mpi::MpiOptions mpi_options;
   mpi_options.rank_timeout_s = args.rank_timeout_s;
   try {
-    const sweeps::SweepSummary s = sweeps::mpi::RunSweepMpi(
-        mpi, plan, model->Functions(), model->Provenance(), options, mpi_options,
-        std::filesystem::path(args.output));
+    const sweeps::SweepSummary s =
+        sweeps::mpi::RunSweepMpi(mpi, plan, model->Functions(), model->Provenance(), options,
+                                 mpi_options, std::filesystem::path(args.output));
     if (mpi.rank() == 0) {
       PrintResult(args, plan, options, s,
                   std::to_string(mpi.size()) + " MPI ranks (" + std::to_string(s.threads) +

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <functional>
 #include <string>
 #include <vector>
@@ -13,8 +12,8 @@
 namespace aerosens::cli {
 
 struct Command {
-  CLI::App* app = nullptr;      // the subcommand, owned by the root app
-  std::function<int()> run;     // called when this subcommand was given
+  CLI::App* app = nullptr;   // the subcommand, owned by the root app
+  std::function<int()> run;  // called when this subcommand was given
 };
 
 using Commands = std::vector<Command>;
@@ -41,6 +40,5 @@ void AddLogCommand(CLI::App& root, Commands& commands);
 void AddFitCommand(CLI::App& root, Commands& commands);
 void AddReportCommand(CLI::App& root, Commands& commands);
 void AddMergeCommand(CLI::App& root, Commands& commands);
-
 
 }  // namespace aerosens::cli

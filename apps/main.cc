@@ -1,6 +1,5 @@
 // The `aerosens` command: a thin front end over the library modules, one subcommand per file.
 #include <CLI/CLI.hpp>
-
 #include <exception>
 #include <iostream>
 
@@ -17,7 +16,8 @@ int main(int argc, char** argv) {
       "identification for small UAVs.\nExit codes: 0 success, 1 failed job (an output that "
       "cannot be written included), 2 bad usage or bad input."};
   root.require_subcommand(1);
-  root.set_version_flag("--version", std::string("aerosens ") + Version() + " (" + GitRevision() + ")");
+  root.set_version_flag("--version",
+                        std::string("aerosens ") + Version() + " (" + GitRevision() + ")");
 
   cli::Commands commands;
   cli::AddSimulateCommand(root, commands);

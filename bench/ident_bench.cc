@@ -58,7 +58,8 @@ const IdentInputs& Inputs() {
 struct CostProblem {
   explicit CostProblem(const IdentInputs& in)
       : channels(SelectChannels(in.job.options, in.fit)),
-        problem(in.fit, in.prior, in.job.options, channels, MakeLayout(in.job.options), &warnings) {}
+        problem(in.fit, in.prior, in.job.options, channels, MakeLayout(in.job.options), &warnings) {
+  }
   std::vector<std::string> warnings;
   ChannelSet channels;
   FitProblem problem;

@@ -33,8 +33,7 @@ std::string GroupColumns(FlightLogGroup group) {
   return list;
 }
 
-void CheckLengths(std::span<std::vector<double>* const> cols, std::size_t n,
-                  FlightLogGroup group) {
+void CheckLengths(std::span<std::vector<double>* const> cols, std::size_t n, FlightLogGroup group) {
   for (const auto* c : cols) {
     if (c->size() != n) {
       throw InputError("flight log stream '" + std::string(FlightLogGroupName(group)) +

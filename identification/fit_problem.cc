@@ -73,8 +73,8 @@ FitProblem::FitProblem(const FitData& data, const Aircraft& prior, const FitOpti
     double v = prior.params[p];
     if (v < b.lower || v > b.upper) {
       const double clamped = std::clamp(v, b.lower, b.upper);
-      warnings->push_back("prior " + std::string(kParamNames[static_cast<std::size_t>(p)]) + " = " + std::to_string(v) +
-                          " is outside its bounds; the fit starts from " +
+      warnings->push_back("prior " + std::string(kParamNames[static_cast<std::size_t>(p)]) + " = " +
+                          std::to_string(v) + " is outside its bounds; the fit starts from " +
                           std::to_string(clamped));
       v = clamped;
     }

@@ -281,9 +281,8 @@ void WriteFitReport(const FitResult& r, const FitReportContext& c, const std::fi
   md << "| validation | " << r.validation_samples << " held-out samples |\n";
   md << "| skipped rows (non-finite or out of bounds) | INS " << r.data_report.skipped_ins_rows
      << ", GNSS " << r.data_report.skipped_gnss_rows << ", airspeed "
-     << r.data_report.skipped_airspeed_rows
-     << ", controls " << r.data_report.skipped_control_rows << ", vanes "
-     << r.data_report.skipped_vane_rows << " |\n";
+     << r.data_report.skipped_airspeed_rows << ", controls " << r.data_report.skipped_control_rows
+     << ", vanes " << r.data_report.skipped_vane_rows << " |\n";
   md << "| air density | " << r.data_report.density_source << " |\n";
   std::string chans;
   for (int ch : r.channels.Active())

@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev googletest   # tests
   libbenchmark-dev     # benchmarks
   libcli11-dev         # command line
+  clang-format         # the format check of make test (tests/format)
   gnuplot-nox          # figures (SVG and PNG terminals)
   libopenmpi-dev openmpi-bin   # optional MPI sweep backend
   pybind11-dev python3-pybind11 python3-dev python3-numpy   # optional Python module

@@ -112,8 +112,8 @@ YAML::Node ScenarioText::Tree() const {
 ConfigNode ScenarioText::Node(const YAML::Node& tree) const {
   ConfigNode node(tree, std::make_shared<const std::string>(scenario.file.string()), "");
   for (const auto& [key, config] : included) {
-    node.Substitute(key, ConfigNode(tree[key], std::make_shared<const std::string>(
-                                                   config.file.string()), ""));
+    node.Substitute(
+        key, ConfigNode(tree[key], std::make_shared<const std::string>(config.file.string()), ""));
   }
   return node;
 }

@@ -100,8 +100,9 @@ Shard ReadShard(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw InputError(dir.string() + ": not a directory");
   const fs::path json = dir / "study.json";
   if (!fs::exists(json)) {
-    throw InputError(dir.string() + ": not a shard directory: no study.json (expected the output "
-                                    "of `aerosens sweep STUDY.yaml -o DIR --shard K/N`)");
+    throw InputError(dir.string() +
+                     ": not a shard directory: no study.json (expected the output "
+                     "of `aerosens sweep STUDY.yaml -o DIR --shard K/N`)");
   }
   try {
     s.json = LoadYamlFile(json);
@@ -126,7 +127,8 @@ Shard ReadShard(const fs::path& dir) {
                      std::to_string(s.count) + " is not a valid K/N");
   }
   const fs::path design = dir / "design.csv", results = dir / "results.csv";
-  if (!fs::exists(design)) throw InputError(dir.string() + ": no design.csv: not a shard directory");
+  if (!fs::exists(design))
+    throw InputError(dir.string() + ": no design.csv: not a shard directory");
   if (!fs::exists(results))
     throw InputError(dir.string() + ": no results.csv: not a shard directory");
   s.design_csv = ReadFileText(design);
@@ -139,8 +141,8 @@ Shard ReadShard(const fs::path& dir) {
 
 // InputError unless `other` is a shard of the same study as `first`.
 void CheckSameStudy(const Shard& first, const Shard& other) {
-  const std::string where = other.dir.string() + " is not a shard of the study in " +
-                            first.dir.string() + ": its ";
+  const std::string where =
+      other.dir.string() + " is not a shard of the study in " + first.dir.string() + ": its ";
   auto same = [&](const char* key) {
     const std::string a = Scalar(first.json[key]), b = Scalar(other.json[key]);
     if (a != b) {
@@ -169,14 +171,12 @@ void CheckSameStudy(const Shard& first, const Shard& other) {
   for (const char* key : {"identity_hash", "aerosens_version", "git_revision"}) same(key);
   if (other.count != first.count) {
     throw InputError(where + "shard count is " + std::to_string(other.count) + " (shard " +
-                     std::to_string(other.index) + "/" + std::to_string(other.count) +
-                     ") but " + std::to_string(first.count) +
+                     std::to_string(other.index) + "/" + std::to_string(other.count) + ") but " +
+                     std::to_string(first.count) +
                      " (the shards of one merge must all come from the same --shard K/N split)");
   }
-  if (other.design_csv != first.design_csv)
-    throw InputError(where + "design.csv differs");
-  if (other.header != first.header)
-    throw InputError(where + "results.csv header differs");
+  if (other.design_csv != first.design_csv) throw InputError(where + "design.csv differs");
+  if (other.header != first.header) throw InputError(where + "results.csv header differs");
 }
 
 std::vector<std::size_t> PointTruth(const Shard& s) {
@@ -248,7 +248,8 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
     }
   }
 
-  const std::size_t replications = first.json["seeds"].IsSequence() ? first.json["seeds"].size() : 0;
+  const std::size_t replications =
+      first.json["seeds"].IsSequence() ? first.json["seeds"].size() : 0;
   const std::vector<WorkGroup> groups = TruthFlightGroups(PointTruth(first), replications);
   std::uint64_t num_runs = 0;
   for (const WorkGroup& g : groups) num_runs += g.runs.size();
@@ -275,8 +276,8 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
     }
     for (auto& [id, rows] : own) {
       if (id >= num_runs || shard_of[id] != s.index) {
-        throw InputError(s.dir.string() + " (shard " + ShardName(s.index, count) +
-                         ") holds run " + std::to_string(id) + ", which " +
+        throw InputError(s.dir.string() + " (shard " + ShardName(s.index, count) + ") holds run " +
+                         std::to_string(id) + ", which " +
                          (id >= num_runs ? std::string("the study does not have")
                                          : "belongs to shard " + ShardName(shard_of[id], count)) +
                          ": not a shard of this study");
@@ -311,14 +312,15 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
     if (it == by_index.end()) {
       problems.push_back("shard " + name + " not given: its " + std::to_string(ids.size()) +
                          " runs are missing; run it with `aerosens sweep STUDY.yaml -o DIR "
-                         "--shard " + name + "` and merge again");
+                         "--shard " +
+                         name + "` and merge again");
     } else {
       const fs::path& d = shards[it->second].dir;
-      problems.push_back("shard " + name + " (" + d.string() + ") is incomplete: " +
-                         std::to_string(ids.size()) + " of " + std::to_string(expected[k]) +
-                         " runs missing (run_id " + FormatRunRanges(ids) +
-                         "); complete it with `aerosens sweep STUDY.yaml -o " + d.string() +
-                         " --shard " + name + " --resume`");
+      problems.push_back(
+          "shard " + name + " (" + d.string() + ") is incomplete: " + std::to_string(ids.size()) +
+          " of " + std::to_string(expected[k]) + " runs missing (run_id " + FormatRunRanges(ids) +
+          "); complete it with `aerosens sweep STUDY.yaml -o " + d.string() + " --shard " + name +
+          " --resume`");
     }
   }
   if (!problems.empty()) {
@@ -373,8 +375,7 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
   j.BeginObject();
   for (const auto& kv : first.json) {
     const std::string key = kv.first.Scalar();
-    if (key == "shard" || key == "missing_runs" || key == "interruption" || key == "mpi")
-      continue;
+    if (key == "shard" || key == "missing_runs" || key == "interruption" || key == "mpi") continue;
     j.Key(key);
     if (key == "status") {
       j.Value("complete");
@@ -446,8 +447,8 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
     summary.analysis_files = AnalyzeStudy(tmp).files;
     fs::rename(tmp, target, ec);
     if (ec) {
-      throw InputError(target.string() + ": cannot move the merged study into place: " +
-                       ec.message());
+      throw InputError(target.string() +
+                       ": cannot move the merged study into place: " + ec.message());
     }
   } catch (...) {
     fs::remove_all(tmp, ec);

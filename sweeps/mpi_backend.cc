@@ -35,7 +35,9 @@ enum Tag : int {
 
 constexpr int kHelloBytes = 160;  // identity hash, host, threads
 
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 void Sleep(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
 
@@ -248,7 +250,8 @@ SweepSummary Coordinate(Session& session, const StudyPlan& plan, const RunFuncti
           sweep.threads(), [&](WorkGroup* g) { return queue.Pop(g); },
           [&](const WorkGroup& g) {
             try {
-              runner.Run(g, [&](RunRows&& rows) { accept(std::move(rows), 0); }, cancelled);
+              runner.Run(
+                  g, [&](RunRows&& rows) { accept(std::move(rows), 0); }, cancelled);
             } catch (...) {
               queue.Done();
               throw;
@@ -384,7 +387,8 @@ SweepSummary Coordinate(Session& session, const StudyPlan& plan, const RunFuncti
     }
     if (stop_sent) {
       bool waiting = false;
-      for (int rank = 1; rank < size; ++rank) waiting |= workers[static_cast<std::size_t>(rank)].alive;
+      for (int rank = 1; rank < size; ++rank)
+        waiting |= workers[static_cast<std::size_t>(rank)].alive;
       if (!waiting) break;
     }
     if (!busy) Sleep(mpi_options.poll_s);
@@ -497,7 +501,8 @@ SweepSummary Work(Session& session, const StudyPlan& plan, const RunFunctions& f
     }
     {
       std::lock_guard<std::mutex> lock(queue.mutex);
-      const std::uint64_t busy_units = queue.groups.size() + static_cast<std::uint64_t>(queue.running);
+      const std::uint64_t busy_units =
+          queue.groups.size() + static_cast<std::uint64_t>(queue.running);
       const std::uint64_t slots = static_cast<std::uint64_t>(threads);
       if (busy_units + requested < slots) capacity = slots - busy_units - requested;
     }

@@ -101,8 +101,7 @@ void ResultStore::Append(const std::string& lines) {
 }
 
 void ResultStore::SyncLocked() {
-  if (::fdatasync(fd_) != 0)
-    throw JobError(path_.string() + ": fdatasync failed: " + ErrnoText());
+  if (::fdatasync(fd_) != 0) throw JobError(path_.string() + ": fdatasync failed: " + ErrnoText());
   last_sync_s_ = NowS();
 }
 

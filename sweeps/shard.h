@@ -37,8 +37,8 @@ struct ShardSpec {
   int count = 0;  // N; 0: no sharding (the whole study)
   bool enabled() const { return count > 0; }
   bool Holds(std::uint64_t group_index) const {
-    return !enabled() || static_cast<int>(group_index % static_cast<std::uint64_t>(count)) ==
-                             index - 1;
+    return !enabled() ||
+           static_cast<int>(group_index % static_cast<std::uint64_t>(count)) == index - 1;
   }
   std::string ToString() const { return std::to_string(index) + "/" + std::to_string(count); }
 };

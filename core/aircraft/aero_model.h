@@ -26,11 +26,13 @@ struct Controls {
 };
 
 // Elevon mixing (docs/method.md §2): delta_a = (delta_R - delta_L) / 2, delta_e = (delta_R + delta_L) / 2.
-inline void ElevonsToAileronElevator(double delta_left, double delta_right, double* delta_a, double* delta_e) {
+inline void ElevonsToAileronElevator(double delta_left, double delta_right, double* delta_a,
+                                     double* delta_e) {
   *delta_a = 0.5 * (delta_right - delta_left);
   *delta_e = 0.5 * (delta_right + delta_left);
 }
-inline void AileronElevatorToElevons(double delta_a, double delta_e, double* delta_left, double* delta_right) {
+inline void AileronElevatorToElevons(double delta_a, double delta_e, double* delta_left,
+                                     double* delta_right) {
   *delta_left = delta_e - delta_a;
   *delta_right = delta_e + delta_a;
 }
@@ -51,8 +53,9 @@ struct ForcesMoments {
 
 // Nondimensional coefficients at a flight condition.
 template <typename T>
-AeroCoefficientsAt<T> EvaluateCoefficients(const Aircraft& ac, const ModelParameters<T>& c, const AirData<T>& air,
-                                           const Vec3<T>& omega, const Controls<T>& u) {
+AeroCoefficientsAt<T> EvaluateCoefficients(const Aircraft& ac, const ModelParameters<T>& c,
+                                           const AirData<T>& air, const Vec3<T>& omega,
+                                           const Controls<T>& u) {
   const T two_v = T(2) * air.airspeed;
   const T p_hat = omega(0) * T(ac.span_m) / two_v;
   const T q_hat = omega(1) * T(ac.chord_m) / two_v;
@@ -91,7 +94,8 @@ inline double LiftCoefficientFromSpecificForce(const Aircraft& ac, double qbar_s
 
 // Thrust in N along body x.
 template <typename T>
-T Thrust(const Aircraft& ac, const ModelParameters<T>& c, const T& airspeed, const T& delta_p, const T& rho) {
+T Thrust(const Aircraft& ac, const ModelParameters<T>& c, const T& airspeed, const T& delta_p,
+         const T& rho) {
   if (ac.propulsion == PropulsionModel::kLinear) return c[kTp] * delta_p;
   const T v_d = airspeed + delta_p * (T(ac.k_motor_m_s) - airspeed);
   return T(0.5) * rho * T(ac.prop_area_m2 * ac.c_prop) * v_d * (v_d - airspeed);
@@ -103,7 +107,8 @@ T Thrust(const Aircraft& ac, const ModelParameters<T>& c, const T& airspeed, con
 template <typename T>
 ForcesMoments<T> ComputeForcesMomentsFromAirData(const Aircraft& ac, const ModelParameters<T>& c,
                                                  const AirData<T>& air, const Mat3<T>& r_body_wind,
-                                                 const Vec3<T>& omega, const Controls<T>& u, const T& rho) {
+                                                 const Vec3<T>& omega, const Controls<T>& u,
+                                                 const T& rho) {
   ForcesMoments<T> out;
   out.air = air;
   out.coef = EvaluateCoefficients(ac, c, out.air, omega, u);
@@ -112,17 +117,19 @@ ForcesMoments<T> ComputeForcesMomentsFromAirData(const Aircraft& ac, const Model
   out.thrust = Thrust(ac, c, out.air.airspeed, u.delta_p, rho);
   out.force_body = r_body_wind * f_wind;
   out.force_body(0) += out.thrust;
-  out.moment_body = Vec3<T>(qbar_s * T(ac.span_m) * out.coef.Cl, qbar_s * T(ac.chord_m) * out.coef.Cm,
-                            qbar_s * T(ac.span_m) * out.coef.Cn);
+  out.moment_body =
+      Vec3<T>(qbar_s * T(ac.span_m) * out.coef.Cl, qbar_s * T(ac.chord_m) * out.coef.Cm,
+              qbar_s * T(ac.span_m) * out.coef.Cn);
   return out;
 }
 
 template <typename T>
-ForcesMoments<T> ComputeForcesMoments(const Aircraft& ac, const ModelParameters<T>& c, const Vec3<T>& v_air_body,
-                                      const Vec3<T>& omega, const Controls<T>& u, const T& rho) {
+ForcesMoments<T> ComputeForcesMoments(const Aircraft& ac, const ModelParameters<T>& c,
+                                      const Vec3<T>& v_air_body, const Vec3<T>& omega,
+                                      const Controls<T>& u, const T& rho) {
   const AirData<T> air = ComputeAirData(v_air_body);
-  return ComputeForcesMomentsFromAirData(ac, c, air, RotationBodyFromWindOfVelocity(v_air_body, air.airspeed),
-                                         omega, u, rho);
+  return ComputeForcesMomentsFromAirData(
+      ac, c, air, RotationBodyFromWindOfVelocity(v_air_body, air.airspeed), omega, u, rho);
 }
 
 }  // namespace aerosens

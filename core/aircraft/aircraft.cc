@@ -18,7 +18,9 @@ Mat3d Aircraft::Inertia() const {
 
 double Aircraft::Get(std::string_view name) const { return params[ParamFromNameOrThrow(name, "")]; }
 
-void Aircraft::Set(std::string_view name, double value) { params[ParamFromNameOrThrow(name, "")] = value; }
+void Aircraft::Set(std::string_view name, double value) {
+  params[ParamFromNameOrThrow(name, "")] = value;
+}
 
 Aircraft ParseAircraft(const ConfigNode& node) {
   Aircraft ac;
@@ -27,7 +29,9 @@ Aircraft ParseAircraft(const ConfigNode& node) {
       {"format_version", "name", "mass_kg", "inertia", "geometry", "propulsion", "limits", "aero"});
   int version = 1;
   node.Read("format_version", &version);
-  if (version != 1) node.Fail("format_version", "unsupported aircraft format_version " + std::to_string(version) + " (this aerosens reads 1)");
+  if (version != 1)
+    node.Fail("format_version", "unsupported aircraft format_version " + std::to_string(version) +
+                                    " (this aerosens reads 1)");
   node.Read("name", &ac.name);
   ac.mass_kg = node.RequirePositive("mass_kg");
 
@@ -87,7 +91,8 @@ Aircraft ParseAircraft(const ConfigNode& node) {
         ac.params[i] = coef.RequireDouble(name);
       }
     } else if (coef.Has(name)) {
-      coef.Fail(name, "coefficient '" + name + "' is used only by model_form 'quadratic'; remove it or change the form");
+      coef.Fail(name, "coefficient '" + name +
+                          "' is used only by model_form 'quadratic'; remove it or change the form");
     }
   }
   coef.CheckNoUnknownKeys();
@@ -96,7 +101,9 @@ Aircraft ParseAircraft(const ConfigNode& node) {
   return ac;
 }
 
-Aircraft LoadAircraft(const std::filesystem::path& path) { return ParseAircraft(ConfigNode::LoadFile(path)); }
+Aircraft LoadAircraft(const std::filesystem::path& path) {
+  return ParseAircraft(ConfigNode::LoadFile(path));
+}
 
 namespace {
 std::string Exact(double v) {
@@ -139,8 +146,9 @@ std::string AircraftToYaml(const Aircraft& ac, const std::string& header_comment
   if (ac.propulsion == PropulsionModel::kLinear) {
     o << "  model: linear\n  T_p_N: " << Exact(ac.params[kTp]) << "\n";
   } else {
-    o << "  model: aerosonde\n  T_p_N: " << Exact(ac.params[kTp]) << "\n  S_prop_m2: " << Exact(ac.prop_area_m2)
-      << "\n  k_motor_m_s: " << Exact(ac.k_motor_m_s) << "\n  C_prop: " << Exact(ac.c_prop) << "\n";
+    o << "  model: aerosonde\n  T_p_N: " << Exact(ac.params[kTp])
+      << "\n  S_prop_m2: " << Exact(ac.prop_area_m2) << "\n  k_motor_m_s: " << Exact(ac.k_motor_m_s)
+      << "\n  C_prop: " << Exact(ac.c_prop) << "\n";
   }
   o << "limits:\n  elevon_max_deg: " << ExactDeg(ac.elevon_max_rad) << "\n";
   o << "aero:\n  model_form: " << (ac.form == ModelForm::kLinear ? "linear" : "quadratic") << "\n";
@@ -152,7 +160,8 @@ std::string AircraftToYaml(const Aircraft& ac, const std::string& header_comment
   return o.str();
 }
 
-void SaveAircraft(const Aircraft& aircraft, const std::filesystem::path& path, const std::string& header_comment) {
+void SaveAircraft(const Aircraft& aircraft, const std::filesystem::path& path,
+                  const std::string& header_comment) {
   WriteFileAtomically(path, AircraftToYaml(aircraft, header_comment));
 }
 

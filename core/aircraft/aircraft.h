@@ -15,7 +15,7 @@
 namespace aerosens {
 
 enum class PropulsionModel {
-  kLinear,     // T = T_p * delta_p (docs/method.md §2)
+  kLinear,  // T = T_p * delta_p (docs/method.md §2)
   kAerosonde,  // T = 0.5 rho S_prop C_prop V_d (V_d - V), V_d = V + delta_p (k_motor - V) (Beard & McLain)
 };
 
@@ -27,9 +27,9 @@ struct Aircraft {
   double jy_kgm2 = 0.140;
   double jz_kgm2 = 0.400;
   double jxz_kgm2 = -0.031;
-  double wing_area_m2 = 0.75;   // S
-  double span_m = 2.10;         // b
-  double chord_m = 0.42;        // cbar, mean aerodynamic chord
+  double wing_area_m2 = 0.75;  // S
+  double span_m = 2.10;        // b
+  double chord_m = 0.42;       // cbar, mean aerodynamic chord
   ModelForm form = ModelForm::kLinear;
   PropulsionModel propulsion = PropulsionModel::kLinear;
   double prop_area_m2 = 0.1017876;  // S_prop (aerosonde model)

@@ -16,35 +16,58 @@ namespace aerosens {
 
 // Index of each model parameter. Rates are nondimensional (p_hat = p b / 2V, q_hat = q cbar / 2V,
 // r_hat = r b / 2V); angles and deflections in radians; coefficients per radian.
+// clang-format off: one line per coefficient group
 enum Param : int {
   // Lift: C_L = CL0 + CLalpha alpha + CLq q_hat + CLde delta_e
-  kCL0, kCLalpha, kCLq, kCLde,
+  kCL0,
+  kCLalpha,
+  kCLq,
+  kCLde,
   // Drag: C_D = CD0 + CDalpha alpha + CDalpha2 alpha^2 + CDde delta_e
   //             [+ CDbeta beta + CDbeta2 beta^2 + CDde2 delta_e^2 in the quadratic form]
-  kCD0, kCDalpha, kCDalpha2, kCDde, kCDbeta, kCDbeta2, kCDde2,
+  kCD0,
+  kCDalpha,
+  kCDalpha2,
+  kCDde,
+  kCDbeta,
+  kCDbeta2,
+  kCDde2,
   // Side force: C_C = CY0 + CYbeta beta + CYp p_hat + CYr r_hat + CYda delta_a
-  kCY0, kCYbeta, kCYp, kCYr, kCYda,
+  kCY0,
+  kCYbeta,
+  kCYp,
+  kCYr,
+  kCYda,
   // Roll: C_l = Cl0 + Clbeta beta + Clp p_hat + Clr r_hat + Clda delta_a
-  kCl0, kClbeta, kClp, kClr, kClda,
+  kCl0,
+  kClbeta,
+  kClp,
+  kClr,
+  kClda,
   // Pitch: C_m = Cm0 + Cmalpha alpha + Cmq q_hat + Cmde delta_e
-  kCm0, kCmalpha, kCmq, kCmde,
+  kCm0,
+  kCmalpha,
+  kCmq,
+  kCmde,
   // Yaw: C_n = Cn0 + Cnbeta beta + Cnp p_hat + Cnr r_hat + Cnda delta_a
-  kCn0, kCnbeta, kCnp, kCnr, kCnda,
+  kCn0,
+  kCnbeta,
+  kCnp,
+  kCnr,
+  kCnda,
   // Thrust: maximum thrust T_p in N of the linear model T = T_p delta_p.
   kTp,
   kNumParams
 };
+// clang-format on
 
 inline constexpr int kNumAeroCoefficients = kTp;  // all parameters before kTp are aerodynamic
 
 inline constexpr std::array<std::string_view, kNumParams> kParamNames = {
-    "CL0", "CLalpha", "CLq", "CLde",
-    "CD0", "CDalpha", "CDalpha2", "CDde", "CDbeta", "CDbeta2", "CDde2",
-    "CY0", "CYbeta", "CYp", "CYr", "CYda",
-    "Cl0", "Clbeta", "Clp", "Clr", "Clda",
-    "Cm0", "Cmalpha", "Cmq", "Cmde",
-    "Cn0", "Cnbeta", "Cnp", "Cnr", "Cnda",
-    "T_p"};
+    "CL0",    "CLalpha", "CLq",    "CLde", "CD0",    "CDalpha", "CDalpha2", "CDde",
+    "CDbeta", "CDbeta2", "CDde2",  "CY0",  "CYbeta", "CYp",     "CYr",      "CYda",
+    "Cl0",    "Clbeta",  "Clp",    "Clr",  "Clda",   "Cm0",     "Cmalpha",  "Cmq",
+    "Cmde",   "Cn0",     "Cnbeta", "Cnp",  "Cnr",    "Cnda",    "T_p"};
 
 // Unit of each parameter, beside its name: per radian for a derivative with respect to an angle or
 // a deflection, per radian squared for the quadratic terms, "" for the dimensionless ones (the

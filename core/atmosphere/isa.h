@@ -7,11 +7,11 @@
 
 namespace aerosens {
 
-inline constexpr double kIsaT0 = 288.15;        // K
-inline constexpr double kIsaP0 = 101325.0;      // Pa
-inline constexpr double kIsaLapse = 0.0065;     // K/m
-inline constexpr double kIsaR = 287.05287;      // J/(kg K)
-inline constexpr double kIsaRho0 = 1.225;       // kg/m^3 (= P0 / (R T0))
+inline constexpr double kIsaT0 = 288.15;     // K
+inline constexpr double kIsaP0 = 101325.0;   // Pa
+inline constexpr double kIsaLapse = 0.0065;  // K/m
+inline constexpr double kIsaR = 287.05287;   // J/(kg K)
+inline constexpr double kIsaRho0 = 1.225;    // kg/m^3 (= P0 / (R T0))
 
 // Air density in kg/m^3 at altitude h (m, above mean sea level), valid for h < 11000 m.
 template <typename T>

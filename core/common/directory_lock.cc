@@ -65,8 +65,8 @@ DirectoryLock::DirectoryLock(const std::filesystem::path& dir,
     const int err = errno;
     std::string message;
     if (err == EWOULDBLOCK) {
-      message = dir_.string() + " is in use by " + DescribeHolder(fd_) +
-                " (lock file " + lock_file_.string() +
+      message = dir_.string() + " is in use by " + DescribeHolder(fd_) + " (lock file " +
+                lock_file_.string() +
                 "); wait for that process to finish or stop it, then run again (nothing was "
                 "changed)";
     } else {

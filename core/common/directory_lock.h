@@ -28,7 +28,8 @@ class DirectoryLock {
   explicit DirectoryLock(const std::filesystem::path& dir, Mode mode = Mode::kExclusive);
   // Locks `dir` through `lock_file` (for a directory that does not exist yet, e.g. a merge output,
   // locked through a file beside it).
-  DirectoryLock(const std::filesystem::path& dir, const std::filesystem::path& lock_file, Mode mode);
+  DirectoryLock(const std::filesystem::path& dir, const std::filesystem::path& lock_file,
+                Mode mode);
   ~DirectoryLock();
   DirectoryLock(const DirectoryLock&) = delete;
   DirectoryLock& operator=(const DirectoryLock&) = delete;

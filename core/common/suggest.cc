@@ -30,8 +30,8 @@ int EditDistance(std::string_view a, std::string_view b) {
     row[0] = 2 * static_cast<int>(i);
     for (std::size_t j = 1; j <= b.size(); ++j) {
       const int above = row[j];
-      row[j] = std::min(
-          {above + 2, row[j - 1] + 2, diagonal + SubstitutionCost(a[i - 1], b[j - 1])});
+      row[j] =
+          std::min({above + 2, row[j - 1] + 2, diagonal + SubstitutionCost(a[i - 1], b[j - 1])});
       diagonal = above;
     }
   }
@@ -42,8 +42,7 @@ std::vector<std::string> NearestNames(std::string_view name,
                                       const std::vector<std::string>& candidates,
                                       std::size_t max_count) {
   // Names of one or two characters get a look-alike only: any other is as near as everything.
-  const int limit =
-      name.size() < 3 ? 1 : 2 * std::max<int>(1, static_cast<int>(name.size()) / 3);
+  const int limit = name.size() < 3 ? 1 : 2 * std::max<int>(1, static_cast<int>(name.size()) / 3);
   int best = limit + 1;
   std::vector<std::string> nearest;
   for (const std::string& c : candidates) {

@@ -62,7 +62,8 @@ ConfigNode ConfigNode::LoadFile(const std::filesystem::path& path) {
     CheckNoDuplicateKeys(root, path.string());
     return ConfigNode(root, std::make_shared<const std::string>(path.string()), "");
   } catch (const YAML::ParserException& e) {
-    throw InputError(path.string() + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    throw InputError(path.string() + ":" + std::to_string(e.mark.line + 1) +
+                     ": YAML syntax error: " + e.msg);
   } catch (const YAML::BadFile&) {
     throw InputError(path.string() + ": cannot read file");
   }
@@ -77,11 +78,13 @@ ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& or
     CheckNoDuplicateKeys(root, origin);
     return ConfigNode(root, std::make_shared<const std::string>(origin), "");
   } catch (const YAML::ParserException& e) {
-    throw InputError(origin + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    throw InputError(origin + ":" + std::to_string(e.mark.line + 1) +
+                     ": YAML syntax error: " + e.msg);
   }
 }
 
-ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string key_path)
+ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file,
+                       std::string key_path)
     : node_(std::move(node)),
       file_(std::move(file)),
       key_path_(std::move(key_path)),
@@ -194,7 +197,9 @@ std::vector<ConfigNode> ConfigNode::Items() const {
 
 template <typename T>
 T ConfigNode::Convert(const YAML::Node& node, const std::string& key, const char* expected) const {
-  if (!node.IsScalar()) Fail(key, std::string("expected ") + expected + ", got a " + (node.IsMap() ? "mapping" : "list"));
+  if (!node.IsScalar())
+    Fail(key,
+         std::string("expected ") + expected + ", got a " + (node.IsMap() ? "mapping" : "list"));
   try {
     return node.as<T>();
   } catch (const YAML::Exception&) {
@@ -263,7 +268,8 @@ void ConfigNode::ReadInRange(const std::string& key, double* out, double lo, dou
   double v = *out;
   if (!Has(key)) return;
   Read(key, &v);
-  if (v < lo || v > hi) Fail(key, "value " + Num(v) + " is out of range [" + Num(lo) + ", " + Num(hi) + "]");
+  if (v < lo || v > hi)
+    Fail(key, "value " + Num(v) + " is out of range [" + Num(lo) + ", " + Num(hi) + "]");
   *out = v;
 }
 
@@ -271,7 +277,9 @@ void ConfigNode::ReadInRange(const std::string& key, int* out, int lo, int hi) c
   int v = *out;
   if (!Has(key)) return;
   Read(key, &v);
-  if (v < lo || v > hi) Fail(key, "value " + std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  if (v < lo || v > hi)
+    Fail(key, "value " + std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " +
+                  std::to_string(hi) + "]");
   *out = v;
 }
 
@@ -293,7 +301,8 @@ void ConfigNode::ReadAngleDeg(const std::string& key, double* out_rad) const {
   *out_rad = deg * std::numbers::pi / 180.0;
 }
 
-void ConfigNode::ReadChoice(const std::string& key, std::string* out, const std::vector<std::string>& choices) const {
+void ConfigNode::ReadChoice(const std::string& key, std::string* out,
+                            const std::vector<std::string>& choices) const {
   std::string v = *out;
   if (!Has(key)) return;
   Read(key, &v);

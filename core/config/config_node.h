@@ -59,9 +59,9 @@ class ConfigNode {
   std::vector<std::string> Keys() const;
 
   // Sub-mappings and sequences.
-  ConfigNode Child(const std::string& key) const;                   // required
+  ConfigNode Child(const std::string& key) const;  // required
   std::optional<ConfigNode> OptionalChild(const std::string& key) const;
-  std::vector<ConfigNode> Items() const;                             // this node as a sequence
+  std::vector<ConfigNode> Items() const;  // this node as a sequence
   // Makes Child(key) and OptionalChild(key) return `node` instead of this mapping's own value: a
   // mapping read from another file and inlined here (a sweep inlines a scenario's aircraft and
   // sensors files), so that errors inside it name that file and its lines, and its own key paths.
@@ -83,7 +83,8 @@ class ConfigNode {
   // Optional angle: `key` must end in "_deg"; *out_rad receives radians.
   void ReadAngleDeg(const std::string& key, double* out_rad) const;
   // Optional string that must be one of `choices`.
-  void ReadChoice(const std::string& key, std::string* out, const std::vector<std::string>& choices) const;
+  void ReadChoice(const std::string& key, std::string* out,
+                  const std::vector<std::string>& choices) const;
 
   // Required scalars.
   double RequireDouble(const std::string& key) const;

@@ -20,13 +20,15 @@ struct MassProperties {
   Mat3d inertia_inv = Mat3d::Identity();
 
   MassProperties() = default;
-  MassProperties(double mass, const Mat3d& j) : mass_kg(mass), inertia(j), inertia_inv(j.inverse()) {}
+  MassProperties(double mass, const Mat3d& j)
+      : mass_kg(mass), inertia(j), inertia_inv(j.inverse()) {}
 };
 
 // dV/dt in body axes, m/s^2. `gravity_body` = R_body_ned [0, 0, g].
 template <typename T>
-Vec3<T> TranslationalAcceleration(const MassProperties& mp, const Vec3<T>& v_body, const Vec3<T>& omega,
-                                  const Vec3<T>& force_body, const Vec3<T>& gravity_body) {
+Vec3<T> TranslationalAcceleration(const MassProperties& mp, const Vec3<T>& v_body,
+                                  const Vec3<T>& omega, const Vec3<T>& force_body,
+                                  const Vec3<T>& gravity_body) {
   return force_body / T(mp.mass_kg) + gravity_body - omega.cross(v_body);
 }
 
@@ -43,7 +45,8 @@ Vec3<T> MultiplyConstantMatrix(const Mat3d& m, const Vec3<T>& v) {
 
 // domega/dt in body axes, rad/s^2.
 template <typename T>
-Vec3<T> AngularAcceleration(const MassProperties& mp, const Vec3<T>& omega, const Vec3<T>& moment_body) {
+Vec3<T> AngularAcceleration(const MassProperties& mp, const Vec3<T>& omega,
+                            const Vec3<T>& moment_body) {
   const Vec3<T> j_omega = MultiplyConstantMatrix(mp.inertia, omega);
   return MultiplyConstantMatrix(mp.inertia_inv, Vec3<T>(moment_body - omega.cross(j_omega)));
 }

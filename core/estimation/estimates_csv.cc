@@ -96,8 +96,7 @@ void WriteEstimatesCsv(const Estimates& e, std::ostream& out) {
     const auto i = static_cast<std::size_t>(s);
     WindowedNisRatio(e.ekf.t, d.nis[i], kEkfSensorRows[i], window_s, &ratio[i]);
     if (!e.offsets.empty()) {
-      WindowedNisRatio(e.ekf_offsets.t, od.nis[i], kEkfSensorRows[i], window_s,
-                       &offsets_ratio[i]);
+      WindowedNisRatio(e.ekf_offsets.t, od.nis[i], kEkfSensorRows[i], window_s, &offsets_ratio[i]);
     }
   }
 
@@ -107,7 +106,8 @@ void WriteEstimatesCsv(const Estimates& e, std::ostream& out) {
 
   constexpr std::size_t kSeries = std::size(kSeriesColumns);
   constexpr std::size_t kEkfExtra = std::size(kEkfStateColumns) + 2 * kNumEkfSensors;
-  const std::size_t offset_columns = 2 * e.offsets.size() + (e.offsets.empty() ? 0 : kNumEkfSensors);
+  const std::size_t offset_columns =
+      2 * e.offsets.size() + (e.offsets.empty() ? 0 : kNumEkfSensors);
   const double inf = std::numeric_limits<double>::infinity();
   std::size_t ie = 0, ia = 0, id = 0, io = 0, ioa = 0;
   const EstimateSeries& ekf = e.ekf;

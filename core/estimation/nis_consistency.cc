@@ -62,7 +62,8 @@ NisConsistency AssessNisConsistency(const std::vector<double>& t,
     c.ratio_se[static_cast<std::size_t>(g)] = se;
     if (ratio - 1.0 > std::max(options.z * se, options.min_excess)) {
       c.inconsistent[static_cast<std::size_t>(g)] = true;
-      failing += (failing.empty() ? "" : ", ") + std::string(EkfSensorName(static_cast<EkfSensor>(g)));
+      failing +=
+          (failing.empty() ? "" : ", ") + std::string(EkfSensorName(static_cast<EkfSensor>(g)));
     }
   }
   c.verdict = !any_data ? "no_data" : failing.empty() ? "ok" : "inconsistent: " + failing;

@@ -31,15 +31,15 @@ namespace aerosens {
 inline constexpr std::array<int, kNumEkfSensors> kEkfSensorRows = {3, 1, 3, 3, 3};
 
 struct NisConsistencyOptions {
-  int batches = 16;           // batch means for the standard error, >= 2
-  double z = 3.0;             // one-sided threshold in standard errors, > 0
-  double min_excess = 0.15;   // smallest excess of the ratio over 1 that is flagged, >= 0
-  double window_s = 10.0;     // s, trailing window of the ratio over time (WindowedNisRatio), > 0
+  int batches = 16;          // batch means for the standard error, >= 2
+  double z = 3.0;            // one-sided threshold in standard errors, > 0
+  double min_excess = 0.15;  // smallest excess of the ratio over 1 that is flagged, >= 0
+  double window_s = 10.0;    // s, trailing window of the ratio over time (WindowedNisRatio), > 0
 };
 
 struct NisConsistency {
-  std::array<double, kNumEkfSensors> ratio;      // mean NIS / rows after the start; NaN if none
-  std::array<double, kNumEkfSensors> ratio_se;   // batch-means standard error of the ratio
+  std::array<double, kNumEkfSensors> ratio;     // mean NIS / rows after the start; NaN if none
+  std::array<double, kNumEkfSensors> ratio_se;  // batch-means standard error of the ratio
   std::array<bool, kNumEkfSensors> inconsistent;
   std::string verdict;  // "ok", "inconsistent: airspeed, accel", or "no_data"
 };

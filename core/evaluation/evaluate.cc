@@ -35,7 +35,8 @@ std::array<double, kNumParams> TruthParameters(const FlightLog& log) {
     const auto it =
         log.metadata.find("truth_" + std::string(kParamNames[static_cast<std::size_t>(p)]));
     if (it == log.metadata.end()) continue;
-    if (const std::optional<double> x = ParseDouble(it->second)) v[static_cast<std::size_t>(p)] = *x;
+    if (const std::optional<double> x = ParseDouble(it->second))
+      v[static_cast<std::size_t>(p)] = *x;
   }
   return v;
 }
@@ -77,7 +78,8 @@ RunResult EvaluateLog(const FlightLog& log, const Aircraft& estimator_aircraft,
   const std::array<double, kNumParams> truth_params = TruthParameters(log);
   for (auto& [name, m] : r.estimators) {
     const EstimatorInfo* info = FindEstimator(name);
-    if (info != nullptr && info->uses_model) SetLiftErrorShare(truth_params, estimator_aircraft, &m);
+    if (info != nullptr && info->uses_model)
+      SetLiftErrorShare(truth_params, estimator_aircraft, &m);
   }
   if (e.ekf_offsets.status == "ok") {
     const NisConsistency offsets_consistency = AssessNisConsistency(

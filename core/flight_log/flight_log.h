@@ -21,9 +21,9 @@ inline constexpr int kFlightLogFormatVersion = 1;
 // Inertial navigation system: gyro rates, attitude and accelerometer specific force (body axes).
 struct InsStream {
   std::vector<double> t;
-  std::vector<double> p, q, r;            // rad/s
-  std::vector<double> psi, theta, phi;    // rad
-  std::vector<double> ax, ay, az;         // m/s^2, non-gravitational acceleration
+  std::vector<double> p, q, r;          // rad/s
+  std::vector<double> psi, theta, phi;  // rad
+  std::vector<double> ax, ay, az;       // m/s^2, non-gravitational acceleration
   std::size_t size() const { return t.size(); }
   auto Columns() { return std::array{&t, &p, &q, &r, &psi, &theta, &phi, &ax, &ay, &az}; }
 };
@@ -63,18 +63,23 @@ struct ControlStream {
 // Simulator truth (optional).
 struct TruthStream {
   std::vector<double> t;
-  std::vector<double> pn, pe, pd;           // m, NED position
-  std::vector<double> vn, ve, vd;           // m/s, ground velocity, NED
-  std::vector<double> u, v, w;              // m/s, air-relative velocity in body axes
-  std::vector<double> p, q, r;              // rad/s
-  std::vector<double> psi, theta, phi;      // rad
-  std::vector<double> ax, ay, az;           // m/s^2, specific force in body axes (accelerometer truth)
-  std::vector<double> wn, we, wd;           // m/s, total wind (profile + turbulence), NED
+  std::vector<double> pn, pe, pd;       // m, NED position
+  std::vector<double> vn, ve, vd;       // m/s, ground velocity, NED
+  std::vector<double> u, v, w;          // m/s, air-relative velocity in body axes
+  std::vector<double> p, q, r;          // rad/s
+  std::vector<double> psi, theta, phi;  // rad
+  std::vector<double> ax, ay, az;       // m/s^2, specific force in body axes (accelerometer truth)
+  std::vector<double> wn, we, wd;       // m/s, total wind (profile + turbulence), NED
   std::vector<double> wn_profile, we_profile, wd_profile;  // m/s, deterministic profile alone
-  std::vector<double> airspeed, alpha, beta;  // m/s, rad, rad
-  std::vector<double> cl, cd;               // lift and drag coefficients of the truth model
+  std::vector<double> airspeed, alpha, beta;               // m/s, rad, rad
+  std::vector<double> cl, cd;  // lift and drag coefficients of the truth model
   std::size_t size() const { return t.size(); }
-  auto Columns() { return std::array{&t, &pn, &pe, &pd, &vn, &ve, &vd, &u, &v, &w, &p, &q, &r, &psi, &theta, &phi, &ax, &ay, &az, &wn, &we, &wd, &wn_profile, &we_profile, &wd_profile, &airspeed, &alpha, &beta, &cl, &cd}; }
+  auto Columns() {
+    return std::array{&t,          &pn,       &pe,    &pd,   &vn, &ve,  &vd,         &u,
+                      &v,          &w,        &p,     &q,    &r,  &psi, &theta,      &phi,
+                      &ax,         &ay,       &az,    &wn,   &we, &wd,  &wn_profile, &we_profile,
+                      &wd_profile, &airspeed, &alpha, &beta, &cl, &cd};
+  }
 };
 
 // The autopilot's own wind estimate from a real log (optional; for comparison only, never an
@@ -93,9 +98,10 @@ struct FlightLog {
   GnssStream gnss;
   AirspeedStream airspeed;
   ControlStream controls;
-  VaneStream vanes;    // empty when the log has no vanes
-  TruthStream truth;   // empty when the log has no truth (a real flight)
-  AutopilotWindStream autopilot_wind;  // empty unless a real log carried the autopilot's wind estimate
+  VaneStream vanes;   // empty when the log has no vanes
+  TruthStream truth;  // empty when the log has no truth (a real flight)
+  AutopilotWindStream
+      autopilot_wind;  // empty unless a real log carried the autopilot's wind estimate
 
   bool has_vanes() const { return vanes.size() > 0; }
   bool has_truth() const { return truth.size() > 0; }

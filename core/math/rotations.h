@@ -21,9 +21,8 @@ Mat3<T> RotationNedFromBody(const T& psi, const T& theta, const T& phi) {
   const T cth = cos(theta), sth = sin(theta);
   const T cph = cos(phi), sph = sin(phi);
   Mat3<T> r;
-  r << cth * cps, sph * sth * cps - cph * sps, cph * sth * cps + sph * sps,
-       cth * sps, sph * sth * sps + cph * cps, cph * sth * sps - sph * cps,
-       -sth, sph * cth, cph * cth;
+  r << cth * cps, sph * sth * cps - cph * sps, cph * sth * cps + sph * sps, cth * sps,
+      sph * sth * sps + cph * cps, cph * sth * sps - sph * cps, -sth, sph * cth, cph * cth;
   return r;
 }
 
@@ -37,8 +36,8 @@ Vec3<T> EulerRates(const T& theta, const T& phi, const Vec3<T>& omega) {
   const T cth = cos(theta), tth = tan(theta);
   const T p = omega(0), q = omega(1), r = omega(2);
   Vec3<T> d;
-  d(0) = (sph * q + cph * r) / cth;     // psi_dot
-  d(1) = cph * q - sph * r;             // theta_dot
+  d(0) = (sph * q + cph * r) / cth;      // psi_dot
+  d(1) = cph * q - sph * r;              // theta_dot
   d(2) = p + (sph * q + cph * r) * tth;  // phi_dot
   return d;
 }
@@ -47,9 +46,7 @@ Vec3<T> EulerRates(const T& theta, const T& phi, const Vec3<T>& omega) {
 template <typename T>
 Mat3<T> RotationBodyFromWindCosSin(const T& ca, const T& sa, const T& cb, const T& sb) {
   Mat3<T> r;
-  r << ca * cb, -ca * sb, -sa,
-       sb, cb, T(0),
-       sa * cb, -sa * sb, ca;
+  r << ca * cb, -ca * sb, -sa, sb, cb, T(0), sa * cb, -sa * sb, ca;
   return r;
 }
 
@@ -107,8 +104,8 @@ Quat<T> QuaternionFromEuler(const T& psi, const T& theta, const T& phi) {
   const T cy = cos(psi / T(2)), sy = sin(psi / T(2));
   const T cp = cos(theta / T(2)), sp = sin(theta / T(2));
   const T cr = cos(phi / T(2)), sr = sin(phi / T(2));
-  return Quat<T>(cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
-                 cr * cp * sy - sr * sp * cy);
+  return Quat<T>(cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
+                 cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy);
 }
 
 // Wraps an angle to (-pi, pi].

@@ -37,7 +37,8 @@ struct WindErrors {
     wn.Add(wn_est - wn_ref);
     we.Add(we_est - we_ref);
     wd.Add(wd_est - wd_ref);
-    vector.Add(std::sqrt((wn_est - wn_ref) * (wn_est - wn_ref) + (we_est - we_ref) * (we_est - we_ref) +
+    vector.Add(std::sqrt((wn_est - wn_ref) * (wn_est - wn_ref) +
+                         (we_est - we_ref) * (we_est - we_ref) +
                          (wd_est - wd_ref) * (wd_est - wd_ref)));
   }
 };
@@ -97,8 +98,7 @@ void SetOffsetMetrics(const std::vector<OffsetSummary>& offsets,
       m->*f.sigma = o.final_sigma;
       m->*f.ratio = o.final_sigma / o.prior_sigma;
       const int p = ParamFromNameOrThrow(o.name, "offset");
-      m->*f.truth =
-          truth_params[static_cast<std::size_t>(p)] - estimator_aircraft.params[p];
+      m->*f.truth = truth_params[static_cast<std::size_t>(p)] - estimator_aircraft.params[p];
     }
   }
 }

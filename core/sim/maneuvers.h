@@ -111,9 +111,9 @@ class ManeuverSchedule {
   };
   struct MultisineSignal {
     ManeuverChannel channel;
-    double scale;          // per-harmonic amplitude that makes the peak equal the channel amplitude
-    double omega_first;    // rad/s
-    double omega_step;     // rad/s
+    double scale;        // per-harmonic amplitude that makes the peak equal the channel amplitude
+    double omega_first;  // rad/s
+    double omega_step;   // rad/s
     std::vector<PhaseRotor> phases;
   };
 

@@ -76,8 +76,8 @@ Scenario ParseScenario(const ConfigNode& node) {
     sim->ReadInRange("metrics_start_s", &s.sim.metrics_start_s, 0.0, 1e9);
     sim->CheckNoUnknownKeys();
     if (s.sim.metrics_start_s >= s.sim.duration_s)
-      sim->Fail("metrics_start_s", "must be less than duration_s (" +
-                                       FormatDouble(s.sim.duration_s) + " s)");
+      sim->Fail("metrics_start_s",
+                "must be less than duration_s (" + FormatDouble(s.sim.duration_s) + " s)");
     if (s.sim.duration_s / s.sim.dt_s > 1e9)
       sim->Fail("duration_s", "more than 1e9 integration steps");
   }
@@ -91,7 +91,8 @@ Scenario ParseScenario(const ConfigNode& node) {
     if (s.sensors.vanes.enabled)
       SensorDivisor(s.sensors.vanes.rate_hz, s.sim.dt_s, "sensors.vanes.rate_hz");
   } catch (const InputError& e) {
-    node.Fail("sensors", std::string(e.what()) + " (sim.dt_s = " + FormatDouble(s.sim.dt_s) + " s)");
+    node.Fail("sensors",
+              std::string(e.what()) + " (sim.dt_s = " + FormatDouble(s.sim.dt_s) + " s)");
   }
 
   const ConfigNode wind = node.Child("wind");

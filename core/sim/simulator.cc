@@ -81,7 +81,8 @@ void SimulateInto(const Scenario& scenario, std::uint64_t seed, FlightLog* log_o
   log.metadata["sim_dt_s"] = FormatDouble(dt);
   log.metadata["duration_s"] = FormatDouble(static_cast<double>(num_steps) * dt);
   log.metadata["wind_profile"] = WindProfileTypeName(scenario.wind.profile.type);
-  if (sim.metrics_start_s > 0.0) log.metadata["metrics_start_s"] = FormatDouble(sim.metrics_start_s);
+  if (sim.metrics_start_s > 0.0)
+    log.metadata["metrics_start_s"] = FormatDouble(sim.metrics_start_s);
   // The truth model's parameters, so that an evaluation knows the estimator model's error.
   for (int p = 0; p < kNumParams; ++p) {
     log.metadata["truth_" + std::string(kParamNames[static_cast<std::size_t>(p)])] =

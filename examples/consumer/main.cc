@@ -64,8 +64,8 @@ aerosens::RunResult Run(const Args& args) {
 }
 
 void PrintMetrics(const aerosens::RunResult& result) {
-  std::printf("aerosens %s: scenario %s, seed %llu\n", aerosens::Version(),
-              result.scenario.c_str(), static_cast<unsigned long long>(result.seed));
+  std::printf("aerosens %s: scenario %s, seed %llu\n", aerosens::Version(), result.scenario.c_str(),
+              static_cast<unsigned long long>(result.seed));
   for (const aerosens::EstimatorInfo& estimator : aerosens::kEstimators) {
     const auto it = result.estimators.find(std::string(estimator.name));
     if (it == result.estimators.end()) continue;
@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
       PrintMetrics(result);
     }
     return result.estimators.at("ekf").status == "diverged" ? aerosens::kExitJobFailed
-                                                             : aerosens::kExitOk;
+                                                            : aerosens::kExitOk;
   } catch (const aerosens::InputError& e) {
     std::fprintf(stderr, "aerosens_consumer: %s\n", e.what());
     return aerosens::kExitBadInput;

@@ -60,7 +60,8 @@ std::string Study() { return (Root() / "study.yaml").string(); }
 const fs::path& Single() {
   static const fs::path dir = [] {
     const fs::path d = Root() / "single";
-    const CommandResult r = Aerosens({"sweep", Study(), "-o", d.string(), "--threads", "2"}, "single");
+    const CommandResult r =
+        Aerosens({"sweep", Study(), "-o", d.string(), "--threads", "2"}, "single");
     EXPECT_EQ(r.exit_code, 0) << r.output;
     return d;
   }();
@@ -100,8 +101,8 @@ TEST(ClusterCli, ThreeShardsMergedEqualOneSweepAndReport) {
 
 TEST(ClusterCli, BadShardOptionsExitWithCode2) {
   for (const char* bad : {"4/3", "0/3", "1/0", "two/3", "3"}) {
-    const CommandResult r = Aerosens(
-        {"sweep", Study(), "-o", (Root() / "bad").string(), "--shard", bad}, "bad_shard");
+    const CommandResult r =
+        Aerosens({"sweep", Study(), "-o", (Root() / "bad").string(), "--shard", bad}, "bad_shard");
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
     EXPECT_NE(r.output.find("--shard"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(Root() / "bad"));

@@ -59,7 +59,8 @@ TEST(Engine, ResultsAreTheRunFunctionsOutputInRunOrder) {
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line,
-            "run_id,point_id,seed,scenario,estimator,status,consistency,x,y,rmse_hspeed,rmse_vertical,mean_"
+            "run_id,point_id,seed,scenario,estimator,status,consistency,x,y,rmse_hspeed,rmse_"
+            "vertical,mean_"
             "alpha_deg,wall_ms,reason");
   std::vector<std::string> f;
   std::uint64_t rows = 0;
@@ -161,8 +162,7 @@ TEST(Engine, SecondSweepIntoADirectoryInUseIsRefusedNamingTheHolder) {
   };
   EngineOptions options;
   options.threads = 1;
-  std::thread first(
-      [&] { RunSweep(plan, blocking, fake::FakeProvenance(), options, dir); });
+  std::thread first([&] { RunSweep(plan, blocking, fake::FakeProvenance(), options, dir); });
   started.get_future().wait();
   const std::string partial = ReadFile(dir / "results.csv");
   for (const bool resume : {false, true}) {

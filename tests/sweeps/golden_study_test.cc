@@ -72,8 +72,7 @@ TEST(GoldenStudy, ResultsEqualTheCheckedInFile) {
   ASSERT_EQ(plan.num_points(), 6u);
   EngineOptions options;
   options.threads = 2;
-  const SweepSummary summary =
-      RunSweep(plan, model.Functions(), model.Provenance(), options, dir);
+  const SweepSummary summary = RunSweep(plan, model.Functions(), model.Provenance(), options, dir);
   EXPECT_EQ(summary.runs_failed, 0u);
   const Table actual = ReadWithoutWallMs(dir / "results.csv");
 

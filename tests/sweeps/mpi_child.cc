@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
     const SweepSummary s =
         mpi::RunSweepMpi(session, plan, fake::FakeFunctions(plan, &counters, kill_after, 3000),
                          fake::FakeProvenance(), options, mpi_options, argv[1]);
-    if (session.rank() == 0) std::printf("runs %llu\n", static_cast<unsigned long long>(s.runs_executed));
+    if (session.rank() == 0)
+      std::printf("runs %llu\n", static_cast<unsigned long long>(s.runs_executed));
   } catch (const mpi::PeerFailed& e) {
     return e.code;
   } catch (const std::exception& e) {

@@ -49,9 +49,9 @@ aerosens::testing::CommandResult RunMpi(int ranks, const fs::path& dir, int kill
                                         int kill_after, bool recovery, double timeout_s = 30) {
   std::vector<std::string> argv = MpirunPrefix(AEROSENS_MPIEXEC, ranks);
   if (recovery) argv.insert(argv.begin() + 1, "--enable-recovery");
-  for (const std::string& a : {std::string(AEROSENS_MPI_CHILD), dir.string(), std::string("1"),
-                               std::to_string(kill_rank), std::to_string(kill_after),
-                               std::to_string(timeout_s)})
+  for (const std::string& a :
+       {std::string(AEROSENS_MPI_CHILD), dir.string(), std::string("1"), std::to_string(kill_rank),
+        std::to_string(kill_after), std::to_string(timeout_s)})
     argv.push_back(a);
   return RunCommand(argv, dir.string() + ".log");
 }

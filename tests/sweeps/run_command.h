@@ -49,8 +49,8 @@ inline std::vector<std::string> MpirunPrefix(const std::string& mpirun, int rank
 #ifdef AEROSENS_SANITIZED_BUILD
   for (const char* a : {"-x", "ASAN_OPTIONS=detect_leaks=0"}) argv.push_back(a);
 #endif
-  for (const char* a : {"--oversubscribe", "--mca", "btl_vader_single_copy_mechanism", "none",
-                        "-n"})
+  for (const char* a :
+       {"--oversubscribe", "--mca", "btl_vader_single_copy_mechanism", "none", "-n"})
     argv.push_back(a);
   argv.push_back(std::to_string(ranks));
   return argv;

@@ -32,7 +32,8 @@ fs::path TempDir(const std::string& name) {
   return ::aerosens::sweeps::testing::ScratchPath("aerosens_shard_test_", name);
 }
 
-void RunFakeSweep(const StudyPlan& plan, const fs::path& dir, ShardSpec shard = {}, bool resume = false) {
+void RunFakeSweep(const StudyPlan& plan, const fs::path& dir, ShardSpec shard = {},
+                  bool resume = false) {
   fake::FakeCounters counters;
   EngineOptions options;
   options.threads = 2;
@@ -142,10 +143,10 @@ TEST(Merge, ThreeShardsEqualOneProcess) {
   fake::FakeCounters counters;
   EngineOptions options;
   options.resume = true;
-  EXPECT_EQ(RunSweep(plan, fake::FakeFunctions(plan, &counters), fake::FakeProvenance(), options,
-                     merged)
-                .runs_executed,
-            0u);
+  EXPECT_EQ(
+      RunSweep(plan, fake::FakeFunctions(plan, &counters), fake::FakeProvenance(), options, merged)
+          .runs_executed,
+      0u);
 }
 
 class MergeRefusal : public ::testing::Test {

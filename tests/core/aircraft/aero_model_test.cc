@@ -1,18 +1,21 @@
 // Aerodynamic model against values computed by hand (an independent Python evaluation of the docs/method.md
 // §2 formulas, numbers pasted below) and against the published Skywalker X8 trim point
 // (Gryte et al. 2018, krisgry/x8 simX8.m).
+#include "core/aircraft/aero_model.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/aircraft/aero_model.h"
 #include "core/aircraft/aircraft.h"
 #include "core/dynamics/equations_of_motion.h"
 
 namespace aerosens {
 namespace {
 
-std::string Config(const std::string& rel) { return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel; }
+std::string Config(const std::string& rel) {
+  return std::string(AEROSENS_SOURCE_DIR) + "/configs/" + rel;
+}
 
 struct HandPoint {
   Vec3d v_air, omega;
@@ -24,13 +27,33 @@ struct HandPoint {
 TEST(AeroModel, StudyAircraftMatchesHandComputedPoints) {
   const Aircraft ac = LoadAircraft(Config("aircraft/study_flying_wing.yaml"));
   const HandPoint points[] = {
-      {{16.7, 0.9, 0.8}, {0.1, -0.05, 0.2}, 0.02, 0.1, 0.4, 1.2,
-       0.304500812449, 0.0298163270248, -0.00782986900787, 0.000125770043378, 0.00438470705949,
-       0.000107465789468, {2.13942408751, -1.18851972791, -38.5468712117},
+      {{16.7, 0.9, 0.8},
+       {0.1, -0.05, 0.2},
+       0.02,
+       0.1,
+       0.4,
+       1.2,
+       0.304500812449,
+       0.0298163270248,
+       -0.00782986900787,
+       0.000125770043378,
+       0.00438470705949,
+       0.000107465789468,
+       {2.13942408751, -1.18851972791, -38.5468712117},
        {0.0333191633927, 0.232320458864, 0.0284699766513}},
-      {{20.0, -1.5, 2.0}, {-0.3, 0.2, -0.1}, -0.05, -0.03, 0.8, 1.1,
-       0.487092225319, 0.0256847904121, 0.0193904209095, 0.0104819025349, 0.0211102535424,
-       -0.00210270339647, {12.091743091, 3.5607223718, -81.6239422659},
+      {{20.0, -1.5, 2.0},
+       {-0.3, 0.2, -0.1},
+       -0.05,
+       -0.03,
+       0.8,
+       1.1,
+       0.487092225319,
+       0.0256847904121,
+       0.0193904209095,
+       0.0104819025349,
+       0.0211102535424,
+       -0.00210270339647,
+       {12.091743091, 3.5607223718, -81.6239422659},
        {3.68872890379, 1.48579901691, -0.739970894485}},
   };
   for (const auto& pt : points) {
@@ -59,7 +82,8 @@ TEST(AeroModel, SkywalkerX8PublishedTrimPointIsAnEquilibrium) {
   Controls<double> u{0.0, 0.0370, 0.1219};
   const auto fm = ComputeForcesMoments(ac, ac.params, v_air, omega, u, 1.2250);
   const MassProperties mp(ac.mass_kg, ac.Inertia());
-  const Vec3d v_dot = TranslationalAcceleration(mp, v_air, omega, fm.force_body, GravityBody(theta, 0.0, 9.81));
+  const Vec3d v_dot =
+      TranslationalAcceleration(mp, v_air, omega, fm.force_body, GravityBody(theta, 0.0, 9.81));
   const Vec3d omega_dot = AngularAcceleration(mp, omega, fm.moment_body);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(v_dot(i), 0.0, 1e-2) << "v_dot " << i;

@@ -74,10 +74,10 @@ TEST(AircraftDoc, MassInertiaGeometryTableMatchesTheConfigs) {
       LoadAircraft(Source("configs/aircraft/skywalker_x8.yaml")),
       LoadAircraft(Source("configs/aircraft/skywalker_x8_krisgry_inertia.yaml"))};
   const std::vector<std::pair<std::string, double Aircraft::*>> quantities = {
-      {"mass m (kg)", &Aircraft::mass_kg},         {"Jx (kg m^2)", &Aircraft::jx_kgm2},
-      {"Jy (kg m^2)", &Aircraft::jy_kgm2},         {"Jz (kg m^2)", &Aircraft::jz_kgm2},
-      {"Jxz (kg m^2)", &Aircraft::jxz_kgm2},       {"wing area S (m^2)", &Aircraft::wing_area_m2},
-      {"span b (m)", &Aircraft::span_m},           {"mean chord cbar (m)", &Aircraft::chord_m}};
+      {"mass m (kg)", &Aircraft::mass_kg},   {"Jx (kg m^2)", &Aircraft::jx_kgm2},
+      {"Jy (kg m^2)", &Aircraft::jy_kgm2},   {"Jz (kg m^2)", &Aircraft::jz_kgm2},
+      {"Jxz (kg m^2)", &Aircraft::jxz_kgm2}, {"wing area S (m^2)", &Aircraft::wing_area_m2},
+      {"span b (m)", &Aircraft::span_m},     {"mean chord cbar (m)", &Aircraft::chord_m}};
   for (const auto& [label, field] : quantities) {
     const auto it = rows.find(label);
     ASSERT_NE(it, rows.end()) << label << " has no row in docs/aircraft.md";

@@ -22,7 +22,8 @@ namespace fs = std::filesystem;
 class DirectoryLockTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("aerosens_directory_lock_test_" + std::to_string(::getpid()));
+    dir_ =
+        fs::temp_directory_path() / ("aerosens_directory_lock_test_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -13,7 +13,7 @@ namespace {
 TEST(EditDistance, CountsEditsInHalfSteps) {
   EXPECT_EQ(EditDistance("", ""), 0);
   EXPECT_EQ(EditDistance("abc", "abc"), 0);
-  EXPECT_EQ(EditDistance("", "abc"), 6);       // three insertions
+  EXPECT_EQ(EditDistance("", "abc"), 6);            // three insertions
   EXPECT_EQ(EditDistance("kitten", "sitting"), 6);  // k->s, e->i, +g
   EXPECT_EQ(EditDistance("mass_kg", "mas_kg"), 2);  // one deletion
   // Look-alike and case-only substitutions cost half.

@@ -35,41 +35,48 @@ class ConfigFilesTest : public ::testing::Test {
     return p;
   }
   // A scenario in dir_ whose files are the shipped ones, with `extra` appended.
+  // clang-format off: the line numbers of the text in the comments
   std::string Scenario(const std::string& extra) {
-    return "format_version: 1\n"                                                         // 1
-           "name: dup\n"                                                                 // 2
-           "aircraft: " + (kConfigs / "aircraft" / "study_flying_wing.yaml").string() + "\n"  // 3
-           "sensors: " + (kConfigs / "sensors" / "low_cost.yaml").string() + "\n"        // 4
-           "sim:\n"                                                                      // 5
-           "  duration_s: 10\n"                                                          // 6
-           "wind:\n"                                                                     // 7
-           "  profile:\n"                                                                // 8
-           "    type: steady\n"                                                          // 9
-           "    wind_ned_m_s: [5.0, 5.0, -1.0]\n" +                                      // 10
+    return "format_version: 1\n"  // 1
+           "name: dup\n"          // 2
+           "aircraft: " +
+           (kConfigs / "aircraft" / "study_flying_wing.yaml").string() +
+           "\n"  // 3
+           "sensors: " +
+           (kConfigs / "sensors" / "low_cost.yaml").string() +
+           "\n"                                      // 4
+           "sim:\n"                                  // 5
+           "  duration_s: 10\n"                      // 6
+           "wind:\n"                                 // 7
+           "  profile:\n"                            // 8
+           "    type: steady\n"                      // 9
+           "    wind_ned_m_s: [5.0, 5.0, -1.0]\n" +  // 10
            extra;
   }
+  // clang-format on
+
   fs::path dir_;
 };
 
 TEST_F(ConfigFilesTest, DuplicateKeyInAnEstimatorConfigNamesBothLines) {
   const fs::path p = Write("est.yaml",
-                           "format_version: 1\n"           // 1
-                           "ekf:\n"                        // 2
-                           "  measurement_noise:\n"        // 3
-                           "    gnss_vn_m_s: 0.3\n"        // 4
-                           "    gnss_vn_m_s: 0.5\n"        // 5
-                           "amae:\n"                       // 6
-                           "  long_window_s: 20\n");       // 7
+                           "format_version: 1\n"      // 1
+                           "ekf:\n"                   // 2
+                           "  measurement_noise:\n"   // 3
+                           "    gnss_vn_m_s: 0.3\n"   // 4
+                           "    gnss_vn_m_s: 0.5\n"   // 5
+                           "amae:\n"                  // 6
+                           "  long_window_s: 20\n");  // 7
   EXPECT_EQ(ErrorOf([&] { LoadEstimatorOptions(p); }),
             p.string() +
                 ":5: key 'ekf.measurement_noise.gnss_vn_m_s' appears twice (first at line 4); "
                 "remove one of them");
   // A whole section twice: the second `ekf:` would have been ignored.
   const fs::path q = Write("est2.yaml",
-                           "ekf:\n"                               // 1
-                           "  measurement_noise: {airspeed_m_s: 1}\n"  // 2
-                           "name: x\n"                            // 3
-                           "ekf:\n"                               // 4
+                           "ekf:\n"                                      // 1
+                           "  measurement_noise: {airspeed_m_s: 1}\n"    // 2
+                           "name: x\n"                                   // 3
+                           "ekf:\n"                                      // 4
                            "  measurement_noise: {airspeed_m_s: 2}\n");  // 5
   EXPECT_EQ(ErrorOf([&] { LoadEstimatorOptions(q); }),
             q.string() + ":4: key 'ekf' appears twice (first at line 1); remove one of them");
@@ -86,10 +93,10 @@ TEST_F(ConfigFilesTest, DuplicateKeyInAScenarioNamesBothLines) {
             nested.string() +
                 ":12: key 'wind.profile' appears twice (first at line 8); remove one of them");
   // Inside a list item (maneuvers[0]).
-  const fs::path item = Write("item.yaml", Scenario("maneuvers:\n"                   // 11
-                                                    "  - type: heading_step\n"       // 12
-                                                    "    start_s: 2\n"               // 13
-                                                    "    start_s: 3\n"));            // 14
+  const fs::path item = Write("item.yaml", Scenario("maneuvers:\n"              // 11
+                                                    "  - type: heading_step\n"  // 12
+                                                    "    start_s: 2\n"          // 13
+                                                    "    start_s: 3\n"));       // 14
   EXPECT_EQ(ErrorOf([&] { LoadScenario(item); }),
             item.string() +
                 ":14: key 'maneuvers[0].start_s' appears twice (first at line 13); remove one of "
@@ -115,8 +122,9 @@ TEST_F(ConfigFilesTest, DirectoryWhereAScenarioExpectsAFileNamesTheKeyAndLine) {
   const struct {
     std::string key, replaced;
     int line;
-  } cases[] = {{"aircraft", "aircraft: " + (kConfigs / "aircraft" / "study_flying_wing.yaml").string(), 3},
-               {"sensors", "sensors: " + (kConfigs / "sensors" / "low_cost.yaml").string(), 4}};
+  } cases[] = {
+      {"aircraft", "aircraft: " + (kConfigs / "aircraft" / "study_flying_wing.yaml").string(), 3},
+      {"sensors", "sensors: " + (kConfigs / "sensors" / "low_cost.yaml").string(), 4}};
   for (const auto& c : cases) {
     std::string text = base;
     text.replace(text.find(c.replaced), c.replaced.size(), c.key + ": ./aircraft/");

@@ -134,7 +134,9 @@ TEST(ConfigNodeTest, UnknownKeyListsAllowedKeys) {
   EXPECT_EQ(ErrorOf([&] { top.CheckNoUnknownKeys(); }), "no InputError");
   // CheckOnlyKeys: the same message before anything is read, and nothing marked as read.
   const ConfigNode coef = ConfigNode::LoadString("CLO: 0.1\nCLq: 3\n", "c.yaml");
-  EXPECT_EQ(ErrorOf([&] { coef.CheckOnlyKeys({"CL0", "CLq", "CLalpha"}); }),
+  EXPECT_EQ(ErrorOf([&] {
+              coef.CheckOnlyKeys({"CL0", "CLq", "CLalpha"});
+            }),
             "c.yaml:1: unknown key 'CLO' (did you mean 'CL0'?); allowed keys here: CL0, CLalpha, "
             "CLq");
   EXPECT_EQ(ErrorOf([&] { coef.CheckOnlyKeys({"CLO", "CLq"}); }), "no InputError");
@@ -142,7 +144,9 @@ TEST(ConfigNodeTest, UnknownKeyListsAllowedKeys) {
   // A choice: the nearest valid value.
   const ConfigNode choice = ConfigNode::LoadString("form: quadratik\n", "f.yaml");
   std::string form = "linear";
-  EXPECT_EQ(ErrorOf([&] { choice.ReadChoice("form", &form, {"linear", "quadratic"}); }),
+  EXPECT_EQ(ErrorOf([&] {
+              choice.ReadChoice("form", &form, {"linear", "quadratic"});
+            }),
             "f.yaml:1: key 'form': unknown value 'quadratik' (did you mean 'quadratic'?); "
             "expected one of: linear, quadratic");
 }
@@ -172,10 +176,9 @@ TEST(ConfigNodeTest, SequencesCarryIndexedKeyPaths) {
 TEST(ConfigNodeTest, DuplicateKeysAreRefusedNamingBothLines) {
   EXPECT_EQ(ErrorOf([] { ConfigNode::LoadString("a: 1\nb: 2\na: 3\n", "d.yaml"); }),
             "d.yaml:3: key 'a' appears twice (first at line 1); remove one of them");
-  EXPECT_EQ(ErrorOf([] {
-              ConfigNode::LoadString("x:\n  y:\n    z: 1\n    w: 2\n    z: 3\n", "d.yaml");
-            }),
-            "d.yaml:5: key 'x.y.z' appears twice (first at line 3); remove one of them");
+  EXPECT_EQ(
+      ErrorOf([] { ConfigNode::LoadString("x:\n  y:\n    z: 1\n    w: 2\n    z: 3\n", "d.yaml"); }),
+      "d.yaml:5: key 'x.y.z' appears twice (first at line 3); remove one of them");
   EXPECT_EQ(ErrorOf([] { ConfigNode::LoadString("l:\n  - {a: 1, a: 2}\n", "d.yaml"); }),
             "d.yaml:2: key 'l[0].a' appears twice (first at line 2); remove one of them");
   // The same key in different mappings is fine.

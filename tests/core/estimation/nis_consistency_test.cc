@@ -76,7 +76,8 @@ TEST(NisConsistency, ExcessIsFlaggedAndADeficitIsNot) {
   EXPECT_EQ(AssessNisConsistency(small.t, small.nis, 0.0, {}).verdict, "ok");
   NisConsistencyOptions strict;
   strict.min_excess = 0.0;
-  EXPECT_EQ(AssessNisConsistency(small.t, small.nis, 0.0, strict).verdict, "inconsistent: airspeed");
+  EXPECT_EQ(AssessNisConsistency(small.t, small.nis, 0.0, strict).verdict,
+            "inconsistent: airspeed");
 }
 
 TEST(NisConsistency, StartTimeAndNoData) {

@@ -222,13 +222,13 @@ TEST(FlightLogCsvTest, RoundTripOfExtremeValuesAndEmptyStreams) {
   FlightLog log = RandomLog(3, true, true, 8);
   // In a truth column, which has no physical bounds.
   log.truth.p = {0.0,
-               -0.0,
-               std::numeric_limits<double>::denorm_min(),
-               -std::numeric_limits<double>::max(),
-               std::numeric_limits<double>::min(),
-               1e300,
-               0.1 + 0.2,
-               1.0 / 3.0};
+                 -0.0,
+                 std::numeric_limits<double>::denorm_min(),
+                 -std::numeric_limits<double>::max(),
+                 std::numeric_limits<double>::min(),
+                 1e300,
+                 0.1 + 0.2,
+                 1.0 / 3.0};
   log.truth.cl[3] = std::numeric_limits<double>::quiet_NaN();  // truth may hold non-finite values
   log.truth.cd[4] = -std::numeric_limits<double>::infinity();
   log.gnss = GnssStream{};  // a log with no GNSS sample at all
@@ -379,20 +379,25 @@ TEST(FlightLogCsvTest, AValueOutsideThePhysicalBoundsIsRefusedNamingLineAndColum
   EXPECT_EQ(ErrorOf([&] { Read(ok + "0.01,0,0,0,0,0,0,0,0,-9.8,,,,1e308,0,0.03,0.5\n"); }),
             "test.csv:5: column 'tas_m_s': value 1e308 is outside the physical bounds [0, 200] "
             "of column 'tas_m_s' (docs/file-formats.md, \"Physical bounds\")");
-  EXPECT_NE(ErrorOf([&] { Read(ok + "0.01,0,0,0,0,0,0,0,0,-9.8,,,,-0.5,0,0.03,0.5\n"); })
-                .find("test.csv:5: column 'tas_m_s': value -0.5 is outside"),
+  EXPECT_NE(ErrorOf([&] {
+              Read(ok + "0.01,0,0,0,0,0,0,0,0,-9.8,,,,-0.5,0,0.03,0.5\n");
+            }).find("test.csv:5: column 'tas_m_s': value -0.5 is outside"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { Read(ok + "0.01,0,0,0,0,0,0,0,0,-500,,,,17,0,0.03,0.5\n"); })
-                .find("test.csv:5: column 'ins_az_m_s2': value -500 is outside"),
+  EXPECT_NE(ErrorOf([&] {
+              Read(ok + "0.01,0,0,0,0,0,0,0,0,-500,,,,17,0,0.03,0.5\n");
+            }).find("test.csv:5: column 'ins_az_m_s2': value -500 is outside"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { Read(ok + "0.01,36,0,0,0,0,0,0,0,-9.8,,,,17,0,0.03,0.5\n"); })
-                .find("column 'ins_p_rad_s': value 36 is outside"),
+  EXPECT_NE(ErrorOf([&] {
+              Read(ok + "0.01,36,0,0,0,0,0,0,0,-9.8,,,,17,0,0.03,0.5\n");
+            }).find("column 'ins_p_rad_s': value 36 is outside"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { Read(ok + "0.1,,,,,,,,,,600,0,0,,,,\n"); })
-                .find("column 'gnss_vn_m_s': value 600 is outside"),
+  EXPECT_NE(ErrorOf([&] {
+              Read(ok + "0.1,,,,,,,,,,600,0,0,,,,\n");
+            }).find("column 'gnss_vn_m_s': value 600 is outside"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { Read(ok + "0.01,0,0,0,0,0,0,0,0,-9.8,,,,17,0,0.03,1.5\n"); })
-                .find("column 'ctrl_delta_p': value 1.5 is outside"),
+  EXPECT_NE(ErrorOf([&] {
+              Read(ok + "0.01,0,0,0,0,0,0,0,0,-9.8,,,,17,0,0.03,1.5\n");
+            }).find("column 'ctrl_delta_p': value 1.5 is outside"),
             std::string::npos);
   // At the bounds: accepted.
   EXPECT_EQ(Read(ok + "0.01,35,0,0,0,0,0,0,0,-9.8,,,,200,0,0.03,1\n").airspeed.v.back(), 200.0);

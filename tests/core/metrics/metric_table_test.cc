@@ -22,7 +22,8 @@ TEST(MetricTable, NamesUniqueUnitsKnownFieldsDistinct) {
   for (const MetricInfo& info : kMetrics) {
     EXPECT_TRUE(names.insert(info.name).second) << info.name;
     EXPECT_TRUE(fields.insert(&(m.*info.field)).second) << info.name << " shares a field";
-    EXPECT_TRUE(info.unit == "m/s" || info.unit == "deg" || info.unit == "1/rad" || info.unit.empty())
+    EXPECT_TRUE(info.unit == "m/s" || info.unit == "deg" || info.unit == "1/rad" ||
+                info.unit.empty())
         << info.name;
     EXPECT_FALSE(info.label.empty()) << info.name;
     EXPECT_GE(info.digits, 0);

@@ -12,8 +12,8 @@
 
 #include "core/common/error.h"
 #include "core/math/random.h"
-#include "tests/core/ulog/ulog_test_writer.h"
 #include "tests/core/ulog/parse_and_decode.h"
+#include "tests/core/ulog/ulog_test_writer.h"
 
 namespace aerosens {
 namespace {
