@@ -26,12 +26,7 @@ std::filesystem::path ResolveDirectory(const ConfigNode& node, const std::string
 
 FitJob ParseFitJob(const ConfigNode& node) {
   FitJob job;
-  int version = kFitConfigFormatVersion;
-  node.Read("format_version", &version);
-  if (version != kFitConfigFormatVersion) {
-    node.Fail("format_version", "unsupported fit config format_version " + std::to_string(version) +
-                                    " (this aerosens reads 1)");
-  }
+  node.CheckFormatVersion(kFitConfigFormatVersion, "fit config");
   if (auto log = node.OptionalChild("log")) {
     if (!log->IsMap()) log->Fail("", "expected a mapping with 'file' or 'simulate'");
     const bool file = log->Has("file");

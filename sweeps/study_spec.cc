@@ -336,12 +336,7 @@ std::string FactorTargetHelp() {
 StudySpec ParseStudySpec(const ConfigNode& root) {
   StudySpec s;
   s.source = root.file();
-  int version = kStudyFormatVersion;
-  root.Read("format_version", &version);
-  if (version != kStudyFormatVersion) {
-    root.Fail("format_version", "unsupported study format_version " + std::to_string(version) +
-                                    " (this aerosens reads 1)");
-  }
+  root.CheckFormatVersion(kStudyFormatVersion, "study");
   s.name = root.RequireString("name");
   if (s.name.empty()) root.Fail("name", "must not be empty");
   root.Read("description", &s.description);

@@ -27,11 +27,7 @@ Aircraft ParseAircraft(const ConfigNode& node) {
   // Unknown keys first, so that a misspelt required key is reported as unknown with its near match.
   node.CheckOnlyKeys(
       {"format_version", "name", "mass_kg", "inertia", "geometry", "propulsion", "limits", "aero"});
-  int version = 1;
-  node.Read("format_version", &version);
-  if (version != 1)
-    node.Fail("format_version", "unsupported aircraft format_version " + std::to_string(version) +
-                                    " (this aerosens reads 1)");
+  node.CheckFormatVersion(1, "aircraft");
   node.Read("name", &ac.name);
   ac.mass_kg = node.RequirePositive("mass_kg");
 

@@ -353,6 +353,15 @@ std::filesystem::path ConfigNode::ResolveFilePath(const std::string& key,
   return p;
 }
 
+void ConfigNode::CheckFormatVersion(int supported, const std::string& kind) const {
+  int version = supported;
+  Read("format_version", &version);
+  if (version != supported) {
+    Fail("format_version", "unsupported " + kind + " format_version " + std::to_string(version) +
+                               " (this aerosens reads " + std::to_string(supported) + ")");
+  }
+}
+
 void ConfigNode::CheckNoUnknownKeys() const {
   CheckOnlyKeys(std::vector<std::string>(allowed_->begin(), allowed_->end()));
 }

@@ -101,6 +101,10 @@ class ConfigNode {
   // the key (or be read as an empty file). A missing file is left to the caller.
   std::filesystem::path ResolveFilePath(const std::string& key, const std::string& value) const;
 
+  // Reads `format_version` (absent: `supported`) and refuses any other value: "unsupported KIND
+  // format_version N (this aerosens reads S)". One check for every config kind.
+  void CheckFormatVersion(int supported, const std::string& kind) const;
+
   // Throws an InputError naming any key that was not read or allowed, with the nearest allowed
   // key (core/common/suggest.h) and the list of allowed keys.
   void CheckNoUnknownKeys() const;

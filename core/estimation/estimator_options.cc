@@ -168,13 +168,7 @@ std::string OffsetCoefficientList() {
 
 EstimatorOptions ParseEstimatorOptions(const ConfigNode& node) {
   EstimatorOptions o;
-  int version = kEstimatorFormatVersion;
-  node.Read("format_version", &version);
-  if (version != kEstimatorFormatVersion) {
-    node.Fail("format_version", "unsupported estimator format_version " + std::to_string(version) +
-                                    " (this aerosens reads " +
-                                    std::to_string(kEstimatorFormatVersion) + ")");
-  }
+  node.CheckFormatVersion(kEstimatorFormatVersion, "estimator");
   std::string name;
   node.Read("name", &name);
   if (auto ekf = node.OptionalChild("ekf")) ParseEkf(*ekf, &o.ekf);

@@ -111,12 +111,7 @@ VaneOptions ParseVanes(const ConfigNode& node) {
 
 SensorOptions ParseSensorOptions(const ConfigNode& node) {
   SensorOptions o;
-  int version = 1;
-  node.Read("format_version", &version);
-  if (version != 1) {
-    node.Fail("format_version", "unsupported sensors format_version " + std::to_string(version) +
-                                    " (this aerosens reads 1)");
-  }
+  node.CheckFormatVersion(1, "sensors");
   if (auto c = node.OptionalChild("ins")) o.ins = ParseIns(*c);
   if (auto c = node.OptionalChild("gnss")) o.gnss = ParseGnss(*c);
   if (auto c = node.OptionalChild("airspeed")) o.airspeed = ParseAirspeed(*c);

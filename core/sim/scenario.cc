@@ -46,12 +46,7 @@ void ValidateSimOptions(const SimOptions& o, const std::string& context) {
 
 Scenario ParseScenario(const ConfigNode& node) {
   Scenario s;
-  int version = kScenarioFormatVersion;
-  node.Read("format_version", &version);
-  if (version != kScenarioFormatVersion) {
-    node.Fail("format_version", "unsupported scenario format_version " + std::to_string(version) +
-                                    " (this aerosens reads 1)");
-  }
+  node.CheckFormatVersion(kScenarioFormatVersion, "scenario");
   s.name = node.RequireString("name");
   if (s.name.empty()) node.Fail("name", "must not be empty");
   std::string description;

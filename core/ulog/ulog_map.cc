@@ -149,8 +149,7 @@ void ReadRequired(const ConfigNode& node, bool* required) { node.Read("required"
 UlogMap ParseUlogMap(const ConfigNode& node) {
   UlogMap map;
   map.origin = node.file();
-  int format_version = 1;
-  node.ReadInRange("format_version", &format_version, 1, 1);
+  node.CheckFormatVersion(1, "ULog map");
   node.Read("name", &map.name);
   if (auto ins = node.OptionalChild("ins")) {
     map.ins.present = true;

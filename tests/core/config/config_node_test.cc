@@ -91,6 +91,19 @@ TEST(ConfigNodeTest, MissingRequiredKey) {
             "cfg.yaml:1: missing required key 'sensors'");
 }
 
+TEST(ConfigNodeTest, FormatVersionIsOneCheckForEveryKind) {
+  // Absent: the supported version; equal: accepted; another: refused at its line, with the kind.
+  EXPECT_NO_THROW(ConfigNode::LoadString("name: a\n", "a.yaml").CheckFormatVersion(1, "x"));
+  EXPECT_NO_THROW(
+      ConfigNode::LoadString("format_version: 1\n", "a.yaml").CheckFormatVersion(1, "x"));
+  EXPECT_EQ(ErrorOf([] {
+              ConfigNode::LoadString("name: a\nformat_version: 3\n", "m.yaml")
+                  .CheckFormatVersion(1, "ULog map");
+            }),
+            "m.yaml:2: key 'format_version': unsupported ULog map format_version 3 (this "
+            "aerosens reads 1)");
+}
+
 TEST(ConfigNodeTest, OutOfRangeAndChoices) {
   const ConfigNode root = Root();
   double rate = 100.0;
