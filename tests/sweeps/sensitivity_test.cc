@@ -66,21 +66,31 @@ IshigamiIndices AnalyticIshigami(double a, double b) {
   return {{v1 / v, v2 / v, 0.0}, {(v1 + v13) / v, v2 / v, v13 / v}};
 }
 
-SobolResult RunIshigami(int n, SaltelliBase base) {
+// The Ishigami outputs (a = 7, b = 0.1) at the A, B and AB points of a Saltelli design on
+// [-pi, pi]^3.
+struct SaltelliOutputs {
+  std::vector<double> ya, yb;
+  std::vector<std::vector<double>> yab = std::vector<std::vector<double>>(3);
+};
+SaltelliOutputs IshigamiOutputs(int n, SaltelliBase base, std::uint64_t seed) {
   Distribution d;
   d.min = -kPi;
   d.max = kPi;
-  const Design design = MakeSaltelliDesign(n, {d, d, d}, base, 2024);
-  std::vector<double> ya, yb;
-  std::vector<std::vector<double>> yab(3);
+  const Design design = MakeSaltelliDesign(n, {d, d, d}, base, seed);
+  SaltelliOutputs o;
   for (std::size_t k = 0; k < design.size(); ++k) {
     const double y = Ishigami(design.values[k], 7.0, 0.1);
     const PointTag& t = design.tags[k];
-    if (t.block == "A") ya.push_back(y);
-    if (t.block == "B") yb.push_back(y);
-    if (t.block == "AB") yab[static_cast<std::size_t>(t.factor)].push_back(y);
+    if (t.block == "A") o.ya.push_back(y);
+    if (t.block == "B") o.yb.push_back(y);
+    if (t.block == "AB") o.yab[static_cast<std::size_t>(t.factor)].push_back(y);
   }
-  return AnalyzeSobol(ya, yb, yab, 200, 0.95, 9);
+  return o;
+}
+
+SobolResult RunIshigami(int n, SaltelliBase base) {
+  const SaltelliOutputs o = IshigamiOutputs(n, base, 2024);
+  return AnalyzeSobol(o.ya, o.yb, o.yab, 200, 0.95, 9);
 }
 
 TEST(Sobol, IshigamiIndicesWithSobolBase) {
@@ -162,21 +172,9 @@ TEST(Sobol, CentredFirstOrderErrsLessThanTheRawFormulaOnIshigami) {
   // the closed form, for the estimator here and for the raw formula mean f_B (f_ABi - f_A) / V
   // computed in the test.
   const IshigamiIndices ref = AnalyticIshigami(7.0, 0.1);
-  Distribution d;
-  d.min = -kPi;
-  d.max = kPi;
   double err_centred = 0, err_raw = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
-    const Design design = MakeSaltelliDesign(128, {d, d, d}, SaltelliBase::kRandom, seed);
-    std::vector<double> ya, yb;
-    std::vector<std::vector<double>> yab(3);
-    for (std::size_t k = 0; k < design.size(); ++k) {
-      const double y = Ishigami(design.values[k], 7.0, 0.1);
-      const PointTag& t = design.tags[k];
-      if (t.block == "A") ya.push_back(y);
-      if (t.block == "B") yb.push_back(y);
-      if (t.block == "AB") yab[static_cast<std::size_t>(t.factor)].push_back(y);
-    }
+    const auto [ya, yb, yab] = IshigamiOutputs(128, SaltelliBase::kRandom, seed);
     const SobolResult r = AnalyzeSobol(ya, yb, yab, 0, 0.95, 1);
     for (std::size_t i = 0; i < 3; ++i) {
       double raw = 0;
