@@ -23,16 +23,13 @@
 #include "core/common/atomic_file.h"
 #include "core/common/csv.h"
 #include "core/common/error.h"
-#include "core/estimation/default_configs.h"
 #include "core/estimation/estimates_csv.h"
 #include "core/estimation/estimator_table.h"
 #include "core/evaluation/evaluate.h"
-#include "core/evaluation/model_error.h"
 #include "core/flight_log/flight_log_csv.h"
 #include "core/metrics/metric_table.h"
 #include "core/sim/scenario.h"
 #include "sweeps/run_setup.h"
-#include "sweeps/study_plan.h"
 
 namespace aerosens::cli {
 namespace {

@@ -25,9 +25,7 @@
 
 #include "core/common/error.h"
 #include "core/common/version.h"
-#include "core/estimation/default_configs.h"
 #include "core/evaluation/evaluate.h"
-#include "core/evaluation/model_error.h"
 #include "core/flight_log/flight_log_csv.h"
 #include "core/metrics/metrics.h"
 #include "core/sim/scenario.h"
@@ -80,9 +78,6 @@ std::string RunJson(const std::filesystem::path& scenario_path, std::uint64_t se
                     const std::optional<std::filesystem::path>& estimator,
                     const std::optional<std::filesystem::path>& estimator_aircraft,
                     double settling_time_s) {
-  if (!(settling_time_s >= 0.0) || !std::isfinite(settling_time_s)) {
-    throw InputError("settling_time_s must be a non-negative number");
-  }
   sweeps::RunRequest request;
   request.scenario = scenario_path;
   request.estimator = estimator.value_or(std::filesystem::path());

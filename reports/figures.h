@@ -4,19 +4,18 @@
 // never interpreted as gnuplot enhanced-text markup). Units: as named in each field; "-" marks
 // dimensionless.
 //
-//  (a) OAT factor: grouped bars of vertical and horizontal-speed wind RMSE per error level (with
-//  their
-//      95% confidence intervals over seeds as error bars) and, on a second y axis, the mean
-//      estimated angle of attack (or C_D) against its true mean as lines: the study's figure for
-//      one coefficient.
+//  (a) OAT factor: the estimators side by side over the error levels (vertical and horizontal-
+//      speed wind RMSE with their confidence intervals, the estimated angle of attack or C_D
+//      against its truth); estimators the factor does not reach as reference lines.
 //  (b) Tornado: factors ranked by the range of one metric over their levels (largest on top).
 //  (c) Heatmap: a metric over a 2-D grid of two factors' levels, with the value printed in each
-//  cell. (d) Sobol: first-order (S1) and total (ST) indices per factor with bootstrap confidence
-//  intervals
-//      (Saltelli et al. 2010; Jansen 1999).
+//      cell.
+//  (d) Sobol: first-order (S1) and total (ST) indices per factor with bootstrap confidence
+//      intervals (Saltelli et al. 2010; Jansen 1999).
 //  (e) Morris: mu* against sigma per factor (Morris 1991; Campolongo et al. 2007), labelled points
 //      placed so labels do not overlap, with the sigma = mu* line for reference.
 //  (f) Wind time series: estimated against true wind, one panel per NED component.
+//  (g) Scatter: a metric against each factor, one point per design point.
 #pragma once
 
 #include <filesystem>
@@ -28,26 +27,7 @@
 
 namespace aerosens::reports {
 
-// (a) One OAT factor. All vectors have one entry per level (CI and line vectors may be empty: no
-// error bars, no line; a NaN entry is left out).
-struct OatFigureData {
-  std::string title;        // e.g. "EKF: CL0 error, steady scenario"
-  std::string factor;       // x-axis name, e.g. "CL0 error"
-  std::string factor_unit;  // e.g. "1/rad"; "" for dimensionless
-  std::vector<double> levels;
-  std::vector<std::string> level_labels;  // x labels; empty: LevelLabels(levels)
-  std::vector<double> rmse_vertical_m_s;
-  std::vector<double> rmse_vertical_ci_m_s;  // half-width of the 95% CI; NaN: none
-  std::vector<double> rmse_hspeed_m_s;
-  std::vector<double> rmse_hspeed_ci_m_s;
-  std::string line_quantity;  // e.g. "mean alpha" or "mean C_D" (second y axis)
-  std::string line_unit;      // e.g. "deg"; "" for dimensionless
-  std::vector<double> line_estimated;
-  std::vector<double> line_true;
-};
-GnuplotFigure BuildOatFigure(const OatFigureData& data, const std::filesystem::path& stem);
-
-// (a') One OAT factor with the estimators side by side: three panels over the levels (vertical
+// (a) One OAT factor with the estimators side by side: three panels over the levels (vertical
 // RMSE, horizontal-speed RMSE, the estimated angle of attack or C_D against its truth), one curve
 // per estimator with its CI as error bars, and the estimators the factor does not reach as
 // horizontal reference lines at their (unchanging) value.

@@ -1,5 +1,7 @@
 #include "sweeps/run_setup.h"
 
+#include <cmath>
+
 #include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/estimation/default_configs.h"
@@ -61,6 +63,10 @@ RunSetup PrepareRun(const RunRequest& request) {
     for (const std::string& e : request.errors) s.model_note += " " + e;
   }
   s.metrics.settling_time_s = request.settling_time_s;
+  if (!(s.metrics.settling_time_s >= 0.0) || !std::isfinite(s.metrics.settling_time_s)) {
+    throw InputError("settling time " + FormatDouble(s.metrics.settling_time_s) +
+                     " s: expected a non-negative number of seconds");
+  }
   if (s.metrics.settling_time_s >= s.scenario.sim.duration_s) {
     throw InputError("--settling-time " + FormatDouble(s.metrics.settling_time_s) +
                      " s is not less than the flight's duration (sim.duration_s = " +

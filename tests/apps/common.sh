@@ -1,6 +1,6 @@
 # The shared start of the command-line tests, sourced first by each (`. "$(dirname "$0")/common.sh"`)
 # with the test's own arguments: AEROSENS_BINARY SOURCE_DIR WORK_DIR. Sets bin, src and work (made
-# fresh and empty) and defines fail and expect.
+# fresh and empty) and defines fail, expect and short_scenario.
 set -u
 bin=$1
 src=$2
@@ -21,4 +21,15 @@ expect() {  # expect NAME CODE TEXT ARGS...: `aerosens ARGS...` exits CODE with 
   [ $rc -eq "$code" ] || fail "$name: exit $rc, expected $code: $(cat "$work/$name.err")"
   grep -qF -- "$text" "$work/$name.err" ||
     fail "$name: expected '$text' in: $(cat "$work/$name.err")"
+}
+short_scenario() {  # short_scenario FILE: a 4 s steady flight of the shipped aircraft and sensors
+  cat > "$1" <<YAML
+format_version: 1
+name: short
+aircraft: $src/configs/aircraft/study_flying_wing.yaml
+sensors: $src/configs/sensors/low_cost.yaml
+sim: {duration_s: 4, dt_s: 0.001}
+wind:
+  profile: {type: steady, wind_ned_m_s: [5, 5, -1]}
+YAML
 }

@@ -12,15 +12,7 @@ no_temporaries() {  # no_temporaries DIR: no *.tmp.* file left behind
   [ -z "$left" ] || fail "temporary files left: $left"
 }
 
-cat > "$work/scenario.yaml" <<YAML
-format_version: 1
-name: short
-aircraft: $src/configs/aircraft/study_flying_wing.yaml
-sensors: $src/configs/sensors/low_cost.yaml
-sim: {duration_s: 4, dt_s: 0.001}
-wind:
-  profile: {type: steady, wind_ned_m_s: [5, 5, -1]}
-YAML
+short_scenario "$work/scenario.yaml"
 cat > "$work/study.yaml" <<YAML
 format_version: 1
 name: out

@@ -6,15 +6,7 @@
 . "$(dirname "$0")/common.sh"
 cp "$src/configs/estimators/default.yaml" "$work/est.yaml"
 cp "$src/configs/aircraft/skywalker_x8.yaml" "$work/model.yaml"
-cat > "$work/scenario.yaml" <<YAML
-format_version: 1
-name: short
-aircraft: $src/configs/aircraft/study_flying_wing.yaml
-sensors: $src/configs/sensors/low_cost.yaml
-sim: {duration_s: 4, dt_s: 0.001}
-wind:
-  profile: {type: steady, wind_ned_m_s: [5, 5, -1]}
-YAML
+short_scenario "$work/scenario.yaml"
 "$bin" run "$work/scenario.yaml" --estimator "$work/est.yaml" --estimator-aircraft \
   "$work/model.yaml" --error CL0=+0.05 --error CD0=-10% --settling-time 1.5 --seed 7 \
   -o "$work/run" > /dev/null 2> "$work/run.err" || fail "run: $(cat "$work/run.err")"

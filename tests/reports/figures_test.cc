@@ -58,46 +58,65 @@ class FiguresTest : public ::testing::Test {
   std::filesystem::path dir_;
 };
 
-OatFigureData Oat() {
-  OatFigureData d;
-  d.title = "EKF: CL0 error";
+OatComparisonData Oat() {
+  OatComparisonData d;
+  d.title = "CL0 error: the estimators side by side";
   d.factor = "CL0 error";
   d.levels = {-0.15, -0.09, -0.03, 0.0, 0.03, 0.09, 0.15};
-  d.rmse_vertical_m_s = {1.4, 0.9, 0.35, 0.2, 0.36, 0.92, 1.45};
-  d.rmse_vertical_ci_m_s = {0.1, 0.08, 0.05, 0.04, 0.05, 0.08, 0.1};
-  d.rmse_hspeed_m_s = {0.6, 0.45, 0.3, 0.28, 0.31, 0.47, 0.62};
-  d.rmse_hspeed_ci_m_s = {0.05, 0.04, 0.03, 0.03, 0.03, 0.04, std::nan("")};
+  OatCurve ekf;
+  ekf.label = "EKF";
+  ekf.rmse_vertical_m_s = {1.4, 0.9, 0.35, 0.2, 0.36, 0.92, 1.45};
+  ekf.rmse_vertical_ci_m_s = {0.1, 0.08, 0.05, 0.04, 0.05, 0.08, 0.1};
+  ekf.rmse_hspeed_m_s = {0.6, 0.45, 0.3, 0.28, 0.31, 0.47, 0.62};
+  ekf.rmse_hspeed_ci_m_s = {0.05, 0.04, 0.03, 0.03, 0.03, 0.04, std::nan("")};
+  ekf.line_estimated = {7.9, 6.5, 5.1, 4.4, 3.7, 2.3, 0.9};
+  OatCurve amae = ekf;
+  amae.label = "EKF+AMAE";
+  for (double& v : amae.rmse_vertical_m_s) v += 0.1;
+  d.curves = {ekf, amae};
+  d.references = {{"direct", 0.48, 0.8}};
   d.line_quantity = "mean alpha";
   d.line_unit = "deg";
-  d.line_estimated = {7.9, 6.5, 5.1, 4.4, 3.7, 2.3, 0.9};
   d.line_true = {4.4, 4.4, 4.4, 4.4, 4.4, 4.4, 4.4};
   return d;
 }
 
 TEST_F(FiguresTest, OatFigure) {
   const GnuplotRunner runner;
-  const std::string svg = RenderAndCheck(runner, BuildOatFigure(Oat(), dir_ / "oat_CL0"));
-  EXPECT_NE(svg.find("wind RMSE (m/s)"), std::string::npos);
+  const GnuplotFigure figure = BuildOatComparisonFigure(Oat(), dir_ / "oat_CL0");
+  const std::string svg = RenderAndCheck(runner, figure);
+  EXPECT_NE(svg.find("vertical RMSE (m/s)"), std::string::npos);
+  EXPECT_NE(svg.find("horizontal speed RMSE (m/s)"), std::string::npos);
   EXPECT_NE(svg.find("mean alpha (deg)"), std::string::npos);
   EXPECT_NE(svg.find("CL0 error (-)"), std::string::npos);
-  EXPECT_NE(svg.find("vertical RMSE"), std::string::npos);
+  EXPECT_NE(svg.find("EKF+AMAE"), std::string::npos);
+  EXPECT_NE(svg.find("direct (not reached)"), std::string::npos);
+  // The reference is a constant line at its value in each RMSE panel.
+  EXPECT_NE(figure.commands.find("0.48 with lines dt 2"), std::string::npos) << figure.commands;
+  EXPECT_NE(figure.commands.find("0.8 with lines dt 2"), std::string::npos) << figure.commands;
 }
 
 TEST_F(FiguresTest, FiguresWithMissingValues) {
-  // One seed per level: no confidence intervals at all; one level without a value.
-  OatFigureData d = Oat();
-  d.rmse_vertical_ci_m_s.assign(d.levels.size(), std::nan(""));
-  d.rmse_hspeed_ci_m_s.clear();
-  d.rmse_vertical_m_s[2] = std::nan("");
+  // One seed per level: no confidence intervals at all; one level without a value; no truth.
+  OatComparisonData d = Oat();
+  for (OatCurve& c : d.curves) {
+    c.rmse_vertical_ci_m_s.assign(d.levels.size(), std::nan(""));
+    c.rmse_hspeed_ci_m_s.clear();
+    c.rmse_vertical_m_s[2] = std::nan("");
+  }
   d.line_true.assign(d.levels.size(), std::nan(""));
-  const std::string svg = RenderAndCheck(GnuplotRunner(), BuildOatFigure(d, dir_ / "oat_missing"));
-  EXPECT_EQ(svg.find("95% CI"), std::string::npos);
-  EXPECT_EQ(svg.find("mean alpha (true)"), std::string::npos);
-  EXPECT_NE(svg.find("mean alpha (estimated)"), std::string::npos);
+  const GnuplotFigure figure = BuildOatComparisonFigure(d, dir_ / "oat_missing");
+  RenderAndCheck(GnuplotRunner(), figure);
+  EXPECT_EQ(figure.commands.find("yerror"), std::string::npos) << figure.commands;
+  EXPECT_EQ(figure.commands.find("title 'true'"), std::string::npos) << figure.commands;
   // Nothing finite to draw: an invalid_argument the report turns into a note.
-  d.rmse_vertical_m_s.assign(d.levels.size(), std::nan(""));
-  d.rmse_hspeed_m_s.assign(d.levels.size(), std::nan(""));
-  EXPECT_THROW(BuildOatFigure(d, dir_ / "oat_none"), std::invalid_argument);
+  for (OatCurve& c : d.curves) {
+    c.rmse_vertical_m_s.assign(d.levels.size(), std::nan(""));
+    c.rmse_hspeed_m_s.assign(d.levels.size(), std::nan(""));
+    c.line_estimated.clear();
+  }
+  d.references.clear();
+  EXPECT_THROW(BuildOatComparisonFigure(d, dir_ / "oat_none"), std::invalid_argument);
   SobolFigureData sobol;
   sobol.bars = {
       {"CL0", std::nan(""), std::nan(""), std::nan(""), std::nan(""), std::nan(""), std::nan("")}};
@@ -228,7 +247,7 @@ TEST_F(FiguresTest, PlainPngTerminalAlsoWorks) {
   options.png_terminal = "png";
   const GnuplotRunner runner(options);
   EXPECT_EQ(runner.png_terminal(), "png");
-  RenderAndCheck(runner, BuildOatFigure(Oat(), dir_ / "oat_png"));
+  RenderAndCheck(runner, BuildOatComparisonFigure(Oat(), dir_ / "oat_png"));
 }
 
 TEST_F(FiguresTest, PrefersPngCairo) {
