@@ -1,7 +1,9 @@
 // `aerosens estimate LOG [--estimator EST.yaml] [--aircraft AIRCRAFT.yaml] [--ulog-map MAP.yaml]
 // [-o EST.csv]`: runs the EKF, EKF+AMAE and (with vanes) the direct calculation on a flight log,
 // simulated or real (flight-log CSV or PX4 ULog), and writes their time series as the estimates CSV
-// (docs/file-formats.md, "Estimates CSV"). Truth columns, when present, are not read.
+// (docs/file-formats.md, "Estimates CSV"). Truth columns, when present, are not read. Only one
+// airborne segment is estimated (core/flight_log/flight_segments.h: the longest, or --segment K);
+// a log without one is refused with the reason (exit 2).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -14,6 +16,7 @@
 #include "core/estimation/estimates_csv.h"
 #include "core/estimation/nis_consistency.h"
 #include "core/estimation/run_estimators.h"
+#include "core/flight_log/flight_segments.h"
 #include "core/math/types.h"
 #include "core/metrics/metrics.h"
 #include "core/ulog/load_flight_log.h"
@@ -27,6 +30,8 @@ struct EstimateArgs {
   std::string aircraft;
   std::string ulog_map;
   std::string output;
+  SegmentOptions segments;
+  std::string segment = "longest";
 };
 
 void PrintSeriesSummary(const char* name, const EstimateSeries& s) {
@@ -52,8 +57,16 @@ int RunEstimate(const EstimateArgs& args) {
   const Aircraft aircraft =
       args.aircraft.empty() ? DefaultEstimatorAircraft() : LoadAircraft(args.aircraft);
   std::vector<std::string> notes;
-  const FlightLog log = LoadFlightLog(args.log, args.ulog_map, &notes);
+  const FlightLog whole = LoadFlightLog(args.log, args.ulog_map, &notes);
   for (const std::string& n : notes) std::fprintf(stderr, "note: %s\n", n.c_str());
+  AirborneSegments segments;
+  std::size_t chosen = 0;
+  FlightLog log;
+  try {
+    log = SelectAirborneFlight(whole, aircraft, args.segments, args.segment, &segments, &chosen);
+  } catch (const InputError& e) {
+    throw InputError(args.log + ": " + e.what());
+  }
   if (args.aircraft.empty()) {
     std::fprintf(
         stderr,
@@ -72,8 +85,12 @@ int RunEstimate(const EstimateArgs& args) {
 
   const EkfDiagnostics& d = e.ekf_diagnostics;
   std::printf("log        %s (INS %zu, GNSS %zu, airspeed %zu, vanes %zu samples)\n",
-              args.log.c_str(), log.ins.size(), log.gnss.size(), log.airspeed.size(),
-              log.vanes.size());
+              args.log.c_str(), whole.ins.size(), whole.gnss.size(), whole.airspeed.size(),
+              whole.vanes.size());
+  const TimeRange& used = segments.segments[chosen];
+  std::printf("segments   %zu airborne (%s): %s; estimating segment %zu, %.2f..%.2f s\n",
+              segments.segments.size(), segments.Criteria().c_str(), segments.Describe().c_str(),
+              chosen + 1, used.begin_s, used.end_s);
   std::printf("model      %s, air density %.4f kg/m^3 (%s)\n", aircraft.name.c_str(), d.rho_kg_m3,
               d.rho_source.c_str());
   PrintSeriesSummary("ekf", e.ekf);
@@ -149,6 +166,17 @@ void AddEstimateCommand(CLI::App& root, Commands& commands) {
       ->check(CLI::ExistingFile);
   app->add_option("-o,--output", args->output,
                   "Estimates CSV to write (default: <log>_estimates.csv)");
+  app->add_option("--min-airspeed", args->segments.min_airspeed_m_s,
+                  "Airspeed (m/s) at or above which the aircraft counts as airborne (default: "
+                  "the model aircraft's speed for level flight at 15 deg angle of attack)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--min-segment", args->segments.min_duration_s,
+                  "Shortest airborne segment used, s")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--segment", args->segment,
+                  "Airborne segment to estimate: 'longest' or its number in time order (1, 2, ...)")
+      ->capture_default_str();
   commands.push_back({app, [args] { return RunEstimate(*args); }});
 }
 

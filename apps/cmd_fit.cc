@@ -14,6 +14,7 @@
 
 #include "apps/command.h"
 #include "core/aircraft/aircraft.h"
+#include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
 #include "identification/fit.h"
@@ -33,6 +34,9 @@ struct FitArgs {
   std::int64_t seed = -1;
   bool no_plots = false;
   bool quiet = false;
+  bool allow_unidentified = false;
+  double min_airspeed_m_s = -1.0;  // -1: not given
+  double min_segment_s = -1.0;
   std::string command_line;
 };
 
@@ -55,6 +59,8 @@ int RunFit(const FitArgs& args) {
   if (!args.report_dir.empty()) job.report_dir = args.report_dir;
   if (args.no_plots) job.plots = false;
   if (args.quiet) job.options.solver.progress = false;
+  if (args.min_airspeed_m_s >= 0.0) job.options.segments.min_airspeed_m_s = args.min_airspeed_m_s;
+  if (args.min_segment_s >= 0.0) job.options.segments.min_duration_s = args.min_segment_s;
   if (job.prior.empty())
     throw InputError("no prior aircraft: give 'prior' in the fit config or --prior");
   if (job.log_file.empty() && job.scenario.empty())
@@ -97,6 +103,8 @@ int RunFit(const FitArgs& args) {
             << FormatIssues(result) << "\n"
             << FormatChannelTable(result);
   for (const auto& w : result.warnings) std::cout << "warning: " << w << "\n";
+  std::cout << "airborne segments: " << result.segments.Describe() << " ("
+            << result.segments.Criteria() << ")\n";
 
   FitReportContext ctx;
   ctx.log_source = log_source;
@@ -104,7 +112,10 @@ int RunFit(const FitArgs& args) {
   ctx.truth_source = truth_source;
   ctx.fitted_path = job.fitted.string();
   ctx.command = args.command_line;
-  if (!job.fitted.empty()) {
+  ctx.untrustworthy = UntrustworthyReasons(result);
+  const bool refuse = !ctx.untrustworthy.empty() && !args.allow_unidentified;
+  if (refuse) ctx.fitted_path.clear();
+  if (!job.fitted.empty() && !refuse) {
     // The text must read back as a valid aircraft before it replaces anything.
     const std::string header = FittedAircraftHeader(result, ctx);
     ParseAircraft(
@@ -127,6 +138,20 @@ int RunFit(const FitArgs& args) {
   WriteFitReport(result, ctx, report_dir, job.plots, &notes);
   for (const auto& n : notes) std::cout << "note: " << n << "\n";
   std::cout << "report: " << (report_dir / "fit_report.md").string() << "\n";
+  if (refuse) {
+    std::cout.flush();
+    std::string why;
+    for (const auto& u : ctx.untrustworthy) why += "\n  " + u;
+    std::fprintf(stderr,
+                 "aerosens: error: the fit cannot be trusted, so no fitted aircraft was written%s%s"
+                 "\n(the report says why; --allow-unidentified writes the file with these marks "
+                 "in its header)\n",
+                 job.fitted.empty() ? "" : (" to " + job.fitted.string()).c_str(), why.c_str());
+    if (std::filesystem::exists(job.fitted))
+      std::fprintf(stderr, "aerosens: note: %s is left as it was (an earlier run's file)\n",
+                   job.fitted.string().c_str());
+    return kExitJobFailed;
+  }
   return kExitOk;
 }
 
@@ -159,6 +184,18 @@ void AddFitCommand(CLI::App& root, Commands& commands) {
   app->add_option("--report-dir", args->report_dir,
                   "Directory of fit_report.md (default: the fitted file's directory)");
   app->add_flag("--no-plots", args->no_plots, "Do not run gnuplot");
+  app->add_flag("--allow-unidentified", args->allow_unidentified,
+                "Write the fitted aircraft even when a free coefficient is NOT IDENTIFIED or a "
+                "channel's validation R^2 is negative (the reasons go into its header); without "
+                "it such a fit exits 1 and writes no fitted file");
+  app->add_option("--min-airspeed", args->min_airspeed_m_s,
+                  "Airspeed (m/s) at or above which the aircraft counts as airborne (overrides "
+                  "segments.min_airspeed_m_s; default: the prior's level-flight speed at 15 deg)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--min-segment", args->min_segment_s,
+                  "Shortest airborne segment fitted, s (overrides segments.min_duration_s; "
+                  "default 30)")
+      ->check(CLI::NonNegativeNumber);
   app->add_flag("-q,--quiet", args->quiet, "No solver progress lines");
   commands.push_back({app, [args] {
                         args->command_line = "aerosens fit";
@@ -169,6 +206,13 @@ void AddFitCommand(CLI::App& root, Commands& commands) {
                         if (!args->free.empty()) args->command_line += " --free " + args->free;
                         if (args->seed >= 0)
                           args->command_line += " --seed " + std::to_string(args->seed);
+                        if (args->allow_unidentified) args->command_line += " --allow-unidentified";
+                        if (args->min_airspeed_m_s >= 0.0)
+                          args->command_line +=
+                              " --min-airspeed " + FormatDouble(args->min_airspeed_m_s);
+                        if (args->min_segment_s >= 0.0)
+                          args->command_line +=
+                              " --min-segment " + FormatDouble(args->min_segment_s);
                         return RunFit(*args);
                       }});
 }

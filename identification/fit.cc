@@ -450,8 +450,7 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
     null_dirs.push_back(dir);
   }
   res.issues = AnalyzeIdentifiability(&q, res.correlation, null_dirs, options.identifiability);
-  for (auto& issue : ExcitationIssues(SummarizeExcitation(fit), res.channels.on[kChAlpha], &q))
-    res.issues.push_back(issue);
+  for (auto& issue : ExcitationIssues(fit, options, &q)) res.issues.push_back(issue);
   res.quantities = q;
 
   res.fit_series = EvaluateSeries(fit, res.fitted, res.wind, fp.accel_bias(), fp.airspeed_scale());
@@ -490,18 +489,43 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
   return res;
 }
 
+std::vector<std::string> UntrustworthyReasons(const FitResult& r) {
+  std::vector<std::string> reasons;
+  for (const EstimatedQuantity& q : r.quantities) {
+    const bool coefficient =
+        std::find(kParamNames.begin(), kParamNames.end(), q.name) != kParamNames.end();
+    if (coefficient && !q.identified) reasons.push_back(q.name + " is NOT IDENTIFIED");
+  }
+  for (const ChannelStats& s : r.validation_stats) {
+    if (s.r_squared < 0.0) {
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "validation R^2 of %s is %.2f",
+                    kFitChannelNames[static_cast<std::size_t>(s.channel)], s.r_squared);
+      reasons.push_back(buf);
+    }
+  }
+  return reasons;
+}
+
 FitResult FitFlightLog(const FlightLog& log, const Aircraft& prior, const FitOptions& options,
                        const Aircraft* truth, std::ostream* progress) {
   ValidateFitOptions(options, "fit options");
   CheckFreeParams(prior, options);
-  const FitData all = PrepareFitData(log, options);
+  CheckFitLog(log, options);
+  const double threshold = options.segments.min_airspeed_m_s > 0.0
+                               ? options.segments.min_airspeed_m_s
+                               : DefaultAirborneAirspeed(prior);
+  const AirborneSegments segments = FindAirborneSegments(log, options.segments, threshold);
+  if (segments.segments.empty()) throw InputError(segments.NoSegmentReason());
+  const FitData all = PrepareFitData(log, options, segments.segments);
   FitData fit, validation;
   SplitFitData(all, options.validation_fraction, &fit, &validation);
   std::vector<std::string> warnings = all.report.warnings;
-  for (const std::string& w : CheckExcitation(fit, options)) warnings.push_back(w);
+  for (const std::string& w : DataVolumeWarnings(fit, options)) warnings.push_back(w);
   FitResult res = FitAerodynamicModel(fit, &validation, prior, options, truth, progress);
   res.warnings.insert(res.warnings.begin(), warnings.begin(), warnings.end());
   res.data_report = all.report;
+  res.segments = segments;
   return res;
 }
 

@@ -108,6 +108,7 @@ struct FitResult {
   WindKnots validation_wind;
   std::vector<Vec3d> truth_wind_fit;  // true wind at the fit samples (empty without truth)
   FitDataReport data_report;
+  AirborneSegments segments;  // of the log (FitFlightLog); the fit used those within its window
   std::size_t fit_samples = 0, validation_samples = 0;
   double fit_t_begin_s = 0.0, fit_t_end_s = 0.0;
   // Solver.
@@ -135,9 +136,18 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
                               const FitOptions& options, const Aircraft* truth,
                               std::ostream* progress);
 
-// PrepareFitData, SplitFitData, CheckExcitation, then FitAerodynamicModel.
+// The airborne segments of the log (options.segments; threshold default: the prior's
+// DefaultAirborneAirspeed), PrepareFitData on those within the window, SplitFitData,
+// DataVolumeWarnings, then FitAerodynamicModel. InputError when no segment qualifies.
 FitResult FitFlightLog(const FlightLog& log, const Aircraft& prior, const FitOptions& options,
                        const Aircraft* truth, std::ostream* progress);
+
+// Why the fitted aircraft must not be used as an estimator model, one line each (empty: it may):
+// a free coefficient NOT IDENTIFIED ("CL0 is NOT IDENTIFIED"), a residual channel whose validation
+// R^2 is negative, i.e. the fitted model predicts the held-out data worse than their mean
+// ("validation R^2 of airspeed is -85.02"). `aerosens fit` writes no fitted file then, unless
+// --allow-unidentified.
+std::vector<std::string> UntrustworthyReasons(const FitResult& result);
 
 // Evaluates every channel for the given parameters and wind over `data` (physical units).
 ResidualSeries EvaluateSeries(const FitData& data, const Aircraft& aircraft, const WindKnots& wind,

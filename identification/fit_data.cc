@@ -33,7 +33,8 @@ std::string GroupColumns(FlightLogGroup group) {
   return list;
 }
 
-void CheckLengths(std::span<std::vector<double>* const> cols, std::size_t n, FlightLogGroup group) {
+void CheckLengths(std::span<const std::vector<double>* const> cols, std::size_t n,
+                  FlightLogGroup group) {
   for (const auto* c : cols) {
     if (c->size() != n) {
       throw InputError("flight log stream '" + std::string(FlightLogGroupName(group)) +
@@ -131,50 +132,80 @@ double BinnedStdDev(const std::vector<double>& t, const std::vector<double>& x, 
   return StdDev(means);
 }
 
-bool AnyFree(const FitOptions& o, const std::vector<int>& params) {
-  for (int p : o.free_params) {
-    for (int q : params) {
-      if (p == q) return true;
-    }
-  }
-  return false;
-}
-
-std::string FreeAmong(const FitOptions& o, const std::vector<int>& params) {
-  std::string list;
-  for (int p : o.free_params) {
-    for (int q : params) {
-      if (p == q)
-        list += (list.empty() ? "" : ", ") + std::string(kParamNames[static_cast<std::size_t>(p)]);
-    }
-  }
-  return list;
-}
-
 }  // namespace
+
+void CheckFitLog(const FlightLog& log, const FitOptions& options) {
+  CheckLengths(ConstColumns(log.ins), log.ins.size(), FlightLogGroup::kIns);
+  CheckLengths(ConstColumns(log.gnss), log.gnss.size(), FlightLogGroup::kGnss);
+  CheckLengths(ConstColumns(log.airspeed), log.airspeed.size(), FlightLogGroup::kAirspeed);
+  CheckLengths(ConstColumns(log.controls), log.controls.size(), FlightLogGroup::kControls);
+  CheckLengths(ConstColumns(log.vanes), log.vanes.size(), FlightLogGroup::kVanes);
+  RequireNonEmpty(log.ins.size(), FlightLogGroup::kIns,
+                  "the fit needs rates, attitude and specific force");
+  RequireNonEmpty(log.gnss.size(), FlightLogGroup::kGnss, "the fit needs the ground velocity");
+  RequireNonEmpty(log.controls.size(), FlightLogGroup::kControls,
+                  "the fit needs the control inputs");
+  if (options.residuals.airspeed) {
+    RequireNonEmpty(log.airspeed.size(), FlightLogGroup::kAirspeed,
+                    "the airspeed residual needs it (or set residuals.airspeed: false)");
+  }
+}
+
+FitData PrepareFitData(const FlightLog& log, const FitOptions& options,
+                       const std::vector<TimeRange>& windows) {
+  std::vector<FitData> pieces;
+  std::size_t longest = 0;
+  for (const TimeRange& w : windows) {
+    FitOptions o = options;
+    o.t_start_s = std::max(options.t_start_s, w.begin_s);
+    o.t_end_s = std::min(options.t_end_s, w.end_s);
+    if (!(o.t_end_s - o.t_start_s >= options.segments.min_duration_s) || !(o.t_end_s > o.t_start_s))
+      continue;
+    pieces.push_back(PrepareFitData(log, o));
+    if (pieces.back().t_end() - pieces.back().t_begin() >
+        pieces[longest].t_end() - pieces[longest].t_begin())
+      longest = pieces.size() - 1;
+  }
+  if (pieces.empty()) {
+    throw InputError("no airborne segment of at least " + Fmt(options.segments.min_duration_s) +
+                     " s within the fitted window [" + Fmt(options.t_start_s) + ", " +
+                     Fmt(options.t_end_s) + "] s");
+  }
+  FitData all = pieces[longest];  // density, flags, the reconstruction's biases
+  all.samples.clear();
+  all.truth_wind_ned.clear();
+  all.report.warnings.clear();
+  all.report.samples = 0;
+  std::size_t inside = 0;
+  bool truth = true;
+  for (const FitData& p : pieces) truth = truth && p.truth_wind_ned.size() == p.samples.size();
+  for (const FitData& p : pieces) {
+    all.samples.insert(all.samples.end(), p.samples.begin(), p.samples.end());
+    if (truth)
+      all.truth_wind_ned.insert(all.truth_wind_ned.end(), p.truth_wind_ned.begin(),
+                                p.truth_wind_ned.end());
+    inside += p.report.ins_rows - p.report.outside_window;
+    for (const std::string& w : p.report.warnings) {
+      if (std::find(all.report.warnings.begin(), all.report.warnings.end(), w) ==
+          all.report.warnings.end())
+        all.report.warnings.push_back(w);
+    }
+  }
+  all.report.samples = all.samples.size();
+  all.report.outside_window = all.report.ins_rows - inside;
+  return all;
+}
 
 FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
   FitData data;
   FitDataReport& rep = data.report;
+  CheckFitLog(log, options);
 
   InsStream ins = log.ins;
   GnssStream gnss = log.gnss;
   AirspeedStream air = log.airspeed;
   ControlStream ctl = log.controls;
   VaneStream vanes = log.vanes;
-  CheckLengths(ins.Columns(), ins.size(), FlightLogGroup::kIns);
-  CheckLengths(gnss.Columns(), gnss.size(), FlightLogGroup::kGnss);
-  CheckLengths(air.Columns(), air.size(), FlightLogGroup::kAirspeed);
-  CheckLengths(ctl.Columns(), ctl.size(), FlightLogGroup::kControls);
-  CheckLengths(vanes.Columns(), vanes.size(), FlightLogGroup::kVanes);
-  RequireNonEmpty(ins.size(), FlightLogGroup::kIns,
-                  "the fit needs rates, attitude and specific force");
-  RequireNonEmpty(gnss.size(), FlightLogGroup::kGnss, "the fit needs the ground velocity");
-  RequireNonEmpty(ctl.size(), FlightLogGroup::kControls, "the fit needs the control inputs");
-  if (options.residuals.airspeed) {
-    RequireNonEmpty(air.size(), FlightLogGroup::kAirspeed,
-                    "the airspeed residual needs it (or set residuals.airspeed: false)");
-  }
   rep.ins_rows = ins.size();
 
   rep.skipped_ins_rows = KeepFinite(ins.Columns());
@@ -433,7 +464,7 @@ ExcitationSummary SummarizeExcitation(const FitData& data) {
   return e;
 }
 
-std::vector<std::string> CheckExcitation(const FitData& data, const FitOptions& o) {
+std::vector<std::string> DataVolumeWarnings(const FitData& data, const FitOptions& o) {
   std::vector<std::string> w;
   const std::size_t n = data.samples.size();
   if (n < 2) return {"fewer than 2 samples"};
@@ -458,45 +489,6 @@ std::vector<std::string> CheckExcitation(const FitData& data, const FitOptions& 
     w.push_back("few data: " + std::to_string(n) + " samples x " + std::to_string(channels) +
                 " channels for " + std::to_string(unknowns) +
                 " unknowns (at least 20 residuals per unknown recommended)");
-  }
-
-  const std::vector<int> longitudinal = {kCL0,      kCLalpha, kCLq, kCLde,    kCD0, kCDalpha,
-                                         kCDalpha2, kCDde,    kCm0, kCmalpha, kCmq, kCmde};
-  if (!e.pitch_excited() && AnyFree(o, longitudinal)) {
-    w.push_back("no pitch excitation (elevator std " + Fmt(e.elevator_std_deg, 2) +
-                " deg, pitch-rate std " + Fmt(e.pitch_rate_std_deg_s, 2) +
-                " deg/s): level flight holds alpha nearly constant, so intercepts and slopes (" +
-                FreeAmong(o, longitudinal) +
-                ") are not separable; add elevator doublets, 3-2-1-1 or multisine inputs");
-  }
-  const std::vector<int> lateral = {kCY0, kCYbeta, kCYp, kCYr,    kCYda, kCl0, kClbeta, kClp,
-                                    kClr, kClda,   kCn0, kCnbeta, kCnp,  kCnr, kCnda};
-  if (!e.roll_excited() && AnyFree(o, lateral)) {
-    w.push_back("no roll excitation (aileron std " + Fmt(e.aileron_std_deg, 2) +
-                " deg, roll-rate std " + Fmt(e.roll_rate_std_deg_s, 2) + " deg/s): " +
-                FreeAmong(o, lateral) + " poorly determined; add aileron doublets and turns");
-  }
-  if (!e.throttle_excited() && AnyFree(o, {kTp, kCD0, kCDalpha})) {
-    w.push_back("no throttle excitation (throttle std " + Fmt(e.throttle_std, 2) +
-                "): thrust and drag (" + FreeAmong(o, {kTp, kCD0, kCDalpha}) +
-                ") trade off; add throttle steps or a multisine");
-  }
-  const bool wind_free = o.wind.model != WindModel::kFixed;
-  if (wind_free && !e.heading_changed()) {
-    w.push_back("no heading change (heading spans " + Fmt(e.heading_span_deg, 3) +
-                " deg): the horizontal wind is not separable from airspeed and drag errors; add "
-                "turns or orbits");
-  }
-  if (wind_free && !e.banked() && AnyFree(o, {kCL0, kCLalpha, kCLde})) {
-    w.push_back("no banked flight (|bank| <= " + Fmt(e.max_bank_deg, 3) +
-                " deg): the vertical wind is not separable from the angle of attack and CL0; add "
-                "turns or orbits");
-  }
-  if (o.residuals.airspeed && e.airspeed_std_m_s < E::kMinAirspeedStdMS &&
-      AnyFree(o, {kCL0, kCLalpha, kCD0, kTp})) {
-    w.push_back("airspeed nearly constant (std " + Fmt(e.airspeed_std_m_s, 2) +
-                " m/s): dynamic-pressure effects cannot separate the lift and drag terms from the "
-                "wind; add throttle steps");
   }
   return w;
 }

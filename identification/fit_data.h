@@ -14,6 +14,7 @@
 
 #include "core/aircraft/aero_model.h"
 #include "core/flight_log/flight_log.h"
+#include "core/flight_log/flight_segments.h"
 #include "core/math/types.h"
 #include "identification/fit_options.h"
 
@@ -65,6 +66,15 @@ struct FitData {
 // be fitted (a required stream empty or of inconsistent length, no density, vanes required but
 // absent, fewer than 10 usable samples).
 FitData PrepareFitData(const FlightLog& log, const FitOptions& options);
+// The same for several windows (the airborne segments, each intersected with the options' window;
+// a piece shorter than options.segments.min_duration_s is left out), joined in time order: each
+// window is reconstructed and differentiated on its own, so nothing is interpolated across a gap.
+// InputError when no piece remains.
+FitData PrepareFitData(const FlightLog& log, const FitOptions& options,
+                       const std::vector<TimeRange>& windows);
+// The stream checks of PrepareFitData alone (InputError for an empty required stream or columns of
+// different lengths), for callers that inspect the log before preparing it.
+void CheckFitLog(const FlightLog& log, const FitOptions& options);
 
 // Splits by time: the last `validation_fraction` of the window goes to *validation.
 void SplitFitData(const FitData& all, double validation_fraction, FitData* fit,
@@ -104,9 +114,9 @@ struct ExcitationSummary {
 
 ExcitationSummary SummarizeExcitation(const FitData& data);
 
-// Warnings about the information content of the data for the chosen unknowns (short log, too few
-// residuals per unknown, no elevator / aileron / throttle excitation, no heading change, no banked
-// flight, constant airspeed), each naming the parameters it affects.
-std::vector<std::string> CheckExcitation(const FitData& data, const FitOptions& options);
+// Warnings about the amount of data for the chosen unknowns: a short log, too few residuals per
+// unknown. What the flight did not excite is an identifiability issue (ExcitationIssues of
+// identification/identifiability.h), not a warning, so that it marks what it names.
+std::vector<std::string> DataVolumeWarnings(const FitData& data, const FitOptions& options);
 
 }  // namespace aerosens

@@ -217,6 +217,12 @@ FitOptions ParseFitOptions(const ConfigNode& node) {
     n->ReadInRange("sample_stride", &o.sample_stride, 1, 1000);
     n->CheckNoUnknownKeys();
   }
+  if (auto n = node.OptionalChild("segments")) {
+    n->ReadPositive("min_airspeed_m_s", &o.segments.min_airspeed_m_s);
+    n->ReadInRange("min_duration_s", &o.segments.min_duration_s, 0.0, 1e9);
+    n->ReadPositive("max_gap_s", &o.segments.max_gap_s);
+    n->CheckNoUnknownKeys();
+  }
   if (auto n = node.OptionalChild("validation")) {
     n->ReadInRange("fraction", &o.validation_fraction, 0.0, 0.9);
     n->CheckNoUnknownKeys();
@@ -285,6 +291,10 @@ void ValidateFitOptions(const FitOptions& o, const std::string& context) {
     fail("air.density_kg_m3 must be > 0 (or 0 for the log's metadata)");
   if (!(o.t_start_s < o.t_end_s)) fail("window.end_s must be greater than window.start_s");
   if (o.sample_stride < 1) fail("window.sample_stride must be >= 1");
+  if (!(o.segments.min_airspeed_m_s >= 0.0))
+    fail("segments.min_airspeed_m_s must be > 0 (or 0 for the prior's default)");
+  if (!(o.segments.min_duration_s >= 0.0)) fail("segments.min_duration_s must be >= 0");
+  if (!(o.segments.max_gap_s > 0.0)) fail("segments.max_gap_s must be > 0");
   if (!(o.validation_fraction >= 0.0 && o.validation_fraction <= 0.9))
     fail("validation.fraction must be in [0, 0.9]");
   if (!(o.covariance.max_lag_s > 0.0)) fail("covariance.max_lag_s must be > 0");

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/flight_log/flight_segments.h"
 #include "core/math/types.h"
 
 namespace aerosens {
@@ -128,7 +129,8 @@ struct FitOptions {
   double t_end_s = std::numeric_limits<double>::infinity();     // s, fitted window end
   int sample_stride = 1;                                        // use every n-th INS sample (>= 1)
   double validation_fraction =
-      0.2;  // the last part of the window held out for validation, [0, 0.9]
+      0.2;                  // the last part of the window held out for validation, [0, 0.9]
+  SegmentOptions segments;  // airborne segments (threshold 0 = the prior's default)
   CovarianceOptions covariance;
   IdentifiabilityOptions identifiability;
   FitSolverOptions solver;
@@ -140,7 +142,7 @@ std::map<int, Bound> DefaultBounds();
 Bound EffectiveBound(const FitOptions& options, int param);
 
 // Reads the fit keys of a mapping: free, wind, biases, residuals, sigmas, reconstruction, loss,
-// bounds, air, window (with sample_stride), validation, covariance, identifiability, solver. Does
+// bounds, air, window (with sample_stride), segments, validation, covariance, identifiability, solver. Does
 // not call CheckNoUnknownKeys on `node` itself (the caller owns the mapping and may hold other
 // keys); it does on every sub-mapping. Unknown coefficient names list the valid names.
 FitOptions ParseFitOptions(const ConfigNode& node);

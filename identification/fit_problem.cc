@@ -131,8 +131,11 @@ Aircraft FitProblem::Fitted() const {
 }
 
 void FitProblem::DropUnsupportedKnots(std::vector<std::string>* warnings) {
-  if (wind_.t_s.size() < 2) return;
-  for (;;) {
+  // A knot in a data gap (between airborne segments, or a dropout) has no samples on either side:
+  // nothing determines it but the random-walk prior, so it is removed. One warning for them all.
+  std::size_t dropped = 0;
+  double first = 0.0, last = 0.0;
+  while (wind_.t_s.size() > 2) {
     std::vector<double> support(wind_.t_s.size(), 0.0);
     for (const FitSample& s : data_.samples) {
       std::size_t j = 0;
@@ -141,18 +144,26 @@ void FitProblem::DropUnsupportedKnots(std::vector<std::string>* warnings) {
       support[j] += 1.0 - w;
       support[j + 1] += w;
     }
-    std::size_t drop = support.size();
+    WindKnots kept;
     for (std::size_t j = 0; j < support.size(); ++j) {
-      if (support[j] < 1e-6) {
-        drop = j;
-        break;
+      const bool keep = support[j] >= 1e-6 ||
+                        kept.t_s.size() + (support.size() - j) <= 2;  // at least 2 knots stay
+      if (keep) {
+        kept.t_s.push_back(wind_.t_s[j]);
+        kept.wind_ned.push_back(wind_.wind_ned[j]);
+        continue;
       }
+      if (dropped++ == 0) first = wind_.t_s[j];
+      last = wind_.t_s[j];
     }
-    if (drop == support.size() || wind_.t_s.size() <= 2) return;
-    warnings->push_back("wind knot at t = " + std::to_string(wind_.t_s[drop]) +
-                        " s has no samples nearby (data gap) and was removed");
-    wind_.t_s.erase(wind_.t_s.begin() + static_cast<std::ptrdiff_t>(drop));
-    wind_.wind_ned.erase(wind_.wind_ned.begin() + static_cast<std::ptrdiff_t>(drop));
+    if (kept.t_s.size() == wind_.t_s.size()) break;
+    wind_.t_s = std::move(kept.t_s);
+    wind_.wind_ned = std::move(kept.wind_ned);
+  }
+  if (dropped > 0) {
+    warnings->push_back(
+        std::to_string(dropped) + " wind knot(s) between t = " + std::to_string(first) + " and " +
+        std::to_string(last) + " s have no samples nearby (data gaps) and were removed");
   }
 }
 

@@ -184,6 +184,10 @@ std::string FittedAircraftHeader(const FitResult& r, const FitReportContext& c) 
     o << "  " << q.name << " = " << F("%.6g", q.estimate) << " +- " << F("%.3g", q.std_error)
       << (q.unit == "-" ? "" : " " + q.unit) << (q.identified ? "" : "  NOT IDENTIFIED") << "\n";
   }
+  if (!c.untrustworthy.empty()) {
+    o << "NOT TO BE USED as an estimator model (written with --allow-unidentified):\n";
+    for (const auto& u : c.untrustworthy) o << "  " << u << "\n";
+  }
   if (!r.issues.empty()) {
     o << "WARNING: " << r.issues.size()
       << " identifiability issue(s); see the fit report before using this file:\n";
@@ -276,6 +280,18 @@ void WriteFitReport(const FitResult& r, const FitReportContext& c, const std::fi
   md << "| prior | " << c.prior_path << " |\n";
   if (!c.truth_source.empty()) md << "| truth | " << c.truth_source << " |\n";
   if (!c.fitted_path.empty()) md << "| fitted aircraft | " << c.fitted_path << " |\n";
+  if (!c.untrustworthy.empty()) {
+    std::string why;
+    for (const auto& u : c.untrustworthy) why += (why.empty() ? "" : "; ") + u;
+    md << "| not to be used | " << why
+       << (c.fitted_path.empty() ? " (no fitted aircraft written)"
+                                 : " (written with --allow-unidentified)")
+       << " |\n";
+  }
+  if (!r.segments.segments.empty()) {
+    md << "| airborne segments | " << r.segments.Describe() << " (" << r.segments.Criteria()
+       << ") |\n";
+  }
   md << "| fitted window | " << F("%.3f", r.fit_t_begin_s) << " .. " << F("%.3f", r.fit_t_end_s)
      << " s, " << r.fit_samples << " samples |\n";
   md << "| validation | " << r.validation_samples << " held-out samples |\n";

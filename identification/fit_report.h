@@ -18,7 +18,10 @@ struct FitReportContext {
   std::string prior_path;
   std::string truth_source;  // where the truth column comes from ("" = none)
   std::string fitted_path;   // the FITTED.yaml written ("" = none)
-  std::string command;       // the command line that produced the fit
+  // UntrustworthyReasons of the fit: no fitted file was written because of them, or (with
+  // --allow-unidentified) it was written with them in its header.
+  std::vector<std::string> untrustworthy;
+  std::string command;  // the command line that produced the fit
 };
 
 // Fixed-width table: quantity, unit, prior, estimate, std. error, truth, (estimate - truth) / std.

@@ -4,6 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/aircraft/parameters.h"
 
 namespace aerosens {
 namespace {
@@ -293,78 +298,119 @@ std::vector<IdentifiabilityIssue> AnalyzeIdentifiability(
   return issues;
 }
 
-std::vector<IdentifiabilityIssue> ExcitationIssues(const ExcitationSummary& e, bool vanes_used,
-                                                   std::vector<EstimatedQuantity>* quantities) {
-  auto& q = *quantities;
-  const auto present = [&](const std::string& n) {
-    for (const auto& x : q) {
-      if (x.name == n) return true;
-    }
-    return false;
+namespace {
+
+// The names of the quantities a fit with these options estimates (EstimatedQuantity::name).
+std::vector<std::string> EstimatedNames(const FitOptions& o) {
+  std::vector<std::string> names;
+  for (int p : o.free_params) names.emplace_back(kParamNames[static_cast<std::size_t>(p)]);
+  const char* axes[] = {"accel_bias_x", "accel_bias_y", "accel_bias_z"};
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (o.biases.accel_axes[a]) names.emplace_back(axes[a]);
+  }
+  if (o.biases.airspeed_scale) names.emplace_back("airspeed_scale");
+  if (o.wind.model != WindModel::kFixed) {
+    for (const char* w : {"wind_n", "wind_e", "wind_d"}) names.emplace_back(w);
+  }
+  return names;
+}
+
+std::string Join(const std::vector<std::string>& names) {
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
+}  // namespace
+
+std::string ExcitationGap::Message() const {
+  return why + ": " + effect + " (" + Join(quantities) + ") " +
+         (quantities.size() > 1 ? "are not separated by the data"
+                                : "is not determined by the data") +
+         "; " + remedy;
+}
+
+std::vector<ExcitationGap> FindExcitationGaps(const ExcitationSummary& e, const FitOptions& o,
+                                              bool vanes_used) {
+  const std::vector<std::string> estimated = EstimatedNames(o);
+  const auto has = [&](const std::string& n) {
+    return std::find(estimated.begin(), estimated.end(), n) != estimated.end();
   };
-  std::vector<IdentifiabilityIssue> issues;
-  const auto add = [&](std::vector<std::string> names, const std::string& why) {
-    std::vector<std::string> found;
+  std::vector<ExcitationGap> gaps;
+  // Adds the gap with those of `names` that are estimated (each once), if any.
+  const auto add = [&](std::string why, std::string effect, const std::vector<std::string>& names,
+                       std::string remedy) {
+    ExcitationGap g{std::move(why), std::move(effect), {}, std::move(remedy)};
     for (const auto& n : names) {
-      if (present(n)) found.push_back(n);
+      if (has(n) && std::find(g.quantities.begin(), g.quantities.end(), n) == g.quantities.end())
+        g.quantities.push_back(n);
     }
-    if (found.empty()) return;
-    IdentifiabilityIssue issue;
-    issue.kind = IssueKind::kNoExcitation;
-    issue.parameters = found;
-    std::string list;
-    for (const auto& n : found) list += (list.empty() ? "" : ", ") + n;
-    issue.message =
-        why + ": " + list +
-        (found.size() > 1 ? " are not separated by the data" : " is not determined by the data");
-    issue.advice = ExcitationAdvice(found[0], found.size() > 1 ? found[1] : "");
-    for (auto& x : q) {
-      for (const auto& n : found) {
-        if (x.name == n) x.identified = false;
-      }
-    }
-    issues.push_back(issue);
-  };
-  const auto both = [&](const std::string& a, const std::string& b) {
-    return present(a) && present(b);
+    if (!g.quantities.empty()) gaps.push_back(std::move(g));
   };
   if (!e.pitch_excited()) {
-    const std::string why = "no pitch excitation (elevator std " + Fmt("%.2f", e.elevator_std_deg) +
-                            " deg, pitch-rate std " + Fmt("%.2f", e.pitch_rate_std_deg_s) +
-                            " deg/s)";
+    // An intercept alone is determined in level flight; with its slope it is not. Elevator and
+    // pitch-rate derivatives need their regressor moved.
     std::vector<std::string> names;
     for (const auto& [a, b] : std::vector<std::pair<std::string, std::string>>{
              {"CL0", "CLalpha"}, {"CD0", "CDalpha"}, {"Cm0", "Cmalpha"}, {"CDalpha", "CDalpha2"}}) {
-      if (both(a, b)) {
+      if (has(a) && has(b)) {
         names.push_back(a);
         names.push_back(b);
       }
     }
-    for (const char* n : {"CLde", "CDde", "CDde2", "Cmde", "CLq", "Cmq"}) names.push_back(n);
-    std::vector<std::string> unique;
-    for (const auto& n : names) {
-      if (std::find(unique.begin(), unique.end(), n) == unique.end()) unique.push_back(n);
-    }
-    add(unique, why);
+    for (const char* n : {"CLde", "CDde", "CDde2", "Cmde", "CLq", "Cmq"}) names.emplace_back(n);
+    add("no pitch excitation (elevator std " + Fmt("%.2f", e.elevator_std_deg) +
+            " deg, pitch-rate std " + Fmt("%.2f", e.pitch_rate_std_deg_s) + " deg/s)",
+        "level flight holds alpha, the elevator and the pitch rate nearly constant, so intercepts, "
+        "slopes and control derivatives",
+        names, "add elevator doublets, 3-2-1-1 or multisine inputs");
   }
   if (!e.roll_excited()) {
-    add({"CYbeta", "Clbeta", "Cnbeta", "CYp", "Clp", "Cnp", "CYr", "Clr", "Cnr", "CYda", "Clda",
+    add("no roll excitation (aileron std " + Fmt("%.2f", e.aileron_std_deg) +
+            " deg, roll-rate std " + Fmt("%.2f", e.roll_rate_std_deg_s) + " deg/s)",
+        "sideslip, roll, yaw-rate and aileron derivatives",
+        {"CYbeta", "Clbeta", "Cnbeta", "CYp", "Clp", "Cnp", "CYr", "Clr", "Cnr", "CYda", "Clda",
          "Cnda", "CDbeta", "CDbeta2"},
-        "no roll excitation (aileron std " + Fmt("%.2f", e.aileron_std_deg) +
-            " deg, roll-rate std " + Fmt("%.2f", e.roll_rate_std_deg_s) + " deg/s)");
+        "add aileron doublets and turns");
   }
-  if (!e.throttle_excited() && present("T_p") && (present("CD0") || present("CDalpha"))) {
-    add({"T_p", "CD0", "CDalpha"},
-        "no throttle excitation (throttle std " + Fmt("%.3f", e.throttle_std) + ")");
+  if (!e.throttle_excited() && has("T_p") && (has("CD0") || has("CDalpha"))) {
+    add("no throttle excitation (throttle std " + Fmt("%.3f", e.throttle_std) + ")",
+        "thrust and drag trade off at constant throttle, so", {"T_p", "CD0", "CDalpha"},
+        "add throttle steps or a multisine");
   }
-  if (!e.heading_changed() && present("airspeed_scale")) {
-    add({"airspeed_scale", "wind_n", "wind_e"},
-        "no heading change (heading spans " + Fmt("%.1f", e.heading_span_deg) + " deg)");
+  if (o.wind.model != WindModel::kFixed && !e.heading_changed()) {
+    add("no heading change (heading spans " + Fmt("%.1f", e.heading_span_deg) + " deg)",
+        "on one heading an airspeed calibration error looks like a steady horizontal wind, so the "
+        "horizontal wind components",
+        {"wind_n", "wind_e", "airspeed_scale"}, "add turns or orbits");
   }
-  if (!e.banked() && !vanes_used && e.airspeed_std_m_s < ExcitationSummary::kMinAirspeedStdMS &&
-      present("wind_d") && (present("CL0") || present("CLalpha"))) {
-    add({"wind_d", "CL0", "CLalpha"}, "no banked flight (|bank| <= " + Fmt("%.1f", e.max_bank_deg) +
-                                          " deg), no vanes and nearly constant airspeed");
+  if (o.wind.model != WindModel::kFixed && !e.banked() && !vanes_used &&
+      (has("CL0") || has("CLalpha") || has("CLde"))) {
+    add("no banked flight (|bank| <= " + Fmt("%.1f", e.max_bank_deg) + " deg) and no vanes",
+        "in wings-level flight a steady vertical wind shifts the angle of attack like a lift "
+        "error, so the vertical wind and the lift coefficients",
+        {"wind_d", "CL0", "CLalpha", "CLde"}, "add turns or orbits, or fly with vanes");
+  }
+  return gaps;
+}
+
+std::vector<IdentifiabilityIssue> ExcitationIssues(const FitData& data, const FitOptions& options,
+                                                   std::vector<EstimatedQuantity>* quantities) {
+  std::vector<IdentifiabilityIssue> issues;
+  if (data.samples.size() < 2) return issues;
+  for (const ExcitationGap& g :
+       FindExcitationGaps(SummarizeExcitation(data), options, data.has_vanes)) {
+    IdentifiabilityIssue issue;
+    issue.kind = IssueKind::kNoExcitation;
+    issue.parameters = g.quantities;
+    issue.message = g.Message();
+    issue.advice =
+        ExcitationAdvice(g.quantities[0], g.quantities.size() > 1 ? g.quantities[1] : "");
+    for (auto& q : *quantities) {
+      if (std::find(g.quantities.begin(), g.quantities.end(), q.name) != g.quantities.end())
+        q.identified = false;
+    }
+    issues.push_back(std::move(issue));
   }
   return issues;
 }

@@ -41,10 +41,28 @@ std::vector<IdentifiabilityIssue> AnalyzeIdentifiability(
     std::vector<EstimatedQuantity>* quantities, const Eigen::MatrixXd& correlation,
     const std::vector<NullDirection>& null_directions, const IdentifiabilityOptions& options);
 
-// Issues of the fourth kind; marks the quantities involved as not identified. `vanes_used`: the fit
-// had alpha/beta vane residuals (they measure the vertical wind's effect on alpha directly).
-std::vector<IdentifiabilityIssue> ExcitationIssues(const ExcitationSummary& excitation,
-                                                   bool vanes_used,
+// One gap in the flight's excitation: why, and the estimated quantities it leaves undetermined
+// (names as in EstimatedQuantity, only those the options estimate). The one source of both the
+// excitation warnings and the NOT IDENTIFIED marks they imply, so a warning never names a quantity
+// the table calls ok.
+struct ExcitationGap {
+  std::string why;     // "no pitch excitation (elevator std 0.12 deg, pitch-rate std 0.30 deg/s)"
+  std::string effect;  // "level flight holds alpha nearly constant, so intercepts and slopes"
+  std::vector<std::string> quantities;  // "CL0", "CLalpha"
+  std::string remedy;                   // "add elevator doublets, 3-2-1-1 or multisine inputs"
+  // "<why>: <effect> (<quantities>) are not separated by the data; <remedy>"
+  std::string Message() const;
+};
+
+// The gaps of a flight for the options' unknowns. `vanes_used`: the fit has alpha/beta vane
+// residuals (they measure the vertical wind's effect on alpha directly). A gap that leaves none of
+// the estimated quantities undetermined is not reported.
+std::vector<ExcitationGap> FindExcitationGaps(const ExcitationSummary& excitation,
+                                              const FitOptions& options, bool vanes_used);
+
+// Issues of the fourth kind, one per excitation gap of `data`; marks its quantities as not
+// identified.
+std::vector<IdentifiabilityIssue> ExcitationIssues(const FitData& data, const FitOptions& options,
                                                    std::vector<EstimatedQuantity>* quantities);
 
 // "rank deficiency", "high correlation", "large relative error", "insufficient excitation"

@@ -6,6 +6,8 @@
 # (configs/aircraft/study_flying_wing.yaml) and refit CL0, CLalpha and CD0, jointly with the wind, from a
 # prior that has all three wrong (prior_wrong.yaml: CL0 +0.10, CLalpha -1.0, CD0 +0.008).
 #   aerosens fit configs/identification/refit_no_maneuvers.yaml -o FITTED_no_maneuvers.yaml
+# exits 1 and writes no fitted file (CL0 and CLalpha are NOT IDENTIFIED); add --allow-unidentified to
+# write it anyway with the marks in its header (docs/identification.md).
 # Keys: docs/identification.md ("Fit config").
 format_version: 1
 log:

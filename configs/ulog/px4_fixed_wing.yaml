@@ -61,6 +61,11 @@ wind:                              # the autopilot's estimate, kept for comparis
     - {topic: wind, fields: [windspeed_north, windspeed_east]}
     - {topic: wind_estimate, fields: [windspeed_north, windspeed_east]}
 
+flight_state:                      # the land detector: landed time is not airborne (segments)
+  required: false
+  sources:
+    - {topic: vehicle_land_detected, field: landed}
+
 air_data:                          # mean altitude and density, written to the log metadata
   required: false
   altitude:

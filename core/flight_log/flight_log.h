@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace aerosens {
@@ -91,6 +92,25 @@ struct AutopilotWindStream {
   auto Columns() { return std::array{&t, &wn, &we, &wd}; }
 };
 
+// The autopilot's flight state from a real log (optional): landed = 1 while it reports the aircraft
+// on the ground (PX4: vehicle_land_detected.landed), 0 while flying. Airborne segments
+// (flight_segments.h) leave out the landed time.
+struct FlightStateStream {
+  std::vector<double> t;
+  std::vector<double> landed;  // 1 landed, 0 flying
+  std::size_t size() const { return t.size(); }
+  auto Columns() { return std::array{&t, &landed}; }
+};
+
+// Read-only pointers to a stream's columns (Columns() serves code that modifies them).
+template <typename Stream>
+auto ConstColumns(const Stream& stream) {
+  const auto columns = const_cast<Stream&>(stream).Columns();
+  std::array<const std::vector<double>*, std::tuple_size_v<decltype(columns)>> out{};
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = columns[i];
+  return out;
+}
+
 struct FlightLog {
   // Free-form provenance written as "# key: value" header lines (scenario, seed, aerosens version...).
   std::map<std::string, std::string> metadata;
@@ -101,11 +121,13 @@ struct FlightLog {
   VaneStream vanes;   // empty when the log has no vanes
   TruthStream truth;  // empty when the log has no truth (a real flight)
   AutopilotWindStream
-      autopilot_wind;  // empty unless a real log carried the autopilot's wind estimate
+      autopilot_wind;              // empty unless a real log carried the autopilot's wind estimate
+  FlightStateStream flight_state;  // empty unless a real log carried the landed state
 
   bool has_vanes() const { return vanes.size() > 0; }
   bool has_truth() const { return truth.size() > 0; }
   bool has_autopilot_wind() const { return autopilot_wind.size() > 0; }
+  bool has_flight_state() const { return flight_state.size() > 0; }
 };
 
 }  // namespace aerosens

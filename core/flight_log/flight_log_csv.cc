@@ -20,7 +20,7 @@ namespace {
 constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 constexpr std::string_view kFirstLine = "aerosens flight log";
 constexpr std::string_view kUserColumnPrefix = "x_";
-constexpr std::size_t kNumGroups = 7;
+constexpr std::size_t kNumGroups = 8;
 
 using Column = std::vector<double>& (*)(FlightLog&);
 
@@ -110,12 +110,14 @@ const std::array kColumns = {
     ColumnDef{"ap_wn_m_s", G::kAutopilotWind, &Get<&L::autopilot_wind, &AutopilotWindStream::wn>},
     ColumnDef{"ap_we_m_s", G::kAutopilotWind, &Get<&L::autopilot_wind, &AutopilotWindStream::we>},
     ColumnDef{"ap_wd_m_s", G::kAutopilotWind, &Get<&L::autopilot_wind, &AutopilotWindStream::wd>},
+    ColumnDef{"state_landed", G::kFlightState, &Get<&L::flight_state, &FlightStateStream::landed>,
+              0.0, 1.0},
 };
 
 std::size_t Index(FlightLogGroup g) { return static_cast<std::size_t>(g); }
 
 bool IsRequired(FlightLogGroup g) {
-  return g != G::kVanes && g != G::kTruth && g != G::kAutopilotWind;
+  return g != G::kVanes && g != G::kTruth && g != G::kAutopilotWind && g != G::kFlightState;
 }
 // Truth may hold non-finite values (a diverged simulation can still be written and inspected), and
 // the autopilot's wind has no down component (nan) when the autopilot estimates horizontal wind
@@ -138,6 +140,8 @@ std::vector<double>& GroupTime(FlightLog& log, FlightLogGroup g) {
       return log.truth.t;
     case G::kAutopilotWind:
       return log.autopilot_wind.t;
+    case G::kFlightState:
+      return log.flight_state.t;
   }
   return log.ins.t;
 }
@@ -151,12 +155,14 @@ const std::vector<double>& Values(const FlightLog& log, const ColumnDef& c) {
 }
 
 constexpr std::array<FlightLogGroup, kNumGroups> kGroups = {
-    G::kIns, G::kGnss, G::kAirspeed, G::kControls, G::kVanes, G::kTruth, G::kAutopilotWind};
+    G::kIns,   G::kGnss,  G::kAirspeed,      G::kControls,
+    G::kVanes, G::kTruth, G::kAutopilotWind, G::kFlightState};
 
 bool GroupWritten(const FlightLog& log, FlightLogGroup g) {
   if (g == G::kVanes) return log.has_vanes();
   if (g == G::kTruth) return log.has_truth();
   if (g == G::kAutopilotWind) return log.has_autopilot_wind();
+  if (g == G::kFlightState) return log.has_flight_state();
   return true;
 }
 
@@ -187,6 +193,8 @@ std::string_view FlightLogGroupName(FlightLogGroup group) {
       return "truth";
     case G::kAutopilotWind:
       return "autopilot_wind";
+    case G::kFlightState:
+      return "flight_state";
   }
   return "";
 }

@@ -12,7 +12,7 @@
 //
 // Reading is strict: every error is an InputError "<file>:<line>: ..." naming the column. Required
 // groups: ins, gnss, airspeed, controls (their columns must be present and their values finite);
-// optional groups: vanes, truth, autopilot_wind (all of a group's columns or none; nan/inf allowed
+// optional groups: vanes, truth, autopilot_wind, flight_state (all of a group's columns or none; nan/inf allowed
 // in truth and autopilot_wind, whose down component is nan when the autopilot estimates horizontal
 // wind only). Unknown columns are errors unless their name starts with "x_" (user extras, ignored).
 // t_s must be finite and strictly increasing.
@@ -29,7 +29,16 @@
 namespace aerosens {
 
 // Column groups of the CSV, in file order.
-enum class FlightLogGroup { kIns, kGnss, kAirspeed, kControls, kVanes, kTruth, kAutopilotWind };
+enum class FlightLogGroup {
+  kIns,
+  kGnss,
+  kAirspeed,
+  kControls,
+  kVanes,
+  kTruth,
+  kAutopilotWind,
+  kFlightState
+};
 
 struct FlightLogColumn {
   std::string_view name;  // e.g. "gnss_vn_m_s"
@@ -41,7 +50,7 @@ inline constexpr std::string_view kFlightLogTimeColumn = "t_s";
 // Every column after t_s, in file order (the writer omits an empty optional group).
 const std::vector<FlightLogColumn>& FlightLogColumns();
 // Name of a group as used in messages and docs: "ins", "gnss", "airspeed", "controls", "vanes",
-// "truth", "autopilot_wind".
+// "truth", "autopilot_wind", "flight_state".
 std::string_view FlightLogGroupName(FlightLogGroup group);
 
 // Empty when `log` can be written; otherwise a description of the first problem (a stream whose

@@ -335,7 +335,7 @@ FlightLog ConvertUlogToFlightLog(const UlogFile& ulog, const UlogMap& map,
     }
   }
 
-  std::optional<Series> gnss, airspeed, wind;
+  std::optional<Series> gnss, airspeed, wind, state;
   if (map.gnss.present)
     gnss = Choose(ulog, map, "gnss", map.gnss.sources, map.gnss.required, notes);
   if (map.airspeed.present) {
@@ -343,6 +343,10 @@ FlightLog ConvertUlogToFlightLog(const UlogFile& ulog, const UlogMap& map,
   }
   if (map.wind.present)
     wind = Choose(ulog, map, "wind", map.wind.sources, map.wind.required, notes);
+  if (map.flight_state.present) {
+    state = Choose(ulog, map, "flight_state", map.flight_state.sources, map.flight_state.required,
+                   notes);
+  }
 
   std::optional<ControlParts> controls;
   if (map.controls.present) {
@@ -365,6 +369,7 @@ FlightLog ConvertUlogToFlightLog(const UlogFile& ulog, const UlogMap& map,
   if (gnss) t0 = std::min(t0, gnss->t_us.front());
   if (airspeed) t0 = std::min(t0, airspeed->t_us.front());
   if (wind) t0 = std::min(t0, wind->t_us.front());
+  if (state) t0 = std::min(t0, state->t_us.front());
   if (controls) t0 = std::min(t0, controls->t_us.front());
   auto seconds = [&](double t_us) { return (t_us - t0) * 1e-6; };
 
@@ -442,6 +447,20 @@ FlightLog ConvertUlogToFlightLog(const UlogFile& ulog, const UlogMap& map,
     notes->push_back("wind (autopilot estimate): " + RateText(log.autopilot_wind.t) + "; " +
                      wind->label + "; mean north " + Fixed(wn, 2) + " m/s, east " + Fixed(we, 2) +
                      " m/s");
+  }
+
+  if (state) {
+    std::size_t landed = 0;
+    for (std::size_t i = 0; i < state->size(); ++i) {
+      log.flight_state.t.push_back(seconds(state->t_us[i]));
+      log.flight_state.landed.push_back(state->cols[0][i] != 0.0 ? 1.0 : 0.0);
+      landed += state->cols[0][i] != 0.0 ? 1 : 0;
+    }
+    t_end = std::max(t_end, log.flight_state.t.back());
+    log.metadata["ulog_flight_state"] = state->label;
+    notes->push_back("flight state: " + std::to_string(state->size()) + " samples (" +
+                     std::to_string(landed) + " landed), " + Fixed(log.flight_state.t.front(), 3) +
+                     ".." + Fixed(log.flight_state.t.back(), 3) + " s; " + state->label);
   }
 
   if (map.air_data.present) {

@@ -175,6 +175,7 @@ UlogMap ParseUlogMap(const ConfigNode& node) {
   stream("gnss", Shape::kVector, true, &map.gnss);
   stream("airspeed", Shape::kScalar, true, &map.airspeed);
   stream("wind", Shape::kVector, false, &map.wind);
+  stream("flight_state", Shape::kScalar, true, &map.flight_state);
   if (auto n = node.OptionalChild("controls")) {
     map.controls.present = true;
     ReadRequired(*n, &map.controls.required);

@@ -6,7 +6,7 @@
 // force in m/s^2 in FRD body axes, attitude as a quaternion [w, x, y, z] rotating body axes into
 // NED), gnss (NED ground velocity, m/s), airspeed (true airspeed, m/s), controls (control surfaces
 // with the airframe's mixing and deflection scaling, throttle 0..1), wind (the autopilot's wind
-// estimate, NED m/s) and air_data (altitude in m and air density in kg/m^3, written to the log
+// estimate, NED m/s), flight_state (the landed flag: nonzero on the ground) and air_data (altitude in m and air density in kg/m^3, written to the log
 // metadata).
 //
 // Control surfaces: deflection_rad = max_deflection * (raw - center) / half_range, in the aero
@@ -82,6 +82,7 @@ struct UlogMap {
   };
   Stream gnss, airspeed;
   Stream wind{false, false, {}};
+  Stream flight_state{false, false, {}};  // the landed flag (1 landed), for airborne segments
 
   struct Controls {
     bool present = false;

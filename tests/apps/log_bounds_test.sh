@@ -15,7 +15,7 @@ wind:
 YAML
 "$bin" simulate "$work/scenario.yaml" -o "$work/log.csv" > /dev/null 2> "$work/sim.err" ||
   fail "simulate: $(cat "$work/sim.err")"
-"$bin" estimate "$work/log.csv" > /dev/null 2> "$work/ok.err" ||
+"$bin" estimate "$work/log.csv" --min-segment 0 > /dev/null 2> "$work/ok.err" ||
   fail "estimate: $(cat "$work/ok.err")"
 # The tas_m_s column and the first data line whose cell there is filled.
 col=$(grep -v '^#' "$work/log.csv" | head -1 | tr ',' '\n' | grep -n '^tas_m_s$' | cut -d: -f1)

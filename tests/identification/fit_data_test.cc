@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "core/flight_log/flight_log_csv.h"
 #include "identification/fit_job.h"
 #include "identification/fit_options.h"
+#include "identification/identifiability.h"
 
 namespace aerosens {
 namespace {
@@ -219,21 +221,59 @@ TEST(PrepareFitData, TooFewSamplesIsAnInputError) {
   EXPECT_THROW(PrepareFitData(LevelLog(), o), InputError);
 }
 
-TEST(CheckExcitation, ShortLevelLogWarnsWithReasons) {
+TEST(DataVolumeWarnings, ShortLogWarns) {
   const FitData d = PrepareFitData(LevelLog(), NoReconstruction());
-  const std::vector<std::string> w = CheckExcitation(d, NoReconstruction());
-  const auto has = [&](const std::string& s) {
-    for (const auto& x : w) {
-      if (x.find(s) != std::string::npos) return true;
+  const std::vector<std::string> w = DataVolumeWarnings(d, NoReconstruction());
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("log too short: 20 s"), std::string::npos) << w[0];
+  EXPECT_TRUE(
+      DataVolumeWarnings(PrepareFitData(LevelLog(40.0), NoReconstruction()), NoReconstruction())
+          .empty());
+}
+
+// Level, straight, constant-throttle flight without vanes: each gap names exactly the estimated
+// quantities it leaves undetermined (an intercept without its slope is determined; so is CD0 when
+// the thrust is not estimated), and ExcitationIssues marks exactly those.
+TEST(ExcitationGaps, LevelFlightNamesWhatItCannotDetermine) {
+  const FitData d = PrepareFitData(LevelLog(), NoReconstruction());
+  const std::vector<ExcitationGap> gaps =
+      FindExcitationGaps(SummarizeExcitation(d), NoReconstruction(), d.has_vanes);
+  std::map<std::string, std::vector<std::string>> by_kind;
+  for (const ExcitationGap& g : gaps) by_kind[g.why.substr(0, g.why.find(" ("))] = g.quantities;
+  using V = std::vector<std::string>;
+  EXPECT_EQ(by_kind["no pitch excitation"], (V{"CL0", "CLalpha"}));
+  EXPECT_EQ(by_kind["no heading change"], (V{"wind_n", "wind_e"}));
+  EXPECT_EQ(by_kind["no banked flight"], (V{"wind_d", "CL0", "CLalpha"}));
+  EXPECT_EQ(by_kind.count("no throttle excitation"), 0u);  // T_p is not estimated
+  EXPECT_EQ(by_kind.count("no roll excitation"), 0u);      // nothing lateral is estimated
+  EXPECT_EQ(gaps.size(), 3u);
+  for (const ExcitationGap& g : gaps) {
+    for (const auto& n : g.quantities) EXPECT_NE(g.Message().find(n), std::string::npos);
+  }
+
+  FitOptions with_thrust = NoReconstruction();
+  with_thrust.free_params.push_back(kTp);
+  bool throttle = false;
+  for (const ExcitationGap& g : FindExcitationGaps(SummarizeExcitation(d), with_thrust, false)) {
+    if (g.why.rfind("no throttle excitation", 0) == 0) {
+      throttle = true;
+      EXPECT_EQ(g.quantities, (V{"T_p", "CD0"}));
     }
-    return false;
-  };
-  EXPECT_TRUE(has("log too short"));
-  EXPECT_TRUE(has("no pitch excitation"));
-  EXPECT_TRUE(has("CL0, CLalpha, CD0"));
-  EXPECT_TRUE(has("no heading change"));
-  EXPECT_TRUE(has("no banked flight"));
-  EXPECT_TRUE(has("no throttle excitation"));
+  }
+  EXPECT_TRUE(throttle);
+  // With vanes the angle of attack is measured: no banked-flight gap.
+  for (const ExcitationGap& g :
+       FindExcitationGaps(SummarizeExcitation(d), NoReconstruction(), true))
+    EXPECT_NE(g.why.rfind("no banked flight", 0), 0u);
+
+  std::vector<EstimatedQuantity> q;
+  for (const char* n : {"CL0", "CLalpha", "CD0", "wind_n", "wind_e", "wind_d"}) {
+    q.emplace_back();
+    q.back().name = n;
+  }
+  const std::vector<IdentifiabilityIssue> issues = ExcitationIssues(d, NoReconstruction(), &q);
+  EXPECT_EQ(issues.size(), 3u);
+  for (const EstimatedQuantity& x : q) EXPECT_EQ(x.identified, x.name == "CD0") << x.name;
 }
 
 TEST(FitOptions, ParsesAllSections) {

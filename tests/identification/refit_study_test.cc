@@ -104,11 +104,17 @@ TEST(RefitStudy, WithoutManeuversReportsUnidentifiablePairs) {
   EXPECT_TRUE(lift_pair);
   EXPECT_FALSE(f.Find("CL0")->identified);
   EXPECT_FALSE(f.Find("CLalpha")->identified);
-  // The excitation warnings say why.
-  bool pitch_warning = false;
-  for (const auto& w : f.warnings)
-    pitch_warning = pitch_warning || w.find("no pitch excitation") != std::string::npos;
-  EXPECT_TRUE(pitch_warning);
+  // The excitation issues say why, and every quantity one names is marked.
+  bool pitch_issue = false;
+  for (const auto& issue : f.issues) {
+    if (issue.kind != IssueKind::kNoExcitation) continue;
+    pitch_issue = pitch_issue || issue.message.find("no pitch excitation") != std::string::npos;
+    for (const auto& n : issue.parameters) EXPECT_FALSE(f.Find(n)->identified) << n;
+  }
+  EXPECT_TRUE(pitch_issue);
+  // One heading: nothing checks the horizontal wind against an airspeed error, so it is marked.
+  EXPECT_FALSE(f.Find("wind_n")->identified);
+  EXPECT_FALSE(f.Find("wind_e")->identified);
 }
 
 }  // namespace

@@ -1,2 +1,2 @@
-# tests/core/flight_log: the flight-log CSV reader and writer.
-aerosens_add_test(test_core_flight_log SOURCES flight_log_csv_test.cc)
+# tests/core/flight_log: the flight-log CSV reader and writer, airborne segments.
+aerosens_add_test(test_core_flight_log SOURCES flight_log_csv_test.cc flight_segments_test.cc)

@@ -106,6 +106,8 @@ std::vector<std::pair<std::string, const std::vector<double>*>> AllVectors(const
       {"ap.wn", &l.autopilot_wind.wn},
       {"ap.we", &l.autopilot_wind.we},
       {"ap.wd", &l.autopilot_wind.wd},
+      {"state.t", &l.flight_state.t},
+      {"state.landed", &l.flight_state.landed},
       {"cl", &t.cl},
       {"cd", &t.cd}};
   v.insert(v.end(), truth.begin(), truth.end());
@@ -193,6 +195,12 @@ FlightLog RandomLog(std::uint64_t seed, bool vanes, bool truth, int n = 400,
     Push(&log.autopilot_wind.we, RandomValue(&rng));
     Push(&log.autopilot_wind.wd, std::numeric_limits<double>::quiet_NaN());
   }
+  // With the autopilot's data, its landed flag on changes only (landed, flying, landed).
+  for (double ts : {0.0035, 1.2345, 3.5}) {
+    if (!autopilot || ts >= static_cast<double>(n) * 0.01) continue;
+    Push(&log.flight_state.t, ts);
+    Push(&log.flight_state.landed, ts > 1.0 && ts < 3.0 ? 0.0 : 1.0);
+  }
   return log;
 }
 
@@ -203,6 +211,7 @@ TEST(FlightLogCsvTest, RoundTripIsBitExactWithTruthAndVanes) {
   ASSERT_TRUE(back.has_truth());
   ASSERT_TRUE(back.has_vanes());
   ASSERT_TRUE(back.has_autopilot_wind());
+  ASSERT_TRUE(back.has_flight_state());
   ExpectSameLog(log, back);
 }
 
@@ -449,7 +458,7 @@ TEST(FlightLogCsvTest, ColumnSchemaIsStable) {
       "true_psi_rad "
       "true_theta_rad true_phi_rad true_ax_m_s2 true_ay_m_s2 true_az_m_s2 true_wn_m_s true_we_m_s "
       "true_wd_m_s true_wn_profile_m_s true_we_profile_m_s true_wd_profile_m_s true_airspeed_m_s "
-      "true_alpha_rad true_beta_rad true_cl true_cd ap_wn_m_s ap_we_m_s ap_wd_m_s ");
+      "true_alpha_rad true_beta_rad true_cl true_cd ap_wn_m_s ap_we_m_s ap_wd_m_s state_landed ");
 }
 
 // Columns() of every stream lists each of its vectors once (a member added without it would be
@@ -473,6 +482,7 @@ TEST(FlightLog, ColumnsListEveryVectorOfEachStream) {
   ExpectColumnsCoverTheStream<ControlStream>("controls");
   ExpectColumnsCoverTheStream<TruthStream>("truth");
   ExpectColumnsCoverTheStream<AutopilotWindStream>("autopilot_wind");
+  ExpectColumnsCoverTheStream<FlightStateStream>("flight_state");
 }
 
 }  // namespace

@@ -1,0 +1,80 @@
+#!/bin/sh
+# Airborne segments in `aerosens estimate` and `aerosens fit` (docs/file-formats.md, "Airborne
+# segments"), and the fit that cannot be trusted (docs/identification.md): a 70 s simulated level
+# flight is turned into a ground log and a two-flight log by rewriting its airspeed column, so the
+# segments are known by construction.
+# Usage: flight_segments_test.sh AEROSENS_BINARY SOURCE_DIR WORK_DIR
+. "$(dirname "$0")/common.sh"
+cat > "$work/level.yaml" <<YAML
+format_version: 1
+name: level
+aircraft: $src/configs/aircraft/study_flying_wing.yaml
+sensors: $src/configs/sensors/low_cost.yaml
+sim: {duration_s: 70}
+wind:
+  profile: {type: steady, wind_ned_m_s: [4, 3, -0.5]}
+YAML
+"$bin" simulate "$work/level.yaml" -o "$work/flight.csv" > /dev/null 2> "$work/sim.err" ||
+  fail "simulate: $(cat "$work/sim.err")"
+# with_airspeed IN OUT LO HI LOW INSIDE: rows with lo <= t <= hi get INSIDE m/s, the others LOW
+# ("" keeps the value); rows without an airspeed sample stay empty.
+with_airspeed() {
+  awk -F, -v OFS=, -v lo="$3" -v hi="$4" -v low="$5" -v inside="$6" '
+    /^#/ { print; next }
+    !col { for (i = 1; i <= NF; i++) if ($i == "tas_m_s") col = i; print; next }
+    {
+      if ($col != "") {
+        v = ($1 >= lo && $1 <= hi) ? inside : low
+        if (v != "") $col = v
+      }
+      print
+    }' "$1" > "$2"
+}
+prior=$src/configs/aircraft/study_flying_wing.yaml
+
+# On the ground except for 4.6 s of wind over the pitot: refused by both commands, nothing written.
+with_airspeed "$work/flight.csv" "$work/ground.csv" 10 14.6 3 ""
+reason="no airborne segment of at least 30 s: airspeed at or above 8.66 m/s for 4.6 s in all"
+expect ground_estimate 2 "$reason" estimate "$work/ground.csv" -o "$work/ground_est.csv"
+[ ! -e "$work/ground_est.csv" ] || fail "ground log: estimates written"
+expect ground_fit 2 "$reason" fit --log "$work/ground.csv" --prior "$prior" --free CL0 \
+  -o "$work/ground_fit.yaml" --no-plots -q
+[ ! -e "$work/ground_fit.yaml" ] || fail "ground log: fitted file written"
+expect ground_threshold 2 "airspeed at or above 2.50 m/s for 70.0 s in all" estimate \
+  "$work/ground.csv" --min-airspeed 2.5 --min-segment 80
+
+# Two flights separated by a landing (airspeed 1 m/s from 32 to 36 s).
+with_airspeed "$work/flight.csv" "$work/two.csv" 32 36 "" 1
+"$bin" estimate "$work/two.csv" -o "$work/two_est.csv" > "$work/two.out" 2> "$work/two.err" ||
+  fail "two flights: estimate exit $?: $(cat "$work/two.err")"
+grep -q "^segments   2 airborne (airspeed >= 8.66 m/s for >= 30 s): 0.00\.\.3[12]\.[0-9]* s ([0-9.]* s), 36\.[0-9]*\.\.70\.00 s ([0-9.]* s); estimating segment 2, 36\." \
+  "$work/two.out" || fail "two flights: $(cat "$work/two.out")"
+first=$(awk -F, '!/^#/ && !h { h = 1; next } !/^#/ { print $1; exit }' "$work/two_est.csv")
+awk -v t="$first" 'BEGIN { exit !(t >= 36 && t < 36.2) }' ||
+  fail "two flights: the estimates start at $first s, not at the second flight"
+"$bin" estimate "$work/two.csv" --segment 1 -o "$work/one_est.csv" > "$work/one.out" 2>&1 ||
+  fail "segment 1: $(cat "$work/one.out")"
+grep -q "estimating segment 1, 0.00\.\.3[12]\." "$work/one.out" || fail "segment 1: $(cat "$work/one.out")"
+expect segment_3 2 "segment 3: the log has 2 airborne segment(s)" estimate "$work/two.csv" --segment 3
+"$bin" fit --log "$work/two.csv" --prior "$prior" --free CD0 -o "$work/two_fit.yaml" --no-plots -q \
+  > "$work/two_fit.out" 2> "$work/two_fit.err" || fail "two flights: fit exit $?: $(cat "$work/two_fit.err")"
+grep -q "^airborne segments: 0.00\.\.3[12]\.[0-9]* s ([0-9.]* s), 36\.[0-9]*\.\.70\.00 s" "$work/two_fit.out" ||
+  fail "two flights: fit segments: $(cat "$work/two_fit.out")"
+grep -q "| airborne segments | 0.00\.\." "$work/fit_report.md" || fail "two flights: report without segments"
+
+# Level flight cannot separate CL0 from CLalpha: exit 1, no fitted file, the report says why.
+expect unidentified 1 "CL0 is NOT IDENTIFIED" fit --log "$work/flight.csv" --prior "$prior" \
+  --free CL0,CLalpha -o "$work/u/fitted.yaml" --no-plots -q
+grep -qF "no fitted aircraft was written to $work/u/fitted.yaml" "$work/unidentified.err" ||
+  fail "unidentified: $(cat "$work/unidentified.err")"
+[ ! -e "$work/u/fitted.yaml" ] || fail "unidentified: a fitted file was written"
+grep -q "| not to be used | CL0 is NOT IDENTIFIED; CLalpha is NOT IDENTIFIED.*(no fitted aircraft written)" \
+  "$work/u/fit_report.md" || fail "unidentified: the report does not say why"
+# With --allow-unidentified the file is written, the reasons in its header.
+"$bin" fit --log "$work/flight.csv" --prior "$prior" --free CL0,CLalpha -o "$work/u/fitted.yaml" \
+  --no-plots -q --allow-unidentified > /dev/null 2> "$work/allow.err" ||
+  fail "--allow-unidentified: exit $?: $(cat "$work/allow.err")"
+grep -q "^# NOT TO BE USED as an estimator model" "$work/u/fitted.yaml" ||
+  fail "--allow-unidentified: header without the marks: $(head -20 "$work/u/fitted.yaml")"
+grep -q "^#   CL0 is NOT IDENTIFIED" "$work/u/fitted.yaml" || fail "--allow-unidentified: CL0 mark"
+echo "flight_segments_test: all checks passed"
