@@ -1,5 +1,9 @@
-// `aerosens simulate SCENARIO.yaml [-o LOG.csv] [--seed N]`: runs the truth simulation of one
-// scenario (core/sim/simulator.h) and writes the flight log CSV (docs/file-formats.md) atomically.
+// `aerosens simulate SCENARIO.yaml [-o LOG.csv|LOG.ulg] [--format csv|ulog] [--seed N]`: runs the
+// truth simulation of one scenario (core/sim/simulator.h) and writes the flight log atomically, as
+// the flight-log CSV (docs/file-formats.md) or as a PX4 v1.14 ULog file (core/ulog/flight_log_ulog.h,
+// docs/ulog.md); the format comes from --format, else from the extension (.ulg), else CSV.
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -13,6 +17,7 @@
 #include "core/math/types.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulator.h"
+#include "core/ulog/flight_log_ulog.h"
 
 namespace aerosens::cli {
 namespace {
@@ -20,20 +25,31 @@ namespace {
 struct SimulateArgs {
   std::string scenario;
   std::string output;
+  std::string format;  // "", "csv" or "ulog"
   std::uint64_t seed = 1;
 };
 
 int RunSimulate(const SimulateArgs& args) {
   const Scenario scenario = LoadScenario(args.scenario);
-  const std::filesystem::path out = args.output.empty()
-                                        ? std::filesystem::path(scenario.name + ".csv")
-                                        : std::filesystem::path(args.output);
+  std::string ext = std::filesystem::path(args.output).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const bool ulog = args.format == "ulog" || (args.format.empty() && ext == ".ulg");
+  const std::filesystem::path out =
+      args.output.empty() ? std::filesystem::path(scenario.name + (ulog ? ".ulg" : ".csv"))
+                          : std::filesystem::path(args.output);
   SimulationSummary s;
   const auto start = std::chrono::steady_clock::now();
   const FlightLog log = Simulate(scenario, args.seed, &s);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  WriteFlightLogCsv(log, out);
+  if (ulog) {
+    FlightLogUlogOptions options;
+    options.elevon_max_rad = scenario.truth_aircraft.elevon_max_rad;
+    WriteFlightLogUlog(log, out, options);
+  } else {
+    WriteFlightLogCsv(log, out);
+  }
 
   const TrimResult& t = s.trim;
   std::printf("scenario      %s (seed %llu)\n", scenario.name.c_str(),
@@ -54,8 +70,9 @@ int RunSimulate(const SimulateArgs& args) {
   std::printf("altitude dev  RMS %.3f m, max %.3f m\n", s.rms_altitude_dev_m, s.max_altitude_dev_m);
   std::printf("airspeed dev  RMS %.3f m/s, max %.3f m/s\n", s.rms_airspeed_dev_m_s,
               s.max_airspeed_dev_m_s);
-  std::printf("log           %s (INS %zu, GNSS %zu, airspeed %zu samples)\n", out.string().c_str(),
-              log.ins.size(), log.gnss.size(), log.airspeed.size());
+  std::printf("log           %s (%s; INS %zu, GNSS %zu, airspeed %zu samples)\n",
+              out.string().c_str(), ulog ? "PX4 v1.14 ULog" : "flight-log CSV", log.ins.size(),
+              log.gnss.size(), log.airspeed.size());
   return kExitOk;
 }
 
@@ -65,13 +82,19 @@ void AddSimulateCommand(CLI::App& root, Commands& commands) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* app = root.add_subcommand(
       "simulate",
-      "Simulate one scenario (truth, autopilot, wind, sensors) and write the flight log CSV.\n"
+      "Simulate one scenario (truth, autopilot, wind, sensors) and write the flight log: the\n"
+      "flight-log CSV, or with -o FLIGHT.ulg (or --format ulog) a PX4 v1.14 ULog file.\n"
       "Prints the trim, gust statistics and how well altitude and airspeed were held.");
   app->add_option("scenario", args->scenario, "Scenario YAML file (configs/scenarios/*.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
   app->add_option("-o,--output", args->output,
-                  "Flight log CSV to write (default: <scenario name>.csv)");
+                  "Flight log to write: a .ulg name writes ULog, anything else CSV (default: "
+                  "<scenario name>.csv, or .ulg with --format ulog)");
+  app->add_option("--format", args->format,
+                  "csv or ulog (default: from the extension of -o; docs/ulog.md for the ULog "
+                  "topics)")
+      ->check(CLI::IsMember({"csv", "ulog"}));
   app->add_option("--seed", args->seed, "Random seed of turbulence and sensor noise")
       ->capture_default_str()
       ->check(NonNegativeSeed());

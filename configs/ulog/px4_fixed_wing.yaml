@@ -33,7 +33,8 @@ gnss:                              # raw GNSS velocity first: the estimators mod
     - {topic: sensor_gps, fields: [vel_n_m_s, vel_e_m_s, vel_d_m_s], valid_field: vel_ned_valid}
     - {topic: vehicle_local_position, fields: [vx, vy, vz], valid_field: v_xy_valid}
 
-airspeed:
+airspeed:                          # negative true airspeeds are dropped (counted in the notes)
+  choose: densest                  # the sensor's own topic (PX4 logs airspeed_validated at 10 Hz or less)
   sources:
     - {topic: airspeed_validated, field: true_airspeed_m_s}
     - {topic: airspeed, field: true_airspeed_m_s}

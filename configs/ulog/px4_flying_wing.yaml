@@ -13,9 +13,11 @@
 # formula's delta_R is the surface whose trailing-edge-down deflection rolls right and pitches down,
 # which physically is the LEFT elevon (and delta_L the right one): so PX4's left elevon feeds `right`
 # below, its right elevon feeds `left`, both with trailing edge down positive.
-# The signs assume PX4's default elevon effectiveness (a positive normalized servo command raises the
-# trailing edge). CHECK THEM ON YOUR AIRFRAME with a ground test: stick back (nose-up command) must
-# give a negative delta_e, stick right a positive delta_a in the converted log. 30 deg is the X8
+# The signs follow PX4's control allocation for a flying wing (v1.13 and later; docs/ulog.md, "Control
+# surfaces"): CA_SV_CS0 is the left elevon (type 5, torque roll -0.5, pitch +0.5), CA_SV_CS1 the right
+# one (type 6, roll +0.5, pitch +0.5), so a positive normalized command is trailing edge up. A servo
+# mounted reversed and not corrected in PX4 breaks this: check once with a ground test (stick back
+# gives a negative delta_e, stick right a positive delta_a in the converted log). 30 deg is the X8
 # elevon limit (configs/aircraft/*.yaml limits.elevon_max_deg); use your measured throw.
 format_version: 1
 name: px4_flying_wing
@@ -38,7 +40,8 @@ gnss:                              # raw GNSS velocity first: the estimators mod
     - {topic: sensor_gps, fields: [vel_n_m_s, vel_e_m_s, vel_d_m_s], valid_field: vel_ned_valid}
     - {topic: vehicle_local_position, fields: [vx, vy, vz], valid_field: v_xy_valid}
 
-airspeed:
+airspeed:                          # negative true airspeeds are dropped (counted in the notes)
+  choose: densest                  # the sensor's own topic (PX4 logs airspeed_validated at 10 Hz or less)
   sources:
     - {topic: airspeed_validated, field: true_airspeed_m_s}
     - {topic: airspeed, field: true_airspeed_m_s}

@@ -1,6 +1,9 @@
 # core/ulog: PX4 ULog reader, the ULog-to-FlightLog mapping and conversion, LoadFlightLog.
 target_sources(aerosens_core PRIVATE
   ulog_reader.cc
+  ulog_writer.cc
+  px4_messages.cc
+  flight_log_ulog.cc
   ulog_map.cc
   ulog_convert.cc
   load_flight_log.cc

@@ -13,6 +13,7 @@
 #include "core/common/error.h"
 #include "core/math/rotations.h"
 #include "core/math/types.h"
+#include "core/ulog/flight_log_ulog.h"
 
 namespace aerosens {
 namespace {
@@ -23,6 +24,7 @@ struct Series {
   std::vector<std::vector<double>> cols;  // cols[field][sample]
   std::string label;                      // "topic[multi] field field ..."
   std::size_t dropped = 0;
+  std::size_t negative = 0;  // of `dropped`: negative values (with drop_negative)
   std::size_t size() const { return t_us.size(); }
 };
 
@@ -38,7 +40,9 @@ std::string Fixed(double v, int digits) {
   return buf;
 }
 
-std::optional<Series> ReadSeries(const UlogFile& ulog, const UlogSource& s, std::string* why) {
+// `drop_negative`: samples whose (first) value is negative are dropped too, and counted.
+std::optional<Series> ReadSeries(const UlogFile& ulog, const UlogSource& s, std::string* why,
+                                 bool drop_negative = false) {
   const UlogTopic* topic = ulog.FindTopic(s.topic, s.multi_id);
   const std::string name = "topic '" + s.topic + "' (multi id " + std::to_string(s.multi_id) + ")";
   if (topic == nullptr) {
@@ -69,10 +73,15 @@ std::optional<Series> ReadSeries(const UlogFile& ulog, const UlogSource& s, std:
   const double logging_start_us = static_cast<double>(ulog.header_timestamp_us());
   std::vector<std::size_t> keep;
   keep.reserve(t.size());
+  std::size_t negative = 0;
   for (std::size_t i = 0; i < t.size(); ++i) {
     bool ok = std::isfinite(t[i]) && t[i] > 0.0 && t[i] >= logging_start_us;
     if (ok && !valid.empty()) ok = valid[i] != 0.0 && std::isfinite(valid[i]);
     for (const auto& c : raw) ok = ok && std::isfinite(c[i]);
+    if (ok && drop_negative && !raw.empty() && raw[0][i] < 0.0) {
+      ++negative;
+      ok = false;
+    }
     if (ok) keep.push_back(i);
   }
   if (!std::is_sorted(keep.begin(), keep.end(),
@@ -89,13 +98,20 @@ std::optional<Series> ReadSeries(const UlogFile& ulog, const UlogSource& s, std:
     for (std::size_t c = 0; c < raw.size(); ++c) out.cols[c].push_back(raw[c][i]);
   }
   out.dropped = t.size() - out.t_us.size();
+  out.negative = negative;
   if (out.t_us.empty()) {
     *why = name + ": none of its " + std::to_string(t.size()) +
-           " samples is usable (zero timestamp or before logging started, non-finite value, or not "
-           "valid)";
+           " samples is usable (zero timestamp or before logging started, non-finite value, " +
+           (drop_negative ? "negative value, " : "") + "or not valid)" +
+           (negative > 0 ? "; " + std::to_string(negative) + " of them negative" : "");
     return std::nullopt;
   }
   return out;
+}
+
+// The mapping key whose candidates supply a stream: "gnss.sources", "ins.rates", ...
+std::string MappingKey(const std::string& stream) {
+  return stream.find('.') == std::string::npos ? stream + ".sources" : stream;
 }
 
 std::string NoSourceMessage(const std::string& stream, const UlogMap& map, const UlogFile& ulog,
@@ -103,22 +119,52 @@ std::string NoSourceMessage(const std::string& stream, const UlogMap& map, const
   std::string m = "stream '" + stream + "' of the mapping " + map.origin +
                   ": no usable source in " + ulog.origin() + ":";
   for (const std::string& r : reasons) m += "\n  " + r;
+  m += "\n  the mapping key '" + MappingKey(stream) +
+       "' supplies this stream: list a topic and fields that this log has (see `aerosens log "
+       "info --fields`) in a mapping of your own and pass it with --map (log convert) or "
+       "--ulog-map";
   return m;
 }
 
-// The first usable candidate. A required stream without one is an InputError listing every
+std::string RateText(const std::vector<double>& t_s);
+
+// The first usable candidate, or with kDensest the usable one with the most samples (a note says
+// which was taken over which). A required stream without one is an InputError listing every
 // candidate.
 std::optional<Series> Choose(const UlogFile& ulog, const UlogMap& map, const std::string& stream,
                              const std::vector<UlogSource>& sources, bool required,
-                             std::vector<std::string>* notes) {
+                             std::vector<std::string>* notes,
+                             UlogChoose choose = UlogChoose::kFirst, bool drop_negative = false) {
   std::vector<std::string> reasons;
+  std::vector<Series> usable;
   for (const UlogSource& s : sources) {
     std::string why;
-    if (std::optional<Series> series = ReadSeries(ulog, s, &why)) {
-      for (const std::string& r : reasons) notes->push_back(stream + ": skipped " + r);
-      return series;
+    if (std::optional<Series> series = ReadSeries(ulog, s, &why, drop_negative)) {
+      usable.push_back(std::move(*series));
+      if (choose == UlogChoose::kFirst) break;
+      continue;
     }
     reasons.push_back(s.where + ": " + why);
+  }
+  if (!usable.empty()) {
+    for (const std::string& r : reasons) notes->push_back(stream + ": skipped " + r);
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < usable.size(); ++i) {
+      if (usable[i].size() > usable[best].size()) best = i;
+    }
+    auto seconds = [](const Series& s) {
+      std::vector<double> t;
+      for (double us : s.t_us) t.push_back(us * 1e-6);
+      return t;
+    };
+    for (std::size_t i = 0; i < usable.size(); ++i) {
+      if (i == best) continue;
+      notes->push_back(stream + ": took " + usable[best].label + " (" +
+                       RateText(seconds(usable[best])) + ") over " + usable[i].label + " (" +
+                       RateText(seconds(usable[i])) +
+                       "): the densest usable source (the mapping's choose: densest)");
+    }
+    return std::move(usable[best]);
   }
   if (required) throw InputError(NoSourceMessage(stream, map, ulog, reasons));
   notes->push_back(stream + ": not converted (optional; no usable source)");
@@ -284,6 +330,47 @@ std::optional<ControlParts> BuildControls(const UlogFile& ulog, const UlogContro
   return out;
 }
 
+// The simulator's truth and vanes of a log written by `aerosens simulate` (flight_log_ulog.h):
+// topics no PX4 log has, read whatever the mapping, on the converted log's time axis.
+void ReadAerosensTopics(const UlogFile& ulog, double t0_us, FlightLog* log,
+                        std::vector<std::string>* notes) {
+  auto seconds = [&](double t_us) { return (t_us - t0_us) * 1e-6; };
+  UlogSource truth;
+  truth.topic = kUlogTruthTopic;
+  truth.fields.assign(kUlogTruthFields.begin(), kUlogTruthFields.end());
+  std::string why;
+  if (ulog.FindTopic(kUlogTruthTopic) != nullptr) {
+    if (std::optional<Series> s = ReadSeries(ulog, truth, &why)) {
+      const auto cols = log->truth.Columns();
+      for (std::size_t i = 0; i < s->size(); ++i) {
+        cols[0]->push_back(seconds(s->t_us[i]));
+        for (std::size_t c = 0; c < kUlogTruthFields.size(); ++c)
+          cols[c + 1]->push_back(s->cols[c][i]);
+      }
+      notes->push_back("truth: " + RateText(log->truth.t) + "; " + std::string(kUlogTruthTopic) +
+                       " (simulator truth written by aerosens simulate)");
+    } else {
+      notes->push_back("truth: skipped: " + why);
+    }
+  }
+  UlogSource vanes;
+  vanes.topic = kUlogVanesTopic;
+  vanes.fields = {"alpha_rad", "beta_rad"};
+  if (ulog.FindTopic(kUlogVanesTopic) != nullptr) {
+    if (std::optional<Series> s = ReadSeries(ulog, vanes, &why)) {
+      for (std::size_t i = 0; i < s->size(); ++i) {
+        log->vanes.t.push_back(seconds(s->t_us[i]));
+        log->vanes.alpha.push_back(s->cols[0][i]);
+        log->vanes.beta.push_back(s->cols[1][i]);
+      }
+      notes->push_back("vanes: " + RateText(log->vanes.t) + "; " + std::string(kUlogVanesTopic) +
+                       " (written by aerosens simulate)");
+    } else {
+      notes->push_back("vanes: skipped: " + why);
+    }
+  }
+}
+
 double Mean(const std::vector<double>& v) {
   return v.empty() ? std::numeric_limits<double>::quiet_NaN()
                    : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
@@ -337,12 +424,13 @@ FlightLog ConvertUlogToFlightLog(const UlogFile& ulog, const UlogMap& map,
 
   std::optional<Series> gnss, airspeed, wind;
   if (map.gnss.present)
-    gnss = Choose(ulog, map, "gnss", map.gnss.sources, map.gnss.required, notes);
+    gnss = Choose(ulog, map, "gnss", map.gnss.sources, map.gnss.required, notes, map.gnss.choose);
   if (map.airspeed.present) {
-    airspeed = Choose(ulog, map, "airspeed", map.airspeed.sources, map.airspeed.required, notes);
+    airspeed = Choose(ulog, map, "airspeed", map.airspeed.sources, map.airspeed.required, notes,
+                      map.airspeed.choose, /*drop_negative=*/true);
   }
   if (map.wind.present)
-    wind = Choose(ulog, map, "wind", map.wind.sources, map.wind.required, notes);
+    wind = Choose(ulog, map, "wind", map.wind.sources, map.wind.required, notes, map.wind.choose);
 
   std::optional<ControlParts> controls;
   if (map.controls.present) {
@@ -407,10 +495,13 @@ FlightLog ConvertUlogToFlightLog(const UlogFile& ulog, const UlogMap& map,
     }
     t_end = std::max(t_end, log.airspeed.t.back());
     log.metadata["ulog_airspeed"] = airspeed->label;
-    notes->push_back("airspeed: " + RateText(log.airspeed.t) + "; " + airspeed->label +
-                     (airspeed->dropped > 0
-                          ? "; dropped " + std::to_string(airspeed->dropped) + " unusable samples"
-                          : ""));
+    std::string dropped;
+    if (airspeed->dropped > 0) {
+      dropped = "; dropped " + std::to_string(airspeed->dropped) + " unusable samples";
+      if (airspeed->negative > 0)
+        dropped += " (" + std::to_string(airspeed->negative) + " negative true airspeeds)";
+    }
+    notes->push_back("airspeed: " + RateText(log.airspeed.t) + "; " + airspeed->label + dropped);
   }
   if (controls) {
     for (std::size_t i = 0; i < controls->t_us.size(); ++i) {
@@ -443,6 +534,8 @@ FlightLog ConvertUlogToFlightLog(const UlogFile& ulog, const UlogMap& map,
                      wind->label + "; mean north " + Fixed(wn, 2) + " m/s, east " + Fixed(we, 2) +
                      " m/s");
   }
+
+  if (std::isfinite(t0)) ReadAerosensTopics(ulog, t0, &log, notes);
 
   if (map.air_data.present) {
     std::optional<Series> altitude, density;

@@ -8,7 +8,11 @@
 // airspeed and the autopilot's wind estimate keep their topics' timestamps. Times are seconds from
 // the earliest sample of any converted stream (its ULog timestamp is kept as metadata ulog_t0_us).
 // Samples with a zero or repeated timestamp, a timestamp before the header's logging start (the
-// logger's initial copy of an older value), a non-finite value or a zero valid_field are dropped.
+// logger's initial copy of an older value), a non-finite value or a zero valid_field are dropped,
+// and so are negative true airspeeds (counted in the notes). A stream with `choose: densest` takes
+// its usable candidate with the most samples, and a note says which it took over which. The topics
+// aerosens_truth and aerosens_vanes (written by `aerosens simulate`, flight_log_ulog.h) become the
+// FlightLog's truth and vanes whatever the mapping.
 //
 // Units and frames are those of the FlightLog: PX4 already logs body rates in rad/s and specific
 // force in m/s^2 in FRD body axes (accelerometer: non-gravitational acceleration), attitude as a
@@ -27,7 +31,7 @@ namespace aerosens {
 
 // InputError when a required stream has no usable source; the message lists every candidate and why
 // it was not usable (topic not in the log, topic without data, missing field with the topic's
-// fields). `notes`, when given, receives one line per stream saying what was used (or skipped) and
+// fields) and names the mapping key that supplies the stream (airspeed.sources, ...). `notes`, when given, receives one line per stream saying what was used (or skipped) and
 // how many samples were dropped.
 FlightLog ConvertUlogToFlightLog(const UlogFile& ulog, const UlogMap& map,
                                  std::vector<std::string>* notes = nullptr);

@@ -168,6 +168,9 @@ UlogMap ParseUlogMap(const ConfigNode& node) {
     if (auto n = node.OptionalChild(key)) {
       out->present = true;
       ReadRequired(*n, &out->required);
+      std::string choose = "first";
+      n->ReadChoice("choose", &choose, {"first", "densest"});
+      out->choose = choose == "densest" ? UlogChoose::kDensest : UlogChoose::kFirst;
       out->sources = ParseSources(n->Child("sources"), shape, exact_three);
       n->CheckNoUnknownKeys();
     }

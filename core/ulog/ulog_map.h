@@ -2,7 +2,8 @@
 //
 // A mapping YAML names, for each FlightLog stream, one or more candidate sources (a topic instance
 // and its fields); the converter uses the first candidate whose topic has data and whose fields all
-// exist, so one mapping covers several PX4 versions. Streams: ins (body rates in rad/s, specific
+// exist (or, with `choose: densest`, the usable one with the most samples), so one mapping covers
+// several PX4 versions. Streams: ins (body rates in rad/s, specific
 // force in m/s^2 in FRD body axes, attitude as a quaternion [w, x, y, z] rotating body axes into
 // NED), gnss (NED ground velocity, m/s), airspeed (true airspeed, m/s), controls (control surfaces
 // with the airframe's mixing and deflection scaling, throttle 0..1), wind (the autopilot's wind
@@ -62,6 +63,10 @@ struct UlogControlsSource {
   std::string where;
 };
 
+// Which usable candidate of a stream is taken: the first in the mapping's order, or the one with
+// the most usable samples (the first of those on a tie).
+enum class UlogChoose { kFirst, kDensest };
+
 enum class UlogInsTimeBase { kRates, kAttitude, kSpecificForce };
 
 struct UlogMap {
@@ -79,9 +84,10 @@ struct UlogMap {
     bool present = false;
     bool required = true;
     std::vector<UlogSource> sources;
+    UlogChoose choose = UlogChoose::kFirst;  // key `choose: first | densest`
   };
   Stream gnss, airspeed;
-  Stream wind{false, false, {}};
+  Stream wind{false, false, {}, UlogChoose::kFirst};
 
   struct Controls {
     bool present = false;

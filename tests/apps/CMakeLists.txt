@@ -33,3 +33,8 @@ add_test(NAME apps_run_provenance
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_provenance_test.sh $<TARGET_FILE:aerosens>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_provenance_work)
 set_tests_properties(apps_run_provenance PROPERTIES TIMEOUT 120)
+
+add_test(NAME apps_ulog_round_trip
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ulog_round_trip_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ulog_round_trip_work)
+set_tests_properties(apps_ulog_round_trip PROPERTIES TIMEOUT 120)
