@@ -38,3 +38,8 @@ add_test(NAME apps_flight_segments
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/flight_segments_test.sh $<TARGET_FILE:aerosens>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/flight_segments_work)
 set_tests_properties(apps_flight_segments PROPERTIES TIMEOUT 300)
+
+add_test(NAME apps_ulog_round_trip
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ulog_round_trip_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ulog_round_trip_work)
+set_tests_properties(apps_ulog_round_trip PROPERTIES TIMEOUT 120)
