@@ -285,9 +285,20 @@ void Builder::Status() {
       r.Set("safety_off", 1).Set("power_input_valid", 1).Set("pre_flight_checks_pass", 1);
       Push("vehicle_status", t, r);
     }
-    if (Wanted("vehicle_land_detected")) {
+    if (Wanted("vehicle_land_detected") && !log_.has_flight_state()) {
       UlogRecord r = Record("vehicle_land_detected", t);  // in the air: every flag false
       r.Set("horizontal_movement", 1).Set("rotational_movement", 1);
+      Push("vehicle_land_detected", t, r);
+    }
+  }
+  // A log with a flight state (a landing): the land detector publishes on each change, as PX4's.
+  if (Wanted("vehicle_land_detected") && log_.has_flight_state()) {
+    for (std::size_t i = 0; i < log_.flight_state.size(); ++i) {
+      const bool landed = log_.flight_state.landed[i] >= 0.5;
+      const std::uint64_t t = Us(log_.flight_state.t[i]);
+      UlogRecord r = Record("vehicle_land_detected", t);
+      r.Set("landed", landed ? 1 : 0).Set("ground_contact", landed ? 1 : 0);
+      r.Set("horizontal_movement", landed ? 0 : 1).Set("rotational_movement", landed ? 0 : 1);
       Push("vehicle_land_detected", t, r);
     }
   }

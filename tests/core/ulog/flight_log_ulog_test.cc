@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/flight_log/flight_segments.h"
 #include "core/ulog/px4_messages.h"
 #include "core/ulog/ulog_convert.h"
 #include "core/ulog/ulog_map.h"
@@ -191,6 +192,31 @@ TEST(FlightLogUlog, ReadsBackToFloat32Precision) {
   const auto b = out_copy.truth.Columns();
   for (std::size_t c = 1; c < a.size(); ++c) EXPECT_EQ(*a[c], *b[c]) << "truth column " << c;
   EXPECT_NEAR(std::stod(out.metadata.at("density_kg_m3")), 1.19, 1e-6);
+}
+
+// A landing in the log (flying, landed from 0.8 to 1.2 s, flying) is written as PX4's land detector
+// publishes it, read back into the flight state by the default mapping, and splits the flight into
+// two airborne segments.
+TEST(FlightLogUlog, LandDetectorRoundTripSplitsTheFlight) {
+  FlightLog in = TestFlight();
+  in.flight_state.t = {0.0, 0.8, 1.2};
+  in.flight_state.landed = {0.0, 1.0, 0.0};
+  const UlogFile ulog = UlogFile::Parse(BuildFlightLogUlog(in, {}).bytes(), "memory");
+  ASSERT_NE(ulog.FindTopic("vehicle_land_detected"), nullptr);
+  EXPECT_EQ(ulog.FindTopic("vehicle_land_detected")->size(), 3u);
+  const FlightLog out = ConvertUlogToFlightLog(ulog, DefaultUlogMap());
+  ASSERT_TRUE(out.has_flight_state());
+  // The logger's copies start at logging start; conversion times count from the first sample.
+  ASSERT_EQ(out.flight_state.landed, (std::vector<double>{0.0, 1.0, 0.0}));
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_NEAR(out.flight_state.t[i] - out.flight_state.t[0], in.flight_state.t[i], 1e-6);
+  SegmentOptions o;
+  o.min_duration_s = 0.5;
+  const AirborneSegments s = FindAirborneSegments(out, o, 1.0);
+  ASSERT_EQ(s.segments.size(), 2u);
+  EXPECT_TRUE(s.used_landed_state);
+  EXPECT_LT(s.segments[0].end_s, out.flight_state.t[1]);
+  EXPECT_GE(s.segments[1].begin_s, out.flight_state.t[2]);
 }
 
 TEST(FlightLogUlog, ControlsFollowPx4ElevonConvention) {
