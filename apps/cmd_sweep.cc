@@ -221,6 +221,15 @@ int RunMpiSweep(const SweepArgs& args) {
 
 int RunSweepCommand(const SweepArgs& args) {
   const int launched = sweeps::MpiLaunchSize();
+  const int step_tasks = sweeps::SlurmStepTasks();
+  if (launched == 0 && step_tasks > 1 && args.shard.empty()) {
+    throw InputError(
+        "started by srun as one of " + std::to_string(step_tasks) +
+        " tasks (SLURM_STEP_NUM_TASKS) that are not MPI processes (no PMI: srun without --mpi, "
+        "MpiDefault=none): every task would run the whole study into the same directory; use "
+        "`srun --mpi=pmix` (the PMI of Debian's Open MPI), mpirun inside the allocation, or one "
+        "--shard K/N per task (docs/cluster.md)");
+  }
 #ifdef AEROSENS_HAVE_MPI
   if (launched > 0) return RunMpiSweep(args);
 #else

@@ -16,6 +16,7 @@ packages=(
   clang-format         # the format check of make test (tests/format)
   gnuplot-nox          # figures (SVG and PNG terminals)
   libopenmpi-dev openmpi-bin   # optional MPI sweep backend
+  slurm-wlm munge      # the local Slurm cluster of the cluster test (scripts/slurm-local.sh)
   pybind11-dev python3-pybind11 python3-dev python3-numpy   # optional Python module
 )
 

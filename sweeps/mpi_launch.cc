@@ -17,4 +17,11 @@ int MpiLaunchSize() {
   return 0;
 }
 
+int SlurmStepTasks() {
+  const char* v = std::getenv("SLURM_STEP_NUM_TASKS");
+  if (v == nullptr) return 0;
+  const auto n = ParseInt64(v);
+  return n && *n > 0 ? static_cast<int>(*n) : 0;
+}
+
 }  // namespace aerosens::sweeps

@@ -90,10 +90,6 @@ grep -q '"status": "interrupted"' "$work/o_full/study.json" ||
   fail "full: study.json not interrupted"
 no_temporaries "$work/o_full"
 expect full_resume 0 "" sweep "$work/study.yaml" -o "$work/o_full" --resume
-without_wall_ms() {  # every column but wall_ms (the rows are ok: no quoted reason)
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "wall_ms") w = i }
-           { line = ""; for (i = 1; i <= NF; i++) if (i != w) line = line $i ","; print line }' "$1"
-}
 without_wall_ms "$work/o_ref/results.csv" > "$work/ref.cut"
 without_wall_ms "$work/o_full/results.csv" > "$work/full.cut"
 cmp -s "$work/ref.cut" "$work/full.cut" ||

@@ -109,6 +109,18 @@ TEST(ClusterCli, BadShardOptionsExitWithCode2) {
   }
 }
 
+// srun with 2 tasks and no PMI plugin starts two plain processes: refused, naming srun --mpi=pmix.
+TEST(ClusterCli, SrunTasksWithoutPmiAreRefused) {
+  const fs::path dir = Root() / "srun_no_pmi";
+  const CommandResult r = RunCommand({"/usr/bin/env", "SLURM_STEP_NUM_TASKS=2", AEROSENS_BINARY,
+                                      "sweep", Study(), "-o", dir.string()},
+                                     (Root() / "srun_no_pmi.log").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("srun --mpi=pmix"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("2 tasks"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
 #ifdef AEROSENS_HAVE_MPI
 TEST(ClusterCli, MpirunTwoRanksEqualsOneProcess) {
   const fs::path dir = Root() / "mpi";
