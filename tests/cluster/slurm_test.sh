@@ -184,4 +184,6 @@ wait_for "$nopmi"
 grep -qF "srun --mpi=pmix" "$work/nopmi.out" || fail "srun without PMI: $(cat "$work/nopmi.out")"
 [ "$(state_of "$nopmi")" = FAILED ] || fail "srun without PMI: job $(state_of "$nopmi")"
 
+squeue -t all -o '%.8i %.10T %.20S %.20e %j' > "$work/jobs.txt" 2>&1  # the timeline, for the log
+cat "$work/jobs.txt"
 echo "ok ($(($(date +%s) - started)) s)"
