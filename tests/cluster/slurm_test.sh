@@ -92,10 +92,14 @@ extract sobol.sbatch
 
 say() { echo "[$(($(date +%s) - started)) s] $*"; }  # progress, in the ctest log
 remaining() { echo $((limit_s - ($(date +%s) - started))); }
-# wait_for JOB...: until none of the jobs is pending, running, suspended or completing.
+# wait_for JOB...: until none of the jobs is pending, running, suspended or completing. Fails at
+# once when one of them can never start (a job it depends on failed).
 wait_for() {
-  while [ -n "$(squeue -h -t PD,R,S,CG -j "$(echo "$@" | tr ' ' ,)" -o %i 2>/dev/null)" ]; do
+  list=$(echo "$@" | tr ' ' ,)
+  while [ -n "$(squeue -h -t PD,R,S,CG -j "$list" -o %i 2>/dev/null)" ]; do
     [ "$(remaining)" -gt 0 ] || fail "jobs $* not done within ${limit_s} s: $(squeue 2>&1)"
+    never=$(squeue -h -t PD -j "$list" -o '%i %r' 2>/dev/null | grep DependencyNeverSatisfied)
+    [ -z "$never" ] || fail "job $never: a job it depends on failed"
     sleep 0.2
   done
 }
