@@ -24,6 +24,12 @@ usage() {
   echo "usage: $0 start|stop STATE_DIR" >&2
   exit 2
 }
+case ${1:-} in
+  -h | --help)
+    sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'
+    exit 0
+    ;;
+esac
 [ $# -eq 2 ] || usage
 action=$1
 if [ "$action" = stop ] && [ ! -d "$2" ]; then
@@ -132,12 +138,12 @@ start() {
     command -v "$p" >/dev/null 2>&1 ||
       cannot "$p not found (Debian packages slurm-wlm and munge: scripts/install-deps.sh)"
   done
-  if pid_alive "$(read_pid "$state/slurmctld.pid")"; then
-    log "a cluster is already running in $state (stop it first)"
+  if [ -n "$(marked_pids)" ]; then
+    log "a cluster is already running in $state (stop it first: $0 stop $state)"
     exit 1
   fi
   local host
-  host=$(hostname -s)
+  host=$(hostname -s 2>/dev/null || hostname)
   node=n$(printf '%s' "$state" | cksum | cut -d' ' -f1)  # one name per state directory
   mkdir -p "$state/munge" "$state/ctld" "$state/spool" "$state/log"
   # munged wants every directory above its socket searchable by all (the key stays 0600).
