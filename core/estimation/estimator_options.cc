@@ -183,7 +183,10 @@ EstimatorOptions LoadEstimatorOptions(const std::filesystem::path& path) {
   return ParseEstimatorOptions(ConfigNode::LoadFile(path));
 }
 
-std::string ValidateEstimatorOptions(const EstimatorOptions& o) {
+namespace {
+
+// The first problem, naming the field ("" when the options are valid).
+std::string FirstProblem(const EstimatorOptions& o) {
   auto positive3 = [](const Vec3d& v) { return (v.array() > 0.0).all() && v.allFinite(); };
   const EkfOptions& e = o.ekf;
   if (!positive3(e.sigma_gnss_velocity_m_s)) return "ekf.measurement_noise.gnss_*: must be > 0";
@@ -229,6 +232,13 @@ std::string ValidateEstimatorOptions(const EstimatorOptions& o) {
   if (!(f.max_prediction_step_s >= 1e-4 && f.max_prediction_step_s <= 0.1))
     return "offsets.max_prediction_step_s: must be in [1e-4, 0.1] s";
   return "";
+}
+
+}  // namespace
+
+void ValidateEstimatorOptions(const EstimatorOptions& options, const std::string& context) {
+  const std::string problem = FirstProblem(options);
+  if (!problem.empty()) throw InputError(context + ": " + problem);
 }
 
 }  // namespace aerosens

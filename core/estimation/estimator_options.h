@@ -145,8 +145,9 @@ struct EstimatorOptions {
 EstimatorOptions ParseEstimatorOptions(const ConfigNode& node);
 EstimatorOptions LoadEstimatorOptions(const std::filesystem::path& path);
 
-// Empty when valid, otherwise a message naming the field (used by the parser and by callers that
-// build options in code, such as sweeps).
-std::string ValidateEstimatorOptions(const EstimatorOptions& options);
+// Throws InputError "<context>: <field>: <what>" for the first out-of-range option, like the other
+// options' validators (ValidateSimOptions, ValidateFitOptions, ...); for options built in code,
+// such as sweeps.
+void ValidateEstimatorOptions(const EstimatorOptions& options, const std::string& context);
 
 }  // namespace aerosens

@@ -361,8 +361,7 @@ void CheckOptions(const EkfOptions& ekf, const OffsetOptions& offsets) {
   EstimatorOptions all;
   all.ekf = ekf;
   all.offsets = offsets;
-  const std::string invalid = ValidateEstimatorOptions(all);
-  if (!invalid.empty()) throw InputError("estimator options: " + invalid);
+  ValidateEstimatorOptions(all, "estimator options");
 }
 
 }  // namespace
@@ -464,8 +463,7 @@ Estimates RunEstimators(const FlightLog& log, const Aircraft& estimator_aircraft
 
 void RunEstimatorsInto(const FlightLog& log, const Aircraft& estimator_aircraft,
                        const EstimatorOptions& options, Estimates* out) {
-  const std::string invalid = ValidateEstimatorOptions(options);
-  if (!invalid.empty()) throw InputError("estimator options: " + invalid);
+  ValidateEstimatorOptions(options, "estimator options");
   RunEkf(log, estimator_aircraft, options.ekf, &out->ekf, &out->ekf_diagnostics);
   RunAmaeInto(out->ekf, options.amae, &out->ekf_amae);
   RunDirectInto(log, estimator_aircraft, options.direct, &out->direct);

@@ -65,7 +65,7 @@ TEST(EstimatorOptions, DefaultYamlBuiltInCopyAndInClassDefaultsAgree) {
   const EstimatorOptions file = LoadEstimatorOptions(Config("estimators/default.yaml"));
   ExpectSame(file, EstimatorOptions{});
   ExpectSame(DefaultEstimatorOptions(), file);
-  EXPECT_EQ(ValidateEstimatorOptions(file), "");
+  EXPECT_NO_THROW(ValidateEstimatorOptions(file, "default.yaml"));
   // R defaults are the docs/method.md §3 sensor sigmas.
   EXPECT_DOUBLE_EQ(file.ekf.sigma_rate_rad_s(1), 0.5 * kDegToRad);
   EXPECT_DOUBLE_EQ(file.ekf.sigma_attitude_rad(0), 1.0 * kDegToRad);
@@ -98,7 +98,7 @@ TEST(EstimatorOptions, OffsetCoefficientsReplaceTheDefaultSetInCanonicalOrder) {
   EXPECT_TRUE(o.offsets.coefficients[3].estimated);   // Cm0
   EXPECT_DOUBLE_EQ(o.offsets.coefficients[3].process_noise_per_sqrt_s, 1.0e-5);
   EXPECT_DOUBLE_EQ(o.offsets.coefficients[4].initial_sigma, 0.05);
-  EXPECT_EQ(ValidateEstimatorOptions(o), "");
+  EXPECT_NO_THROW(ValidateEstimatorOptions(o, "offsets"));
   const auto off =
       ParseEstimatorOptions(ConfigNode::LoadString("offsets: {enabled: false}\n", "t"));
   EXPECT_EQ(off.offsets.Count(), 0);
@@ -207,20 +207,30 @@ TEST(EstimatorOptions, BadOffsetsNameFileLineAndKey) {
 }
 
 TEST(EstimatorOptions, ValidatorChecksOffsetsBuiltInCode) {
+  // The InputError message of the validator, "" when it accepts the options.
+  const auto problem = [](const EstimatorOptions& o) {
+    try {
+      ValidateEstimatorOptions(o, "in code");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
   EstimatorOptions o;
-  EXPECT_EQ(ValidateEstimatorOptions(o), "");
+  EXPECT_EQ(problem(o), "");
   o.offsets.coefficients[1].initial_sigma = 0.0;
-  EXPECT_NE(ValidateEstimatorOptions(o).find("offsets.coefficients.CD0.initial_sigma"),
-            std::string::npos);
+  EXPECT_EQ(problem(o).rfind("in code: offsets.coefficients.CD0.initial_sigma", 0), 0u)
+      << problem(o);
   o = EstimatorOptions{};
   o.offsets.coefficients[0].process_noise_per_sqrt_s = -1.0;
-  EXPECT_NE(ValidateEstimatorOptions(o).find("offsets.coefficients.CL0.process_noise"),
-            std::string::npos);
+  EXPECT_NE(problem(o).find("offsets.coefficients.CL0.process_noise"), std::string::npos);
   o = EstimatorOptions{};
   for (auto& c : o.offsets.coefficients) c.estimated = false;
-  EXPECT_NE(ValidateEstimatorOptions(o).find("offsets.enabled"), std::string::npos);
+  EXPECT_NE(problem(o).find("offsets.enabled"), std::string::npos);
   o.offsets.enabled = false;
-  EXPECT_EQ(ValidateEstimatorOptions(o), "");
+  EXPECT_EQ(problem(o), "");
+  o.ekf.sigma_airspeed_m_s = 0.0;
+  EXPECT_EQ(problem(o), "in code: ekf.measurement_noise.airspeed_m_s: must be > 0");
 }
 
 }  // namespace
