@@ -30,6 +30,7 @@ void ClearKeepingCapacity(FlightLog* log) {
   for (auto* v : log->vanes.Columns()) v->clear();
   for (auto* v : log->truth.Columns()) v->clear();
   for (auto* v : log->autopilot_wind.Columns()) v->clear();
+  for (auto* v : log->flight_state.Columns()) v->clear();
 }
 
 }  // namespace
