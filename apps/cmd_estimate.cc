@@ -10,13 +10,13 @@
 
 #include "apps/command.h"
 #include "core/common/error.h"
-#include "core/estimation/default_configs.h"
 #include "core/estimation/estimates_csv.h"
 #include "core/estimation/nis_consistency.h"
 #include "core/estimation/run_estimators.h"
 #include "core/math/types.h"
 #include "core/metrics/metrics.h"
 #include "core/ulog/load_flight_log.h"
+#include "sweeps/run_setup.h"
 
 namespace aerosens::cli {
 namespace {
@@ -47,14 +47,13 @@ void PrintSeriesSummary(const char* name, const EstimateSeries& s) {
 }
 
 int RunEstimate(const EstimateArgs& args) {
-  const EstimatorOptions options =
-      args.estimator.empty() ? DefaultEstimatorOptions() : LoadEstimatorOptions(args.estimator);
-  const Aircraft aircraft =
-      args.aircraft.empty() ? DefaultEstimatorAircraft() : LoadAircraft(args.aircraft);
+  const sweeps::EstimateSetup setup = sweeps::PrepareEstimate(args.estimator, args.aircraft);
+  const EstimatorOptions& options = setup.options;
+  const Aircraft& aircraft = setup.aircraft;
   std::vector<std::string> notes;
   const FlightLog log = LoadFlightLog(args.log, args.ulog_map, &notes);
   for (const std::string& n : notes) std::fprintf(stderr, "note: %s\n", n.c_str());
-  if (args.aircraft.empty()) {
+  if (setup.builtin_aircraft) {
     std::fprintf(
         stderr,
         "note: estimator model is the built-in %s (configs/aircraft/study_flying_wing.yaml); pass "

@@ -15,10 +15,10 @@
 #include "apps/command.h"
 #include "core/aircraft/aircraft.h"
 #include "core/common/error.h"
-#include "core/config/config_node.h"
 #include "identification/fit.h"
 #include "identification/fit_job.h"
 #include "identification/fit_report.h"
+#include "identification/fit_run.h"
 
 namespace aerosens::cli {
 namespace {
@@ -37,55 +37,28 @@ struct FitArgs {
 };
 
 int RunFit(const FitArgs& args) {
-  FitJob job;
-  if (!args.config.empty()) job = LoadFitJob(args.config);
-  if (!args.log.empty()) {
-    job.log_file = args.log;
-    job.scenario.clear();
-    job.ulog_map.clear();
-  }
-  if (!args.prior.empty()) job.prior = args.prior;
-  if (!args.free.empty()) job.options.free_params = ParseFreeList(args.free, "--free");
-  if (args.seed >= 0) {
-    if (job.scenario.empty())
-      throw InputError("--seed applies only to a simulated log (log.simulate in the fit config)");
-    job.seed = static_cast<std::uint64_t>(args.seed);
-  }
-  if (!args.output.empty()) job.fitted = args.output;
-  if (!args.report_dir.empty()) job.report_dir = args.report_dir;
-  if (args.no_plots) job.plots = false;
-  if (args.quiet) job.options.solver.progress = false;
-  if (job.prior.empty())
-    throw InputError("no prior aircraft: give 'prior' in the fit config or --prior");
-  if (job.log_file.empty() && job.scenario.empty())
-    throw InputError("no flight log: give 'log' in the fit config or --log");
-  if (job.options.free_params.empty()) {
-    throw InputError(
-        "no coefficient to fit: list them under 'free' in the fit config or with --free (e.g. "
-        "--free CL0,CLalpha,CD0)");
-  }
-  ValidateFitOptions(job.options, job.source.empty() ? "fit options" : job.source.string());
+  FitOverrides overrides;
+  overrides.log = args.log;
+  overrides.prior = args.prior;
+  overrides.free = args.free;
+  if (args.seed >= 0) overrides.seed = static_cast<std::uint64_t>(args.seed);
+  overrides.fitted = args.output;
+  overrides.report_dir = args.report_dir;
+  overrides.no_plots = args.no_plots;
+  overrides.quiet = args.quiet;
+  const FitJob job = ResolveFitJob(args.config, overrides);
 
   // Every input is checked before anything is written.
-  const Aircraft prior = LoadAircraft(job.prior);
-  std::optional<Aircraft> truth;
-  std::string truth_source;
-  if (!job.truth_aircraft.empty()) {
-    truth = LoadAircraft(job.truth_aircraft);
-    truth_source = job.truth_aircraft.string();
-  }
-  std::string log_source;
-  std::optional<Aircraft> scenario_truth;
   if (!job.scenario.empty())
     std::printf("simulating %s (seed %llu)\n", job.scenario.string().c_str(),
                 static_cast<unsigned long long>(job.seed));
-  std::vector<std::string> log_notes;
-  const FlightLog log = AcquireFitLog(job, &log_source, &scenario_truth, &log_notes);
-  for (const auto& n : log_notes) std::printf("log note: %s\n", n.c_str());
-  if (!truth && scenario_truth) {
-    truth = scenario_truth;
-    truth_source = "truth aircraft of " + job.scenario.string();
-  }
+  const FitInputs in = LoadFitInputs(job);
+  const FlightLog& log = in.log;
+  const Aircraft& prior = in.prior;
+  const std::optional<Aircraft>& truth = in.truth;
+  const std::string& log_source = in.log_source;
+  const std::string& truth_source = in.truth_source;
+  for (const auto& n : in.log_notes) std::printf("log note: %s\n", n.c_str());
   std::printf("log: %s\nprior: %s\n", log_source.c_str(), job.prior.string().c_str());
   std::fflush(stdout);
 
@@ -105,24 +78,10 @@ int RunFit(const FitArgs& args) {
   ctx.fitted_path = job.fitted.string();
   ctx.command = args.command_line;
   if (!job.fitted.empty()) {
-    // The text must read back as a valid aircraft before it replaces anything.
-    const std::string header = FittedAircraftHeader(result, ctx);
-    ParseAircraft(
-        ConfigNode::LoadString(AircraftToYaml(result.fitted, header), job.fitted.string()));
-    if (job.fitted.has_parent_path()) {
-      std::error_code ec;
-      std::filesystem::create_directories(job.fitted.parent_path(), ec);
-      if (ec)
-        throw JobError("cannot create the directory of '" + job.fitted.string() +
-                       "': " + ec.message());
-    }
-    SaveAircraft(result.fitted, job.fitted, header);
+    WriteFittedAircraft(result, job, ctx);
     std::cout << "fitted aircraft: " << job.fitted.string() << "\n";
   }
-  std::filesystem::path report_dir = job.report_dir;
-  if (report_dir.empty())
-    report_dir = job.fitted.empty() ? std::filesystem::path(".") : job.fitted.parent_path();
-  if (report_dir.empty()) report_dir = ".";
+  const std::filesystem::path report_dir = FitReportDirectory(job);
   std::vector<std::string> notes;
   WriteFitReport(result, ctx, report_dir, job.plots, &notes);
   for (const auto& n : notes) std::cout << "note: " << n << "\n";

@@ -9,29 +9,22 @@
 // the sweep across the ranks (sweeps/mpi_backend.h); without a launcher no MPI call is made.
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <string>
-#include <system_error>
-#include <utility>
-#include <vector>
 
 #include "apps/command.h"
-#include "core/common/csv.h"
-#include "core/common/directory_lock.h"
 #include "core/common/error.h"
 #include "sweeps/analysis.h"
 #include "sweeps/engine.h"
 #include "sweeps/mpi_launch.h"
 #include "sweeps/shard.h"
 #include "sweeps/study_model.h"
+#include "sweeps/study_run.h"
 #ifdef AEROSENS_HAVE_MPI
 #include "sweeps/mpi_backend.h"
 #endif
@@ -62,6 +55,11 @@ sweeps::EngineOptions MakeOptions(const SweepArgs& args) {
   return options;
 }
 
+// How the user continues an interrupted sweep, quoted in the message of a stopped one.
+std::string ResumeHint(const SweepArgs& args) {
+  return "aerosens sweep " + args.study + " -o " + args.output + " --resume";
+}
+
 void PrintResult(const SweepArgs& args, const sweeps::StudyPlan& plan,
                  const sweeps::EngineOptions& options, const sweeps::SweepSummary& s,
                  const std::string& where) {
@@ -86,72 +84,12 @@ void PrintResult(const SweepArgs& args, const sweeps::StudyPlan& plan,
                 options.shard.count);
     return;
   }
-  // The sweep released DIR/.lock when it finished; the analysis files are written under it again, so
-  // that a `--resume` started meanwhile is refused rather than racing with them (or this is).
-  const DirectoryLock lock(dir);
-  const sweeps::AnalysisSummary a = sweeps::AnalyzeStudy(dir);
+  // The sweep released DIR/.lock when it finished; the analysis files are written under it again.
+  const sweeps::AnalysisSummary a = sweeps::AnalyzeSweepDirectory(dir, ResumeHint(args));
   std::printf("analysis      ");
   for (std::size_t i = 0; i < a.files.size(); ++i)
     std::printf("%s%s", i ? ", " : "", a.files[i].c_str());
   std::printf(" (%zu of %zu design points with failed runs)\n", a.points_with_failures, a.points);
-}
-
-// What a sweep stopped by an error (a full disk, an unwritable file) left in its directory, for
-// its message. Every file there is whole: each is written atomically, results.csv holds whole
-// runs.
-std::string LeftInDirectory(const SweepArgs& args) {
-  const std::filesystem::path dir(args.output);
-  std::string files;
-  for (const char* name : {"results.csv", "study.json", "design.csv", "summary.csv", "oat.csv",
-                           "tornado.csv", "grid.csv", "morris.csv", "sobol.csv"}) {
-    const std::filesystem::path p = dir / name;
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(p, ec)) continue;
-    files += files.empty() ? "" : ", ";
-    files += name;
-    if (std::string(name) == "results.csv") {
-      std::ifstream in(p, std::ios::binary);
-      std::string line;
-      long rows = -1;  // the header
-      while (std::getline(in, line)) rows += line.empty() ? 0 : 1;
-      files += " (" + std::to_string(std::max(rows, 0L)) + " rows)";
-    }
-  }
-  const std::string resume = "aerosens sweep " + args.study + " -o " + args.output + " --resume";
-  if (files.empty()) return "nothing of the study was written to " + dir.string();
-  return "left in " + dir.string() + ": " + files +
-         " (each file whole, no partial file); once the cause is fixed, `" + resume +
-         "` continues from them";
-}
-
-// A sweep whose rows all failed has no result to analyse: JobError (exit 1) with the most frequent
-// reasons, after the summary was printed.
-void FailIfEveryRowFailed(const sweeps::StudyPlan& plan, const sweeps::SweepSummary& s,
-                          const std::filesystem::path& dir) {
-  const std::uint64_t rows = s.runs_total * plan.estimators.size();
-  if (rows == 0 || s.rows_failed < rows) return;
-  const std::filesystem::path results = dir / "results.csv";
-  std::map<std::string, std::uint64_t> reasons;
-  auto reader = CsvReader::Open(results);
-  const std::size_t status = reader->RequireColumn("status");
-  const std::size_t reason = reader->RequireColumn("reason");
-  while (reader->Next()) {
-    ++reasons[reader->Cell(status) + ": " + reader->Cell(reason)];
-  }
-  std::vector<std::pair<std::uint64_t, std::string>> ranked;
-  for (const auto& [text, n] : reasons) ranked.emplace_back(n, text);
-  std::sort(ranked.begin(), ranked.end(),
-            [](const auto& a, const auto& b) { return a.first > b.first; });
-  std::string summary;
-  for (std::size_t i = 0; i < ranked.size() && i < 3; ++i) {
-    summary += "\n  " + std::to_string(ranked[i].first) + " rows: " + ranked[i].second;
-  }
-  if (ranked.size() > 3) {
-    summary += "\n  (" + std::to_string(ranked.size() - 3) + " other reasons)";
-  }
-  throw JobError("every one of the " + std::to_string(rows) + " rows (" +
-                 std::to_string(s.runs_total) + " runs) failed; no metric to analyse in " +
-                 results.string() + ":" + summary);
 }
 
 #ifdef AEROSENS_HAVE_MPI
@@ -210,7 +148,7 @@ int RunMpiSweep(const SweepArgs& args) {
       PrintResult(args, plan, options, s,
                   std::to_string(mpi.size()) + " MPI ranks (" + std::to_string(s.threads) +
                       " thread(s) on rank 0)");
-      FailIfEveryRowFailed(plan, s, std::filesystem::path(args.output));
+      sweeps::FailIfEveryRowFailed(plan, s, std::filesystem::path(args.output));
     }
   } catch (const sweeps::mpi::PeerFailed& e) {
     return e.code;
@@ -243,15 +181,10 @@ int RunSweepCommand(const SweepArgs& args) {
                static_cast<unsigned long long>(plan.num_runs()),
                options.shard.enabled() ? (", shard " + options.shard.ToString()).c_str() : "",
                threads.c_str(), args.no_crn ? ", common random numbers off" : "");
-  sweeps::SweepSummary s;
-  try {
-    s = sweeps::RunSweep(plan, model.Functions(), model.Provenance(), options, dir);
-    PrintResult(args, plan, options, s, std::to_string(s.threads) + " thread(s)");
-  } catch (const JobError& e) {
-    std::fflush(stdout);
-    throw JobError(std::string(e.what()) + "\n" + LeftInDirectory(args));
-  }
-  FailIfEveryRowFailed(plan, s, dir);
+  const sweeps::SweepSummary s = sweeps::RunStudySweep(plan, model.Functions(), model.Provenance(),
+                                                       options, dir, ResumeHint(args));
+  PrintResult(args, plan, options, s, std::to_string(s.threads) + " thread(s)");
+  sweeps::FailIfEveryRowFailed(plan, s, dir);
   return kExitOk;
 }
 

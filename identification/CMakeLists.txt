@@ -11,7 +11,8 @@ add_library(aerosens_identification
   fit_problem.cc
   fit.cc
   fit_report.cc
-  fit_job.cc)
+  fit_job.cc
+  fit_run.cc)
 add_library(aerosens::identification ALIAS aerosens_identification)
 set_target_properties(aerosens_identification PROPERTIES EXPORT_NAME identification)
 # Ceres is public: identification/fit_problem.h includes ceres/ceres.h.

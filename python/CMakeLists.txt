@@ -1,8 +1,9 @@
-# python/: the Python module `aerosens` (docs/python.md), a pybind11 extension over aerosens::core.
+# python/: the Python module `aerosens` (docs/python.md), a pybind11 extension over the libraries.
 # NO_EXTRAS: no link-time optimisation (the libraries are not LTO objects anyway), no strip.
 pybind11_add_module(aerosens_python MODULE NO_EXTRAS aerosens_module.cc)
 set_target_properties(aerosens_python PROPERTIES OUTPUT_NAME aerosens)
-target_link_libraries(aerosens_python PRIVATE aerosens::core aerosens::sweeps
+target_link_libraries(aerosens_python PRIVATE aerosens::core aerosens::sweeps aerosens::identification
+                                             aerosens::reports
                                              $<BUILD_INTERFACE:aerosens_warnings>)
 # The static libraries go into a shared object, so they are compiled as position-independent code;
 # -fno-semantic-interposition keeps the calls inside them inlinable as in a non-PIC build.

@@ -4,6 +4,7 @@ add_library(aerosens_reports
   gnuplot.cc
   figures.cc
   study_reader.cc
+  results_table.cc
   report.cc)
 add_library(aerosens::reports ALIAS aerosens_reports)
 set_target_properties(aerosens_reports PROPERTIES EXPORT_NAME reports)

@@ -16,6 +16,7 @@ add_library(aerosens_sweeps
   sobol_sequence.cc
   study_model.cc
   study_plan.cc
+  study_run.cc
   study_spec.cc)
 add_library(aerosens::sweeps ALIAS aerosens_sweeps)
 set_target_properties(aerosens_sweeps PROPERTIES EXPORT_NAME sweeps)

@@ -726,10 +726,19 @@ SweepSummary RunSweep(const StudyPlan& plan, const RunFunctions& functions,
   const std::vector<WorkGroup>& groups = session.pending();
   std::atomic<std::size_t> next_group{0};
   std::atomic<bool> cancelled{false};
+  // A cancel request stops the sweep through the error path: the pull or the sink throws, the
+  // other threads stop pulling, and the session records the runs that finished.
+  const auto check_cancel = [&] {
+    if (options.cancel != nullptr && options.cancel->load()) {
+      throw SweepCancelled("the sweep was cancelled (" + std::to_string(session.runs_remaining()) +
+                           " runs not done)");
+    }
+  };
   try {
     RunPulledGroups(
         session.threads(),
         [&](WorkGroup* g) {
+          check_cancel();
           const std::size_t i = next_group++;
           if (i >= groups.size()) return false;
           *g = groups[i];
@@ -738,7 +747,12 @@ SweepSummary RunSweep(const StudyPlan& plan, const RunFunctions& functions,
         [&](const WorkGroup& g) {
           try {
             runner.Run(
-                g, [&](RunRows&& rows) { session.Accept(std::move(rows)); }, cancelled);
+                g,
+                [&](RunRows&& rows) {
+                  session.Accept(std::move(rows));
+                  check_cancel();
+                },
+                cancelled);
           } catch (...) {
             cancelled = true;
             throw;

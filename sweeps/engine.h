@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/error.h"
 #include "core/flight_log/flight_log.h"
 #include "sweeps/run_output.h"
 #include "sweeps/shard.h"
@@ -81,6 +82,17 @@ struct EngineOptions {
   double progress_interval_s = 5.0;  // s, between plain lines
   double sync_interval_s = 1.0;      // s, between fdatasync calls on results.csv
   ShardSpec shard;                   // count 0: the whole study; else only shard index/count
+  // When set and it becomes true (from any thread, e.g. a front end's Ctrl-C handler), RunSweep
+  // starts no further run, records what finished (study.json "interrupted", as after any other
+  // stop) and throws SweepCancelled. nullptr: never cancelled. In-process engine only.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+// What RunSweep throws when EngineOptions::cancel stopped it: a JobError (exit code 1) whose message
+// says the sweep was cancelled; the directory is left as after any interruption (resumable).
+class SweepCancelled : public JobError {
+ public:
+  using JobError::JobError;
 };
 
 struct SweepSummary {

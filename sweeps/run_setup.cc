@@ -79,4 +79,13 @@ RunSetup PrepareRun(const RunRequest& request) {
   return s;
 }
 
+EstimateSetup PrepareEstimate(const std::filesystem::path& estimator,
+                              const std::filesystem::path& aircraft) {
+  EstimateSetup s;
+  s.options = estimator.empty() ? DefaultEstimatorOptions() : LoadEstimatorOptions(estimator);
+  s.builtin_aircraft = aircraft.empty();
+  s.aircraft = s.builtin_aircraft ? DefaultEstimatorAircraft() : LoadAircraft(aircraft);
+  return s;
+}
+
 }  // namespace aerosens::sweeps

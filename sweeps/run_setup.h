@@ -45,4 +45,16 @@ struct RunSetup {
 // than the flight's duration).
 RunSetup PrepareRun(const RunRequest& request);
 
+// The estimators on a given flight log, as `aerosens estimate` sets them up (the command line, the
+// Python module's estimate): the estimator settings from `estimator`, else the built-in defaults;
+// the estimator's model from `aircraft`, else the built-in study flying wing
+// (configs/aircraft/study_flying_wing.yaml). InputError naming file and line on a bad config.
+struct EstimateSetup {
+  EstimatorOptions options;
+  Aircraft aircraft;
+  bool builtin_aircraft = false;  // no aircraft file given: the model is the built-in one
+};
+EstimateSetup PrepareEstimate(const std::filesystem::path& estimator,
+                              const std::filesystem::path& aircraft);
+
 }  // namespace aerosens::sweeps

@@ -8,9 +8,11 @@ calls must release the GIL.
 import csv
 import json
 import math
+import os
 import pathlib
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import threading
@@ -139,6 +141,249 @@ class Module(unittest.TestCase):
                 spinner.join()
                 self.assertGreater(duration, 0.05, "the call is too short to tell")
                 self.assertLess(worst_gap[0], 0.5 * duration)
+
+
+def read_csv(path):
+    """(header, rows, {key: value} of the '# key: value' preamble) of a CSV aerosens wrote."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    meta = dict(l[2:].split(": ", 1) for l in lines if l.startswith("# ") and ": " in l)
+    rows = list(csv.reader(l for l in lines if l and not l.startswith("#")))
+    return rows[0], rows[1:], meta
+
+
+def write_study(name, scenario, replications, levels, estimators="[ekf, ekf_amae]"):
+    """A one-factor OAT study on CL0 over `scenario`, written into WORK/."""
+    path = WORK / name
+    path.write_text(f"""format_version: 1
+name: {path.stem}
+scenario: {scenario}
+seed: 11
+replications: {replications}
+settling_time_s: 2
+estimators: {estimators}
+design: {{type: oat}}
+factors:
+  - {{name: CL0, mode: absolute, levels: {levels}}}
+""")
+    return path
+
+
+TEXT_COLUMNS = {"scenario", "estimator", "status", "consistency", "reason"}
+
+
+class Library(unittest.TestCase):
+    """estimate, sweep, load_results and fit against the files of the same command-line calls."""
+
+    @classmethod
+    def setUpClass(cls):
+        Module.setUpClass()
+        cls.scenario = short_scenario("steady_8s.yaml", 8)
+
+    def assert_columns_equal_csv(self, columns, path):
+        header, rows, meta = read_csv(path)
+        self.assertEqual(list(columns), header)
+        for i, name in enumerate(header):
+            expected = np.array([float(r[i]) if r[i] else math.nan for r in rows])
+            self.assertEqual(columns[name].dtype, np.float64)
+            self.assertTrue(np.array_equal(columns[name], expected, equal_nan=True), name)
+        return meta
+
+    def test_estimate_equals_the_command_line(self):
+        log, est = WORK / "est_log.csv", WORK / "est_cli.csv"
+        self.assertEqual(cli("simulate", self.scenario, "--seed", 4, "-o", log).returncode, 0)
+        proc = cli("estimate", log, "-o", est)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        columns, meta = aerosens.estimate(log, with_metadata=True)
+        file_meta = self.assert_columns_equal_csv(columns, est)
+        self.assertEqual(meta, file_meta)
+        self.assertEqual(meta["ekf_status"], "ok")
+        self.assertGreater(len(columns["t_s"]), 100)
+        # The log as simulate() returns it, with its metadata (the air density): the same estimates.
+        sim = aerosens.simulate(self.scenario, seed=4, with_metadata=True)
+        self.assertEqual(sim[1]["seed"], "4")
+        self.assert_columns_equal_csv(aerosens.estimate(sim), est)
+        # Another estimator model gives other numbers (the comparisons above can fail).
+        other = aerosens.estimate(log, estimator_aircraft=WORK / "aircraft/skywalker_x8.yaml")
+        self.assertFalse(np.array_equal(other["ekf_wn_m_s"], columns["ekf_wn_m_s"]))
+        # Bad input: the reader's message for a log dict with a column too short, a bad path.
+        broken = dict(sim[0])
+        broken["gnss_vn_m_s"] = broken["gnss_vn_m_s"][:-1]
+        with self.assertRaisesRegex(ValueError, "log dict: column 'gnss_vn_m_s' has"):
+            aerosens.estimate(broken)
+        with self.assertRaisesRegex(ValueError, "no_such_log.csv"):
+            aerosens.estimate(WORK / "no_such_log.csv")
+
+    def test_sweep_and_load_results(self):
+        study = write_study("py_small.yaml", "scenarios/steady_8s.yaml", 2, "[-0.05, 0.05]")
+        out, ref = WORK / "py_sweep", WORK / "cli_sweep"
+        summary = aerosens.sweep(study, out, threads=2)
+        self.assertEqual(summary["runs_total"], 6)  # 3 points (nominal, -0.05, +0.05) x 2 seeds
+        self.assertEqual(summary["runs_executed"], 6)
+        self.assertIn("summary.csv", summary["analysis_files"])
+        proc = cli("sweep", study, "-o", ref, "--threads", 1)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        header, rows, _ = read_csv(out / "results.csv")
+        ref_header, ref_rows, _ = read_csv(ref / "results.csv")
+        self.assertEqual(header, ref_header)
+        wall = header.index("wall_ms")
+        drop = lambda rs: [r[:wall] + r[wall + 1:] for r in rs]
+        self.assertEqual(drop(rows), drop(ref_rows))  # the command's numbers
+        self.assertEqual(len(rows), 12)
+
+        table = aerosens.load_results(out, as_pandas=False)
+        self.assertIsInstance(table, np.ndarray)
+        self.assertEqual(list(table.dtype.names), header)
+        self.assertEqual(len(table), len(rows))
+        for i, name in enumerate(header):
+            cells = [r[i] for r in rows]
+            with self.subTest(column=name):
+                if name in TEXT_COLUMNS:
+                    self.assertEqual(list(table[name]), cells)
+                elif name in ("run_id", "point_id", "seed"):
+                    self.assertTrue(np.issubdtype(table[name].dtype, np.integer))
+                    self.assertEqual([int(v) for v in table[name]], [int(c) for c in cells])
+                else:
+                    expected = np.array([float(c) if c else math.nan for c in cells])
+                    self.assertEqual(table[name].dtype, np.float64)
+                    self.assertTrue(np.array_equal(table[name], expected, equal_nan=True))
+        self.assertEqual(set(table["estimator"]), {"ekf", "ekf_amae"})
+        self.assertEqual(sorted(set(table["CL0"])), [-0.05, 0.0, 0.05])
+
+        try:
+            import pandas  # noqa: F401
+        except ImportError:
+            pandas = None
+        if pandas is None:
+            # Without pandas: the default is the structured array, asking for pandas an ImportError.
+            self.assertIsInstance(aerosens.load_results(out), np.ndarray)
+            with self.assertRaises(ImportError):
+                aerosens.load_results(out, as_pandas=True)
+        else:
+            frame = aerosens.load_results(out)
+            self.assertIsInstance(frame, pandas.DataFrame)
+            self.assertEqual(list(frame.columns), header)
+            for name in header:
+                self.assertEqual(list(frame[name]), list(table[name]), name)
+
+        # Resume of a complete directory runs nothing; a study file with a bad key is a ValueError
+        # with the command's message.
+        self.assertEqual(aerosens.sweep(study, out, resume=True)["runs_executed"], 0)
+        bad = WORK / "py_bad.yaml"
+        bad.write_text(study.read_text() + "no_such_key: 1\n")
+        with self.assertRaises(ValueError) as raised:
+            aerosens.sweep(bad, WORK / "py_bad_out")
+        proc = cli("sweep", bad, "-o", WORK / "cli_bad_out")
+        self.assertEqual(proc.returncode, 2)
+        self.assertEqual(proc.stderr.strip(), "aerosens: error: " + str(raised.exception))
+        with self.assertRaisesRegex(ValueError, "study.json"):
+            aerosens.load_results(WORK / "py_bad_out")
+
+    def test_ctrl_c_stops_a_sweep_as_an_interruption(self):
+        study = write_study("py_long.yaml", "scenarios/steady_8s.yaml", 4,
+                            "[-0.1, -0.05, 0.05, 0.1]", estimators="[ekf]")
+        out = WORK / "py_interrupted"
+        results = out / "results.csv"
+        stop = threading.Event()
+
+        def interrupt_after_the_first_run():
+            while not stop.is_set():
+                if results.exists() and len(results.read_text().splitlines()) >= 2:
+                    os.kill(os.getpid(), signal.SIGINT)
+                    return
+                time.sleep(0.002)
+
+        watcher = threading.Thread(target=interrupt_after_the_first_run)
+        watcher.start()
+        try:
+            with self.assertRaises(KeyboardInterrupt):
+                aerosens.sweep(study, out, threads=1)
+        finally:
+            stop.set()
+            watcher.join()
+        status = json.loads((out / "study.json").read_text())
+        self.assertEqual(status["status"], "interrupted")
+        done = len(read_csv(results)[1])
+        self.assertGreaterEqual(done, 1)
+        self.assertLess(done, 20)  # 5 points x 4 seeds, one estimator
+        self.assertFalse((out / "summary.csv").exists())
+        with self.assertRaisesRegex(ValueError, "not complete"):
+            aerosens.load_results(out)
+        # The directory resumes like any interrupted sweep.
+        summary = aerosens.sweep(study, out, threads=1, resume=True)
+        self.assertEqual(summary["runs_resumed"], done)
+        self.assertEqual(summary["runs_resumed"] + summary["runs_executed"], 20)
+        self.assertEqual(len(aerosens.load_results(out, as_pandas=False)), 20)
+
+    def test_fit_equals_the_command_line(self):
+        (WORK / "fit").mkdir(exist_ok=True)
+        scenario = WORK / "fit/short_ident.yaml"
+        scenario.write_text(f"""format_version: 1
+name: short_identification
+aircraft: {WORK}/aircraft/study_flying_wing.yaml
+sensors: {WORK}/sensors/low_cost.yaml
+sim: {{duration_s: 40}}
+wind:
+  profile: {{type: steady, wind_ned_m_s: [4.0, 3.0, -0.5]}}
+maneuvers:
+  - {{type: 3211, start_s: 2, channel: elevator, amplitude_deg: 12, pulse_width_s: 0.4}}
+  - {{type: 3211, start_s: 6, channel: throttle, amplitude: 0.4, pulse_width_s: 0.8}}
+  - type: multisine
+    start_s: 12
+    period_s: 12
+    cycles: 2
+    f_min_hz: 0.15
+    f_max_hz: 2.5
+    channels:
+      - {{channel: elevator, amplitude_deg: 12}}
+      - {{channel: throttle, amplitude: 0.25}}
+  - {{type: turn, start_s: 14, heading_change_deg: 180, rate_deg_s: 12}}
+""")
+        config = WORK / "fit/fit.yaml"
+        config.write_text(f"""format_version: 1
+log: {{simulate: {{scenario: short_ident.yaml, seed: 3}}}}
+prior: {WORK}/identification/prior_wrong.yaml
+free: [CL0, CLalpha, CD0]
+wind: {{model: piecewise_linear, segment_s: 0.2, random_walk_m_s_per_sqrt_s: 0.1}}
+""")
+        fitted = WORK / "fit/cli/FITTED.yaml"
+        proc = cli("fit", config, "-o", fitted, "-q", "--no-plots")
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        result = aerosens.fit(config)
+        self.assertEqual(result["fitted_aircraft"], None)  # nothing written unless asked
+        self.assertEqual(result["names"][:3], ["CL0", "CLalpha", "CD0"])
+        text = fitted.read_text()
+        truth = (WORK / "aircraft/study_flying_wing.yaml").read_text()
+        for name in ("CL0", "CLalpha", "CD0"):
+            with self.subTest(coefficient=name):
+                value = float(re.search(rf"(?m)^ *{name}: *([-+0-9.eE]+)", text).group(1))
+                true = float(re.search(rf"(?m)^ *{name}: *([-+0-9.eE]+)", truth).group(1))
+                self.assertEqual(result["coefficients"][name], value)  # the fitted file's value
+                q = result["quantities"][name]
+                self.assertEqual(q["truth"], true)
+                self.assertGreater(result["std_errors"][name], 0.0)
+                # The fit finds the truth from the wrong prior (within 5 % of the true value).
+                self.assertLess(abs(q["estimate"] - true), 0.05 * abs(true))
+                self.assertNotEqual(q["prior"], true)
+        rho = result["correlation"]
+        n = len(result["names"])
+        self.assertEqual(rho.shape, (n, n))
+        self.assertTrue(np.allclose(np.diag(rho), 1.0))
+        self.assertTrue(np.allclose(rho, rho.T))
+        ident = result["identifiability"]
+        self.assertEqual(ident["identified"], not ident["issues"])
+        self.assertEqual(set(ident["not_identified"]),
+                         {p for i in ident["issues"] for p in i["parameters"]} & set(result["names"]))
+        # Bad input: the command's message.
+        with self.assertRaises(ValueError) as raised:
+            aerosens.fit(config, free=["CL0", "CLalfa"])
+        self.assertIn("unknown coefficient 'CLalfa' (did you mean 'CLalpha'?)", str(raised.exception))
+        with self.assertRaises(ValueError) as raised:
+            aerosens.fit(log=WORK / "est_log.csv", free="CL0")
+        proc = cli("fit", "--log", WORK / "est_log.csv", "--free", "CL0")
+        self.assertEqual(proc.returncode, 2)
+        self.assertEqual(proc.stderr.strip(), "aerosens: error: " + str(raised.exception))
+
 
 if __name__ == "__main__":
     unittest.main(argv=sys.argv[:1], verbosity=2)

@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <future>
@@ -231,6 +232,31 @@ TEST(Engine, ResumeDropsARunCutShort) {
   const SweepSummary s = RunFake(plan, dir, 2, true, true);
   EXPECT_EQ(s.runs_resumed, 10u);
   EXPECT_EQ(s.runs_executed, plan.num_runs() - 10);
+  EXPECT_EQ(WithoutWallMs(dir / "results.csv"), WithoutWallMs(reference / "results.csv"));
+}
+
+TEST(Engine, CancelStopsTheSweepAsAnInterruptionThatResumes) {
+  const StudyPlan plan = fake::FakePlan();
+  const fs::path reference = TempDir("cancel_ref"), dir = TempDir("cancel");
+  RunFake(plan, reference, 1);
+  // A front end's cancel request (the Python module's Ctrl-C) arrives during the fifth run.
+  fake::FakeCounters counters;
+  RunFunctions functions = fake::FakeFunctions(plan, &counters);
+  std::atomic<bool> cancel{false};
+  std::atomic<int> evaluated{0};
+  const auto evaluate = functions.evaluate;
+  functions.evaluate = [&](const FlightLog& truth, std::size_t point, std::uint64_t seed) {
+    if (++evaluated == 5) cancel = true;
+    return evaluate(truth, point, seed);
+  };
+  EngineOptions options;
+  options.threads = 1;
+  options.cancel = &cancel;
+  EXPECT_THROW(RunSweep(plan, functions, fake::FakeProvenance(), options, dir), SweepCancelled);
+  EXPECT_NE(ReadFile(dir / "study.json").find("\"status\": \"interrupted\""), std::string::npos);
+  const SweepSummary s = RunFake(plan, dir, 2, true, true);
+  EXPECT_EQ(s.runs_resumed, 5u);  // the run under way when the request came is kept
+  EXPECT_EQ(s.runs_executed, plan.num_runs() - 5);
   EXPECT_EQ(WithoutWallMs(dir / "results.csv"), WithoutWallMs(reference / "results.csv"));
 }
 

@@ -1,0 +1,82 @@
+#include "identification/fit_run.h"
+
+#include <system_error>
+
+#include "core/common/error.h"
+#include "core/config/config_node.h"
+#include "identification/fit_options.h"
+
+namespace aerosens {
+
+FitJob ResolveFitJob(const std::filesystem::path& config, const FitOverrides& o) {
+  FitJob job;
+  if (!config.empty()) job = LoadFitJob(config);
+  if (!o.log.empty()) {
+    job.log_file = o.log;
+    job.scenario.clear();
+    job.ulog_map.clear();
+  }
+  if (!o.prior.empty()) job.prior = o.prior;
+  if (!o.free.empty()) job.options.free_params = ParseFreeList(o.free, o.free_origin);
+  if (o.seed) {
+    if (job.scenario.empty())
+      throw InputError("--seed applies only to a simulated log (log.simulate in the fit config)");
+    job.seed = *o.seed;
+  }
+  if (!o.fitted.empty()) job.fitted = o.fitted;
+  if (!o.report_dir.empty()) job.report_dir = o.report_dir;
+  if (o.no_plots) job.plots = false;
+  if (o.quiet) job.options.solver.progress = false;
+  if (job.prior.empty())
+    throw InputError("no prior aircraft: give 'prior' in the fit config or --prior");
+  if (job.log_file.empty() && job.scenario.empty())
+    throw InputError("no flight log: give 'log' in the fit config or --log");
+  if (job.options.free_params.empty()) {
+    throw InputError(
+        "no coefficient to fit: list them under 'free' in the fit config or with --free (e.g. "
+        "--free CL0,CLalpha,CD0)");
+  }
+  ValidateFitOptions(job.options, job.source.empty() ? "fit options" : job.source.string());
+  return job;
+}
+
+FitInputs LoadFitInputs(const FitJob& job) {
+  FitInputs in;
+  in.prior = LoadAircraft(job.prior);
+  if (!job.truth_aircraft.empty()) {
+    in.truth = LoadAircraft(job.truth_aircraft);
+    in.truth_source = job.truth_aircraft.string();
+  }
+  std::optional<Aircraft> scenario_truth;
+  in.log = AcquireFitLog(job, &in.log_source, &scenario_truth, &in.log_notes);
+  if (!in.truth && scenario_truth) {
+    in.truth = scenario_truth;
+    in.truth_source = "truth aircraft of " + job.scenario.string();
+  }
+  return in;
+}
+
+void WriteFittedAircraft(const FitResult& result, const FitJob& job,
+                         const FitReportContext& context) {
+  if (job.fitted.empty()) return;
+  // The text must read back as a valid aircraft before it replaces anything.
+  const std::string header = FittedAircraftHeader(result, context);
+  ParseAircraft(ConfigNode::LoadString(AircraftToYaml(result.fitted, header), job.fitted.string()));
+  if (job.fitted.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(job.fitted.parent_path(), ec);
+    if (ec)
+      throw JobError("cannot create the directory of '" + job.fitted.string() +
+                     "': " + ec.message());
+  }
+  SaveAircraft(result.fitted, job.fitted, header);
+}
+
+std::filesystem::path FitReportDirectory(const FitJob& job) {
+  std::filesystem::path dir = job.report_dir;
+  if (dir.empty()) dir = job.fitted.empty() ? std::filesystem::path(".") : job.fitted.parent_path();
+  if (dir.empty()) dir = ".";
+  return dir;
+}
+
+}  // namespace aerosens

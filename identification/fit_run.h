@@ -1,0 +1,58 @@
+// A fit as `aerosens fit` runs it, for every front end (the command line, the Python module's fit):
+// the fit config with the caller's overrides applied and checked, its inputs loaded, and the fitted
+// aircraft written. The steps in between (FitFlightLog of identification/fit.h, the report of
+// identification/fit_report.h) are the caller's, which prints or returns what it needs.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/aircraft/aircraft.h"
+#include "core/flight_log/flight_log.h"
+#include "identification/fit.h"
+#include "identification/fit_job.h"
+#include "identification/fit_report.h"
+
+namespace aerosens {
+
+// What the caller sets over the fit config (each empty / unset: the config's).
+struct FitOverrides {
+  std::filesystem::path log;           // a flight log file instead of the config's log
+  std::filesystem::path prior;         // prior aircraft
+  std::string free;                    // "CL0,CLalpha,CD0"
+  std::string free_origin = "--free";  // names `free` in its error messages
+  std::optional<std::uint64_t> seed;   // seed of a simulated log
+  std::filesystem::path fitted;        // fitted aircraft YAML to write
+  std::filesystem::path report_dir;    // directory of fit_report.md
+  bool no_plots = false;
+  bool quiet = false;  // no solver progress lines
+};
+
+// The job of `config` ("" = none: everything from the overrides) with the overrides applied.
+// InputError naming the file, key or option: a bad config, a seed without a simulated log, no
+// prior, no log, no free coefficient, invalid fit options.
+FitJob ResolveFitJob(const std::filesystem::path& config, const FitOverrides& overrides);
+
+// Every input of a job, loaded and checked before anything is written.
+struct FitInputs {
+  Aircraft prior;
+  std::optional<Aircraft> truth;  // the job's truth aircraft, else the simulated scenario's
+  std::string truth_source;       // "" without truth
+  FlightLog log;
+  std::string log_source;              // "simulated: ..., seed N" or the file
+  std::vector<std::string> log_notes;  // ULog conversion notes
+};
+FitInputs LoadFitInputs(const FitJob& job);
+
+// Writes job.fitted (nothing when empty), after checking that its text reads back as a valid
+// aircraft; creates its directory. JobError when it cannot be written.
+void WriteFittedAircraft(const FitResult& result, const FitJob& job,
+                         const FitReportContext& context);
+
+// Where fit_report.md goes: job.report_dir, else the fitted file's directory, else ".".
+std::filesystem::path FitReportDirectory(const FitJob& job);
+
+}  // namespace aerosens

@@ -1,0 +1,67 @@
+#include "reports/results_table.h"
+
+#include <cmath>
+
+#include "core/common/csv.h"
+#include "core/common/error.h"
+#include "reports/study_reader.h"
+
+namespace aerosens::reports {
+namespace {
+
+ResultsColumn::Kind KindOf(const std::string& name) {
+  if (name == "run_id" || name == "point_id") return ResultsColumn::Kind::kInt64;
+  if (name == "seed") return ResultsColumn::Kind::kUInt64;
+  if (name == "scenario" || name == "estimator" || name == "status" || name == "consistency" ||
+      name == "reason")
+    return ResultsColumn::Kind::kText;
+  return ResultsColumn::Kind::kDouble;
+}
+
+}  // namespace
+
+ResultsTable ReadResultsTable(const std::filesystem::path& dir) {
+  ReadStudyJson(dir / "study.json");  // refuses a sweep that is not complete
+  auto csv = CsvReader::Open(dir / "results.csv");
+  ResultsTable table;
+  for (const std::string& name : csv->columns()) {
+    ResultsColumn c;
+    c.name = name;
+    c.kind = KindOf(name);
+    table.columns.push_back(std::move(c));
+  }
+  while (csv->Next()) {
+    for (std::size_t i = 0; i < table.columns.size(); ++i) {
+      ResultsColumn& c = table.columns[i];
+      switch (c.kind) {
+        case ResultsColumn::Kind::kInt64:
+          c.int64s.push_back(csv->Int64(i));
+          break;
+        case ResultsColumn::Kind::kUInt64: {
+          const std::string& cell = csv->Cell(i);
+          std::size_t used = 0;
+          unsigned long long v = 0;
+          try {
+            v = std::stoull(cell, &used);
+          } catch (const std::exception&) {
+            used = 0;
+          }
+          if (cell.empty() || used != cell.size() || cell.front() == '-')
+            csv->Fail(i, "expected a non-negative integer, got '" + cell + "'");
+          c.uint64s.push_back(static_cast<std::uint64_t>(v));
+          break;
+        }
+        case ResultsColumn::Kind::kDouble:
+          c.doubles.push_back(csv->IsEmpty(i) ? std::nan("") : csv->Double(i));
+          break;
+        case ResultsColumn::Kind::kText:
+          c.texts.push_back(csv->Cell(i));
+          break;
+      }
+    }
+    ++table.rows;
+  }
+  return table;
+}
+
+}  // namespace aerosens::reports
