@@ -342,7 +342,7 @@ void ReadResultsCsv(const std::filesystem::path& path, const StudyInfo& info, St
 std::vector<std::string> AnalysisFilesOf(const std::string& design_type) {
   if (design_type == "oat") return {"oat.csv", "tornado.csv"};
   if (design_type == "grid") return {"grid.csv", "regression.csv"};
-  if (design_type == "lhs") return {"regression.csv"};
+  if (design_type == "lhs" || design_type == "table") return {"regression.csv"};
   if (design_type == "morris") return {"morris.csv"};
   if (design_type == "sobol") return {"sobol.csv"};
   return {};
@@ -399,7 +399,7 @@ StudyInfo ReadStudyJson(const std::filesystem::path& path) {
   }
   const YAML::Node design = j.Child(root, "design", "design");
   info.design_type = j.String(design, "type", "design.type");
-  const std::vector<std::string> known = {"oat", "grid", "lhs", "morris", "sobol"};
+  const std::vector<std::string> known = {"oat", "grid", "lhs", "morris", "sobol", "table"};
   if (!Contains(known, info.design_type))
     j.Fail("design.type", "unknown design '" + info.design_type + "'");
   info.design_points = j.Unsigned(design, "points", "design.points");

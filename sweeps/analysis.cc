@@ -525,7 +525,7 @@ AnalysisSummary AnalyzeStudy(const std::filesystem::path& dir) {
   } else if (d.design_type == "grid") {
     write("grid.csv", SummaryCsv(d));
     if (!d.factors.empty()) write("regression.csv", RegressionCsv(d));
-  } else if (d.design_type == "lhs") {
+  } else if (d.design_type == "lhs" || d.design_type == "table") {
     write("regression.csv", RegressionCsv(d));
   } else if (d.design_type == "morris") {
     write("morris.csv", MorrisCsv(d));

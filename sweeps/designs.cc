@@ -35,13 +35,15 @@ std::string DesignTypeName(DesignType type) {
       return "morris";
     case DesignType::kSobol:
       return "sobol";
+    case DesignType::kTable:
+      return "table";
   }
   return "oat";
 }
 
 std::optional<DesignType> DesignTypeFromName(const std::string& name) {
   for (DesignType t : {DesignType::kOat, DesignType::kGrid, DesignType::kLhs, DesignType::kMorris,
-                       DesignType::kSobol}) {
+                       DesignType::kSobol, DesignType::kTable}) {
     if (DesignTypeName(t) == name) return t;
   }
   return std::nullopt;
@@ -225,6 +227,20 @@ Design MakeSaltelliDesign(int base_samples, const std::vector<Distribution>& dis
     }
     design.values.push_back(b);
     design.tags.push_back({"B", j, 0, -1});
+  }
+  return design;
+}
+
+Design MakeTableDesign(const std::vector<std::vector<double>>& points, int num_factors) {
+  Design design;
+  design.num_factors = num_factors;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (points[i].size() != static_cast<std::size_t>(num_factors))
+      throw InputError("design table: point " + std::to_string(i) + " has " +
+                       std::to_string(points[i].size()) + " values, expected " +
+                       std::to_string(num_factors));
+    design.values.push_back(points[i]);
+    design.tags.push_back({"table", static_cast<int>(i), 0, -1});
   }
   return design;
 }

@@ -12,7 +12,9 @@
 //           direction;
 //   sobol   Saltelli scheme (Saltelli 2002, 2010): base samples A, B (N x d each, from the Sobol'
 //           sequence of dimension 2d or from uniform random numbers), then for each row j the
-//           points A_j, AB_j^(1..d) (A_j with column i taken from B_j) and B_j: N (d + 2) points.
+//           points A_j, AB_j^(1..d) (A_j with column i taken from B_j) and B_j: N (d + 2) points;
+//   table   the points of an external design matrix (a CSV made by SALib, OpenTURNS, Dakota...;
+//           read by the study spec), in the file's row order.
 //
 // Every random choice comes from an aerosens::Rng seeded from (study seed, "design.<type>"), so a
 // design is a pure function of the spec: the same points in the same order on every machine.
@@ -27,18 +29,19 @@
 
 namespace aerosens::sweeps {
 
-enum class DesignType { kOat, kGrid, kLhs, kMorris, kSobol };
+enum class DesignType { kOat, kGrid, kLhs, kMorris, kSobol, kTable };
 
-// "oat", "grid", "lhs", "morris", "sobol".
+// "oat", "grid", "lhs", "morris", "sobol", "table".
 std::string DesignTypeName(DesignType type);
 std::optional<DesignType> DesignTypeFromName(const std::string& name);
 
 // What a design point is within the design's structure (written to design.csv, read by the
 // analysis).
 struct PointTag {
-  // oat: "nominal" or "oat"; grid: "grid"; lhs: "lhs"; morris: "morris"; sobol: "A", "AB" or "B".
+  // oat: "nominal" or "oat"; grid: "grid"; lhs: "lhs"; morris: "morris"; sobol: "A", "AB" or "B";
+  // table: "table".
   std::string block;
-  int row = 0;   // oat: level index; grid, lhs: point index; morris: trajectory; sobol: base row j
+  int row = 0;  // oat: level index; grid, lhs, table: point index; morris: trajectory; sobol: row j
   int step = 0;  // morris: position 0..d in the trajectory; oat: the block (context); otherwise 0
   int factor = -1;  // oat: the factor varied; morris: the factor moved to reach this point (-1 for
                     // the start); sobol AB: the column i taken from B; otherwise -1
@@ -70,6 +73,9 @@ enum class SaltelliBase { kSobolSequence, kRandom };
 // The Sobol'-sequence base skips point 0 (the origin) and uses points 1..N of dimension 2d.
 Design MakeSaltelliDesign(int base_samples, const std::vector<Distribution>& distributions,
                           SaltelliBase base, std::uint64_t seed);
+
+// points[i][f]: the value of factor f at point i, as read from the design table.
+Design MakeTableDesign(const std::vector<std::vector<double>>& points, int num_factors);
 
 // Unit-hypercube Latin hypercube sample [sample][dimension] (the core of MakeLhsDesign).
 std::vector<std::vector<double>> LatinHypercubeUnit(int samples, int dimensions,

@@ -359,6 +359,9 @@ StudyPlan StudyModel::BuildPlan() {
       plan.design =
           MakeSaltelliDesign(spec_.design.base_samples, dists, spec_.design.base, spec_.seed);
       break;
+    case DesignType::kTable:
+      plan.design = MakeTableDesign(spec_.design.points, static_cast<int>(spec_.factors.size()));
+      break;
   }
   if (plan.design.size() == 0)
     throw InputError(spec_.source.string() + ": empty design (no points)");
@@ -504,6 +507,9 @@ StudyProvenance StudyModel::Provenance() const {
       p.design_across = spec_.design.across;
       break;
     case DesignType::kGrid:
+      break;
+    case DesignType::kTable:
+      p.design_parameters["rows"] = static_cast<double>(spec_.design.points.size());
       break;
   }
   for (const ReferenceValue& r : spec_.references)

@@ -242,6 +242,12 @@ FactorSpec ReadFactor(const ConfigNode& node, DesignType design) {
                                " design needs a 'range' or 'distribution' for factor '" + f.name +
                                "'");
       break;
+    case DesignType::kTable:
+      if (!f.levels.empty())
+        node.Fail("levels",
+                  "the table design takes factor '" + f.name +
+                      "' from its file; 'levels' does not apply (a 'range' checks the values)");
+      break;
   }
   node.CheckNoUnknownKeys();
   return f;
@@ -254,7 +260,7 @@ DesignSpec ReadDesign(const ConfigNode& root) {
   const auto t = DesignTypeFromName(type);
   if (!t)
     node.Fail("type",
-              "unknown design '" + type + "'; valid designs: oat, grid, lhs, morris, sobol");
+              "unknown design '" + type + "'; valid designs: oat, grid, lhs, morris, sobol, table");
   d.type = *t;
   switch (d.type) {
     case DesignType::kLhs:
@@ -281,9 +287,72 @@ DesignSpec ReadDesign(const ConfigNode& root) {
       break;
     case DesignType::kGrid:
       break;
+    case DesignType::kTable:
+      if (!node.Has("file"))
+        node.Fail("",
+                  "the table design needs 'file' (a CSV: one column per factor, one row per "
+                  "point)");
+      d.file = ReadPath(node, "file");
+      d.file_line = node.yaml()["file"].Mark().line + 1;
+      break;
   }
   node.CheckNoUnknownKeys();
   return d;
+}
+
+// The bounds a factor's values must lie in: its declared range or bounded distribution, if any.
+bool FactorBounds(const FactorSpec& f, double* lo, double* hi) {
+  if (!f.has_distribution || f.distribution.kind == Distribution::Kind::kNormal) return false;
+  *lo = f.distribution.min;
+  *hi = f.distribution.max;
+  return true;
+}
+
+// The points of a table design: the CSV's header must name exactly the study's factors (any
+// order); every cell a finite number, inside the factor's declared bounds.
+std::vector<std::vector<double>> ReadDesignTable(const std::filesystem::path& file,
+                                                 const std::vector<FactorSpec>& factors,
+                                                 const std::string& spec_where) {
+  auto csv = CsvReader::Open(file);
+  std::vector<std::size_t> column_of(factors.size());
+  std::vector<std::string> names;
+  for (const FactorSpec& f : factors) names.push_back(f.name);
+  for (const std::string& column : csv->columns()) {
+    if (std::find(names.begin(), names.end(), column) == names.end()) {
+      std::string all;
+      for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+      csv->FailAt(csv->header_line(), "column '" + column + "' is not a factor of the study" +
+                                          DidYouMean(column, names) + " (" + spec_where +
+                                          "); the factors: " + all);
+    }
+  }
+  for (std::size_t f = 0; f < factors.size(); ++f) {
+    const auto c = csv->FindColumn(factors[f].name);
+    if (!c) {
+      csv->FailAt(csv->header_line(), "missing the column of factor '" + factors[f].name +
+                                          "' (one column per factor of " + spec_where + ")");
+    }
+    column_of[f] = *c;
+  }
+  std::vector<std::vector<double>> points;
+  while (csv->Next()) {
+    std::vector<double> point(factors.size());
+    for (std::size_t f = 0; f < factors.size(); ++f) {
+      const double v = csv->FiniteDouble(column_of[f]);
+      double lo = 0.0, hi = 0.0;
+      if (FactorBounds(factors[f], &lo, &hi) && !(v >= lo && v <= hi)) {
+        csv->Fail(column_of[f], FormatDouble(v) + " is outside the range [" + FormatDouble(lo) +
+                                    ", " + FormatDouble(hi) + "] of factor '" + factors[f].name +
+                                    "' (" + spec_where + ")");
+      }
+      point[f] = v;
+    }
+    points.push_back(std::move(point));
+  }
+  if (points.empty()) {
+    csv->FailAt(csv->header_line(), "no design point: the table has a header row and no row");
+  }
+  return points;
 }
 
 std::vector<std::string> ReadSubset(const ConfigNode& root, const std::string& key,
@@ -443,6 +512,11 @@ StudySpec ParseStudySpec(const ConfigNode& root) {
   if (s.factors.empty() && s.design.type != DesignType::kOat) {
     root.Fail("factors", "empty design: the " + DesignTypeName(s.design.type) +
                              " design needs at least one factor");
+  }
+  if (s.design.type == DesignType::kTable) {
+    s.design.points =
+        ReadDesignTable(s.design.file, s.factors,
+                        root.file() + ":" + std::to_string(s.design.file_line) + ": design.file");
   }
   root.CheckNoUnknownKeys();
   return s;

@@ -15,6 +15,9 @@
 //   - `estimator.PATH`: any numeric value of the estimator config
 //     (`estimator.ekf.process_noise.wind_d_m_s2`);
 //   - `scenario` with a list of scenario files: a categorical factor (oat and grid designs only).
+// The table design (`design: {type: table, file: points.csv}`) reads its points from a CSV with one
+// column per factor, named as the factors, and one row per point; a factor may declare a `range`
+// (or a bounded distribution) that the values must lie in. Errors name the file, line and column.
 // PATH is dot-separated keys, a list element as `key[i]`. A factor's value is an absolute error
 // (added to the nominal value), a relative error (nominal * (1 + value)) or the value itself.
 #pragma once
@@ -55,7 +58,7 @@ struct FactorSpec {
   std::string path;  // coefficient name or key path inside its tree (prefix removed)
   FactorMode mode = FactorMode::kAbsolute;
   std::vector<double> levels;     // oat, grid (for a scenario choice: 0..n-1)
-  bool has_distribution = false;  // lhs, morris, sobol
+  bool has_distribution = false;  // lhs, morris, sobol; table: the declared range (optional)
   Distribution distribution;
   bool has_nominal = false;  // `nominal:` given
   double nominal = 0.0;      // design value meaning "unchanged" (resolved by StudyModel)
@@ -71,6 +74,10 @@ struct DesignSpec {
   int base_samples = 256;  // sobol N
   SaltelliBase base = SaltelliBase::kSobolSequence;
   std::vector<std::string> across;  // oat: factors crossed with the one-at-a-time blocks
+  std::filesystem::path file;       // table: the design table (CSV), resolved against the spec
+  int file_line = 0;                // table: line of `file` in the spec
+  // table: [point][factor] in the order of StudySpec::factors, read by ParseStudySpec.
+  std::vector<std::vector<double>> points;
 };
 
 struct AnalysisSpec {

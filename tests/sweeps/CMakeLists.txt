@@ -11,6 +11,7 @@ add_dependencies(sweeps_engine_test sweeps_crash_child)
 target_compile_definitions(sweeps_engine_test PRIVATE AEROSENS_CRASH_CHILD="$<TARGET_FILE:sweeps_crash_child>")
 
 aerosens_add_test(sweeps_study_test SOURCES study_test.cc LIBS aerosens::sweeps)
+aerosens_add_test(sweeps_table_design_test SOURCES table_design_test.cc LIBS aerosens::sweeps)
 aerosens_add_test(sweeps_analysis_test SOURCES analysis_test.cc LIBS aerosens::sweeps)
 
 # Shards and merge (docs/cluster.md).
