@@ -3,7 +3,8 @@
 // [--error NAME=+0.05 ...] [--settling-time S] [--json] [-o DIR]`: simulates one scenario, runs the
 // estimators on its log and prints a Markdown table of their metrics (core/evaluation/evaluate.h).
 // --json prints the metrics JSON instead (docs/file-formats.md, "Run metrics JSON"); -o DIR also
-// writes DIR/log.csv, DIR/estimates.csv and DIR/metrics.json. --error perturbs the estimator's copy
+// writes DIR/log.csv, DIR/estimates.csv and DIR/metrics.json, and draws DIR/figures/ from them
+// (reports/flight_figures.h; not with --no-figures). --error perturbs the estimator's copy
 // of the aircraft only (absolute NAME=VALUE or relative NAME=VALUE%); the truth model stays
 // nominal.
 //
@@ -29,6 +30,8 @@
 #include "core/flight_log/flight_log_csv.h"
 #include "core/metrics/metric_table.h"
 #include "core/sim/scenario.h"
+#include "reports/flight_figures.h"
+#include "reports/gnuplot.h"
 #include "sweeps/run_setup.h"
 
 namespace aerosens::cli {
@@ -43,6 +46,7 @@ struct RunArgs {
   double settling_time_s = MetricsOptions{}.settling_time_s;
   bool json = false;
   std::string output_dir;
+  bool no_figures = false;
 };
 
 // An offset whose sigma fell below this fraction of its prior's was learned from the flight.
@@ -161,6 +165,13 @@ int RunRun(const RunArgs& args) {
     WriteFlightLogCsv(log, dir / "log.csv");
     WriteEstimatesCsv(estimates, dir / "estimates.csv");
     WriteFileAtomically(dir / "metrics.json", json);
+    if (!args.no_figures) {
+      // Drawn from the files just written, as `aerosens plot` draws them.
+      const reports::GnuplotRunner gnuplot;
+      reports::DrawFlightFigures(
+          reports::ReadFlightFigureData(dir / "estimates.csv", dir / "log.csv"), dir / "figures",
+          gnuplot);
+    }
   }
   if (args.json) {
     std::fputs(json.c_str(), stdout);
@@ -168,6 +179,12 @@ int RunRun(const RunArgs& args) {
     PrintMarkdown(result, model_note, args.settling_time_s);
     if (!args.output_dir.empty()) {
       std::printf("\nwrote %s/{log.csv, estimates.csv, metrics.json}\n", args.output_dir.c_str());
+      if (!args.no_figures) {
+        std::printf(
+            "figures %s/figures/{wind,air_data}.{svg,png} (aerosens plot draws them for "
+            "any estimates CSV)\n",
+            args.output_dir.c_str());
+      }
     }
   }
   return result.estimators.at("ekf").status == "diverged" ? kExitJobFailed : kExitOk;
@@ -207,7 +224,9 @@ void AddRunCommand(CLI::App& root, Commands& commands) {
       ->check(CLI::NonNegativeNumber);
   app->add_flag("--json", args->json, "Print the metrics JSON instead of the table");
   app->add_option("-o,--output", args->output_dir,
-                  "Directory for log.csv, estimates.csv and metrics.json");
+                  "Directory for log.csv, estimates.csv, metrics.json and figures/ (the wind, "
+                  "alpha and beta over time, gnuplot SVG and PNG)");
+  app->add_flag("--no-figures", args->no_figures, "With -o: do not draw figures/ (no gnuplot)");
   commands.push_back({app, [args] { return RunRun(*args); }});
 }
 

@@ -40,5 +40,6 @@ void AddLogCommand(CLI::App& root, Commands& commands);
 void AddFitCommand(CLI::App& root, Commands& commands);
 void AddReportCommand(CLI::App& root, Commands& commands);
 void AddMergeCommand(CLI::App& root, Commands& commands);
+void AddPlotCommand(CLI::App& root, Commands& commands);
 
 }  // namespace aerosens::cli

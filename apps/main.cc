@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   cli::AddFitCommand(root, commands);
   cli::AddReportCommand(root, commands);
   cli::AddMergeCommand(root, commands);
+  cli::AddPlotCommand(root, commands);
 
   try {
     root.parse(argc, argv);

@@ -3,6 +3,7 @@ add_library(aerosens_reports
   table.cc
   gnuplot.cc
   figures.cc
+  flight_figures.cc
   study_reader.cc
   results_table.cc
   report.cc)

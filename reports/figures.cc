@@ -707,4 +707,232 @@ GnuplotFigure BuildWindFigure(const WindFigureData& d, const std::filesystem::pa
   return MakeFigure(stem, d.title, std::move(c), std::move(data), 900, 780);
 }
 
+namespace {
+
+// Every stride-th index of n samples so that at most max_points are kept (the last one included).
+std::vector<std::size_t> ThinnedIndices(std::size_t n, std::size_t max_points) {
+  std::vector<std::size_t> out;
+  if (n == 0) return out;
+  const std::size_t stride =
+      max_points == 0 ? 1 : std::max<std::size_t>(1, (n + max_points - 1) / max_points);
+  for (std::size_t i = 0; i < n; i += stride) out.push_back(i);
+  if (out.back() != n - 1) out.push_back(n - 1);
+  return out;
+}
+
+// A data file of columns (t first), rows at `rows`; the header names them.
+GnuplotData SeriesData(const std::filesystem::path& stem, const std::string& label,
+                       const std::vector<std::string>& names,
+                       const std::vector<const std::vector<double>*>& columns,
+                       std::size_t max_points) {
+  GnuplotData data{DataFileName(stem, "_" + label), "#"};
+  for (std::size_t c = 0; c < names.size(); ++c) data.content += (c ? "\t" : " ") + names[c];
+  data.content += "\n";
+  const std::size_t n = columns.front()->size();
+  for (std::size_t i : ThinnedIndices(n, max_points)) {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      data.content += (c ? "\t" : "") + Num((*columns[c])[i]);
+    }
+    data.content += "\n";
+  }
+  return data;
+}
+
+void CheckFlightSeries(const FlightFigureData& d) {
+  const FlightTruth& t = d.truth;
+  const std::size_t n = t.t_s.size();
+  for (const auto* v : {&t.wn_m_s, &t.we_m_s, &t.wd_m_s}) RequireSize(n, *v, "truth wind");
+  for (const auto* v : {&t.wn_profile_m_s, &t.we_profile_m_s, &t.wd_profile_m_s})
+    RequireSize(n, *v, "truth wind profile", true);
+  for (const auto* v : {&t.alpha_rad, &t.beta_rad}) RequireSize(n, *v, "truth air data", true);
+  for (const FlightSeries& e : d.estimators) {
+    const std::size_t m = e.t_s.size();
+    for (const auto* v : {&e.wn_m_s, &e.we_m_s, &e.wd_m_s}) RequireSize(m, *v, e.label.c_str());
+    for (const auto* v : {&e.alpha_rad, &e.beta_rad}) RequireSize(m, *v, e.label.c_str(), true);
+  }
+}
+
+// The time range of every series, for a common x axis.
+std::pair<double, double> FlightTimeRange(const FlightFigureData& d) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  auto take = [&](const std::vector<double>& t) {
+    for (double v : t) {
+      if (!std::isfinite(v)) continue;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  };
+  take(d.truth.t_s);
+  for (const FlightSeries& e : d.estimators) take(e.t_s);
+  if (!(hi > lo)) throw std::invalid_argument("flight figure: fewer than two distinct times");
+  return {lo, hi};
+}
+
+// The finite values a panel draws (scaled), for its y range.
+struct PanelValues {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  void Add(const std::vector<double>& v, double scale) {
+    for (double x : v) {
+      if (!std::isfinite(x)) continue;
+      lo = std::min(lo, x * scale);
+      hi = std::max(hi, x * scale);
+    }
+  }
+  // gnuplot's autoscale, except for a constant panel, which gnuplot would warn about ("empty y
+  // range"): a range of +-1 (or 5 %) about the value.
+  std::string Range() const {
+    if (!(hi - lo > 1e-12 * std::max(1.0, std::fabs(hi)))) {
+      const double half = std::max(1.0, 0.05 * std::fabs(hi));
+      return "set yrange [" + Num(hi - half) + ":" + Num(hi + half) + "]\n";
+    }
+    return "set autoscale y\n";
+  }
+};
+
+// Stacked panels sharing the time axis: panel k gets `clauses[k]`, its y range from `values[k]`.
+std::string StackedPanels(const FlightFigureData& d, const std::string& title,
+                          const std::vector<std::string>& ylabels,
+                          const std::vector<std::vector<std::string>>& clauses,
+                          const std::vector<PanelValues>& values, const char* figure) {
+  const auto [t0, t1] = FlightTimeRange(d);
+  std::string c = kCommonStyle;
+  c += "set multiplot title " + Q(title) + "\n";
+  c += "set lmargin at screen 0.10\nset rmargin at screen 0.97\n";
+  c += "set xrange [" + Num(t0) + ":" + Num(t1) + "]\n";
+  c += "set key at screen 0.97, screen 0.945 right top horizontal reverse Left samplen 3 width 2\n";
+  c += "set offsets 0, 0, graph 0.06, graph 0.06\nset ytics autofreq\n";
+  const std::size_t panels = ylabels.size();
+  const double top = 0.89, bottom = 0.09, gap = 0.025;
+  const double h =
+      (top - bottom - static_cast<double>(panels - 1) * gap) / static_cast<double>(panels);
+  for (std::size_t k = 0; k < panels; ++k) {
+    const double panel_top = top - static_cast<double>(k) * (h + gap);
+    c += "set tmargin at screen " + Num(panel_top) + "\nset bmargin at screen " +
+         Num(panel_top - h) + "\n";
+    c += "unset label\nset label 1 " + Q(ylabels[k]) + " at screen 0.025, screen " +
+         Num(panel_top - h / 2) + " center rotate by 90\n";
+    if (k + 1 < panels) {
+      c += "set format x ''\nunset xlabel\n";
+    } else {
+      c += "set format x '%g'\nset xlabel " + Q(AxisLabel("time", "s")) + "\n";
+    }
+    if (k == 1) c += "unset key\n";
+    c += values[k].Range();
+    c += Plot(clauses[k], figure);
+  }
+  c += "unset multiplot\n";
+  return c;
+}
+
+const char* const kSeriesColors[] = {kVermillion, kBlue, kGreen, kOrange, kPurple, kSky};
+
+}  // namespace
+
+GnuplotFigure BuildFlightWindFigure(const FlightFigureData& d, const std::filesystem::path& stem) {
+  CheckFlightSeries(d);
+  GnuplotFigure figure;
+  figure.stem = stem;
+  figure.title = "wind over time: " + d.title;
+  figure.width_px = 900;
+  figure.height_px = 780;
+  std::vector<std::vector<std::string>> clauses(3);
+  std::vector<PanelValues> values(3);
+  const FlightTruth& t = d.truth;
+  if (!t.t_s.empty()) {
+    const bool profile = !t.wn_profile_m_s.empty();
+    std::vector<std::string> names = {"t_s", "wn_m_s", "we_m_s", "wd_m_s"};
+    std::vector<const std::vector<double>*> cols = {&t.t_s, &t.wn_m_s, &t.we_m_s, &t.wd_m_s};
+    if (profile) {
+      names.insert(names.end(), {"wn_profile_m_s", "we_profile_m_s", "wd_profile_m_s"});
+      cols.insert(cols.end(), {&t.wn_profile_m_s, &t.we_profile_m_s, &t.wd_profile_m_s});
+    }
+    figure.data.push_back(SeriesData(stem, "truth", names, cols, d.max_points));
+    const std::string file = GnuplotQuote(figure.data.back().file_name, false);
+    const std::vector<const std::vector<double>*> total = {&t.wn_m_s, &t.we_m_s, &t.wd_m_s};
+    const std::vector<const std::vector<double>*> prof = {&t.wn_profile_m_s, &t.we_profile_m_s,
+                                                          &t.wd_profile_m_s};
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (AnyFinite(*total[k])) {
+        values[k].Add(*total[k], 1.0);
+        clauses[k].push_back(file + " using 1:" + std::to_string(2 + k) +
+                             " with lines lw 1.6 lc rgb '#000000' title 'true (total)'");
+      }
+      if (profile && AnyFinite(*prof[k])) {
+        values[k].Add(*prof[k], 1.0);
+        clauses[k].push_back(file + " using 1:" + std::to_string(5 + k) +
+                             " with lines lw 1.6 dt 2 lc rgb '#808080' title 'true (profile)'");
+      }
+    }
+  }
+  for (std::size_t e = 0; e < d.estimators.size(); ++e) {
+    const FlightSeries& s = d.estimators[e];
+    if (s.t_s.empty()) continue;
+    figure.data.push_back(SeriesData(stem, s.label, {"t_s", "wn_m_s", "we_m_s", "wd_m_s"},
+                                     {&s.t_s, &s.wn_m_s, &s.we_m_s, &s.wd_m_s}, d.max_points));
+    const std::string file = GnuplotQuote(figure.data.back().file_name, false);
+    const std::vector<const std::vector<double>*> w = {&s.wn_m_s, &s.we_m_s, &s.wd_m_s};
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!AnyFinite(*w[k])) continue;
+      values[k].Add(*w[k], 1.0);
+      clauses[k].push_back(file + " using 1:" + std::to_string(2 + k) +
+                           " with lines lw 1.2 lc rgb " + kSeriesColors[e % 6] + " title " +
+                           Q(s.label));
+    }
+  }
+  figure.commands = StackedPanels(d, figure.title,
+                                  {AxisLabel("north wind", "m/s"), AxisLabel("east wind", "m/s"),
+                                   AxisLabel("down wind", "m/s")},
+                                  clauses, values, "flight wind");
+  return figure;
+}
+
+GnuplotFigure BuildFlightAirDataFigure(const FlightFigureData& d,
+                                       const std::filesystem::path& stem) {
+  CheckFlightSeries(d);
+  GnuplotFigure figure;
+  figure.stem = stem;
+  figure.title = "angle of attack and sideslip over time: " + d.title;
+  figure.width_px = 900;
+  figure.height_px = 620;
+  std::vector<std::vector<std::string>> clauses(2);
+  std::vector<PanelValues> values(2);
+  const double deg = 180.0 / kPi;
+  auto using_deg = [](std::size_t col) {
+    return " using 1:(column(" + std::to_string(col) + ") * 180 / pi)";
+  };
+  const FlightTruth& t = d.truth;
+  if (!t.t_s.empty() && !t.alpha_rad.empty()) {
+    figure.data.push_back(SeriesData(stem, "truth", {"t_s", "alpha_rad", "beta_rad"},
+                                     {&t.t_s, &t.alpha_rad, &t.beta_rad}, d.max_points));
+    const std::string file = GnuplotQuote(figure.data.back().file_name, false);
+    const std::vector<const std::vector<double>*> v = {&t.alpha_rad, &t.beta_rad};
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (AnyFinite(*v[k])) {
+        values[k].Add(*v[k], deg);
+        clauses[k].push_back(file + using_deg(2 + k) +
+                             " with lines lw 1.6 lc rgb '#000000' title 'true'");
+      }
+    }
+  }
+  for (std::size_t e = 0; e < d.estimators.size(); ++e) {
+    const FlightSeries& s = d.estimators[e];
+    if (s.t_s.empty() || s.alpha_rad.empty()) continue;
+    figure.data.push_back(SeriesData(stem, s.label, {"t_s", "alpha_rad", "beta_rad"},
+                                     {&s.t_s, &s.alpha_rad, &s.beta_rad}, d.max_points));
+    const std::string file = GnuplotQuote(figure.data.back().file_name, false);
+    const std::vector<const std::vector<double>*> v = {&s.alpha_rad, &s.beta_rad};
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (!AnyFinite(*v[k])) continue;
+      values[k].Add(*v[k], deg);
+      clauses[k].push_back(file + using_deg(2 + k) + " with lines lw 1.2 lc rgb " +
+                           kSeriesColors[e % 6] + " title " + Q(s.label));
+    }
+  }
+  figure.commands = StackedPanels(
+      d, figure.title, {AxisLabel("angle of attack", "deg"), AxisLabel("sideslip", "deg")}, clauses,
+      values, "flight air data");
+  return figure;
+}
+
 }  // namespace aerosens::reports

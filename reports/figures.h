@@ -16,6 +16,8 @@
 //      placed so labels do not overlap, with the sigma = mu* line for reference.
 //  (f) Wind time series: estimated against true wind, one panel per NED component.
 //  (g) Scatter: a metric against each factor, one point per design point.
+//  (h) One flight over time: the wind components of the truth (total and profile) and of every
+//      estimator; the estimators' angle of attack and sideslip against the truth.
 #pragma once
 
 #include <filesystem>
@@ -135,5 +137,35 @@ struct WindFigureData {
   std::size_t max_points = 3000;  // samples drawn per series (evenly thinned beyond this)
 };
 GnuplotFigure BuildWindFigure(const WindFigureData& data, const std::filesystem::path& stem);
+
+// (h) One flight over time: the three wind components of the truth (the total wind and its
+// deterministic profile) and of every estimator (BuildFlightWindFigure), and the estimators' angle
+// of attack and sideslip against the truth (BuildFlightAirDataFigure, in degrees). Every series has
+// its own times (an estimator starts when it is initialised; the truth has the log's rate). Each
+// series is one data file <stem>_<label>.dat holding its values as given (SI units; the script
+// converts radians to degrees), so the files can be checked against the CSVs they came from; a
+// series of more than max_points samples is thinned evenly. An empty series is left out.
+struct FlightSeries {
+  std::string label;  // e.g. "ekf"; a file-name-safe word
+  std::vector<double> t_s;
+  std::vector<double> wn_m_s, we_m_s, wd_m_s;  // NED wind
+  std::vector<double> alpha_rad, beta_rad;     // may be empty
+};
+struct FlightTruth {
+  std::vector<double> t_s;                     // empty: no truth (a real flight)
+  std::vector<double> wn_m_s, we_m_s, wd_m_s;  // total wind
+  std::vector<double> wn_profile_m_s, we_profile_m_s, wd_profile_m_s;  // deterministic profile
+  std::vector<double> alpha_rad, beta_rad;
+};
+struct FlightFigureData {
+  std::string title;  // what was flown, e.g. the estimates file's name (after "wind over time: ")
+  FlightTruth truth;
+  std::vector<FlightSeries> estimators;
+  std::size_t max_points = 20000;  // per series
+};
+GnuplotFigure BuildFlightWindFigure(const FlightFigureData& data,
+                                    const std::filesystem::path& stem);
+GnuplotFigure BuildFlightAirDataFigure(const FlightFigureData& data,
+                                       const std::filesystem::path& stem);
 
 }  // namespace aerosens::reports

@@ -33,3 +33,8 @@ add_test(NAME apps_run_provenance
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_provenance_test.sh $<TARGET_FILE:aerosens>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_provenance_work)
 set_tests_properties(apps_run_provenance PROPERTIES TIMEOUT 120)
+
+add_test(NAME apps_flight_figures
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/flight_figures_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/flight_figures_work)
+set_tests_properties(apps_flight_figures PROPERTIES TIMEOUT 180)

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/common/error.h"
 #include "reports/gnuplot.h"
@@ -240,6 +241,53 @@ TEST_F(FiguresTest, WindFigure) {
   const std::string svg = RenderAndCheck(GnuplotRunner(), figure);
   EXPECT_NE(svg.find("north wind (m/s)"), std::string::npos);
   EXPECT_NE(svg.find("time (s)"), std::string::npos);
+}
+
+TEST_F(FiguresTest, FlightFiguresOneDataFilePerSeriesOnItsOwnTimes) {
+  FlightFigureData d;
+  d.title = "A flight";
+  for (int i = 0; i <= 400; ++i) {  // truth at 100 Hz, a wind step at 2 s
+    const double t = i / 100.0;
+    d.truth.t_s.push_back(t);
+    d.truth.wn_m_s.push_back(t < 2.0 ? 5.0 : 7.0);
+    d.truth.we_m_s.push_back(-3.0);
+    d.truth.wd_m_s.push_back(0.5);
+    d.truth.wn_profile_m_s.push_back(5.0);
+    d.truth.we_profile_m_s.push_back(-3.0);
+    d.truth.wd_profile_m_s.push_back(0.0);
+    d.truth.alpha_rad.push_back(0.05);
+    d.truth.beta_rad.push_back(0.0);
+  }
+  FlightSeries ekf{"ekf",     {1.0, 2.0, 3.0},    {4.0, 5.0, 6.0}, {-3, -3, -3},
+                   {0, 0, 0}, {0.04, 0.05, 0.06}, {0, 0.01, 0}};
+  FlightSeries none{"direct", {}, {}, {}, {}, {}, {}};  // no estimate: left out
+  d.estimators = {ekf, none};
+  d.max_points = 100;
+  const GnuplotFigure wind = BuildFlightWindFigure(d, dir_ / "wind");
+  ASSERT_EQ(wind.data.size(), 2u);
+  EXPECT_EQ(wind.data[0].file_name, "wind_truth.dat");
+  EXPECT_EQ(wind.data[1].file_name, "wind_ekf.dat");
+  EXPECT_EQ(wind.data[1].content,
+            "# t_s\twn_m_s\twe_m_s\twd_m_s\n1\t4\t-3\t0\n2\t5\t-3\t0\n3\t6\t-3\t0\n");
+  // 401 truth samples thinned with stride 5 to 81 rows, the last one (t = 4 s) included.
+  std::size_t lines = 0;
+  for (char c : wind.data[0].content) lines += c == '\n';
+  EXPECT_EQ(lines, 1u + 81u);
+  EXPECT_NE(wind.data[0].content.find("\n4\t7\t-3\t0.5\t5\t-3\t0\n"), std::string::npos);
+  EXPECT_EQ(wind.commands.find("direct"), std::string::npos);
+  const GnuplotFigure air = BuildFlightAirDataFigure(d, dir_ / "air_data");
+  ASSERT_EQ(air.data.size(), 2u);
+  EXPECT_EQ(air.data[1].content,
+            "# t_s\talpha_rad\tbeta_rad\n1\t0.04\t0\n2\t0.05\t0.01\n3\t0.06\t0\n");
+  const std::string svg = RenderAndCheck(GnuplotRunner(), wind);
+  EXPECT_NE(svg.find("down wind (m/s)"), std::string::npos);
+  EXPECT_NE(RenderAndCheck(GnuplotRunner(), air).find("sideslip (deg)"), std::string::npos);
+  // Nothing to draw in a panel is an error, not an empty figure.
+  FlightFigureData empty;
+  empty.estimators = {none};
+  empty.truth.t_s = {0.0, 1.0};
+  empty.truth.wn_m_s = empty.truth.we_m_s = empty.truth.wd_m_s = {std::nan(""), std::nan("")};
+  EXPECT_THROW(BuildFlightWindFigure(empty, dir_ / "empty"), std::invalid_argument);
 }
 
 TEST_F(FiguresTest, PlainPngTerminalAlsoWorks) {
