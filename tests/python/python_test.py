@@ -264,7 +264,13 @@ class Library(unittest.TestCase):
             self.assertIsInstance(frame, pandas.DataFrame)
             self.assertEqual(list(frame.columns), header)
             for name in header:
-                self.assertEqual(list(frame[name]), list(table[name]), name)
+                got, want = frame[name].to_numpy(), table[name]
+                if want.dtype.kind == "f":
+                    self.assertEqual(got.dtype, np.float64, name)
+                    self.assertTrue(np.array_equal(got, want, equal_nan=True), name)
+                else:
+                    self.assertEqual(list(got), list(want), name)
+            self.assertEqual(frame["run_id"].dtype, np.int64)
 
         # Resume of a complete directory runs nothing; a study file with a bad key is a ValueError
         # with the command's message.
