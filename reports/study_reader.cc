@@ -11,9 +11,12 @@
 #include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
+#include "core/study_files/study_files.h"
 
 namespace aerosens::reports {
 namespace {
+
+namespace col = study_files::col;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -92,8 +95,10 @@ std::vector<std::array<std::size_t, 4>> StatsColumns(const CsvReader& csv,
                                                      const std::vector<std::string>& metrics) {
   std::vector<std::array<std::size_t, 4>> columns;
   for (const auto& m : metrics) {
-    columns.push_back({csv.RequireColumn(m + "_mean"), csv.RequireColumn(m + "_sd"),
-                       csv.RequireColumn(m + "_ci_low"), csv.RequireColumn(m + "_ci_high")});
+    std::array<std::size_t, 4> c{};
+    for (std::size_t k = 0; k < c.size(); ++k)
+      c[k] = csv.RequireColumn(m + study_files::kStatSuffixes[k]);
+    columns.push_back(c);
   }
   return columns;
 }
@@ -118,10 +123,11 @@ void CheckMetric(const CsvReader& csv, std::size_t col, const StudyInfo& info) {
 std::vector<PointStats> ReadSummaryCsv(const std::filesystem::path& path, const StudyInfo& info,
                                        std::vector<std::string>* factor_columns) {
   const std::unique_ptr<CsvReader> csv = CsvReader::Open(path);
-  const std::size_t c_point = csv->RequireColumn("point_id"),
-                    c_scenario = csv->RequireColumn("scenario"),
-                    c_est = csv->RequireColumn("estimator"), c_runs = csv->RequireColumn("n_runs"),
-                    c_ok = csv->RequireColumn("n_ok"), c_failed = csv->RequireColumn("n_failed");
+  const std::size_t c_point = csv->RequireColumn(col::kPointId),
+                    c_scenario = csv->RequireColumn(col::kScenario),
+                    c_est = csv->RequireColumn(col::kEstimator),
+                    c_runs = csv->RequireColumn(col::kNRuns), c_ok = csv->RequireColumn(col::kNOk),
+                    c_failed = csv->RequireColumn(col::kNFailed);
   if (c_runs <= c_est)
     csv->FailAt(csv->header_line(),
                 "column 'n_runs' must follow 'estimator' and the factor columns");
@@ -155,12 +161,14 @@ std::vector<PointStats> ReadSummaryCsv(const std::filesystem::path& path, const 
 
 std::vector<OatStatsRow> ReadOatCsv(const std::filesystem::path& path, const StudyInfo& info) {
   const std::unique_ptr<CsvReader> csv = CsvReader::Open(path);
-  const std::size_t c_factor = csv->RequireColumn("factor"), c_level = csv->RequireColumn("level"),
-                    c_point = csv->RequireColumn("point_id"),
-                    c_scenario = csv->RequireColumn("scenario"),
-                    c_est = csv->RequireColumn("estimator"), c_runs = csv->RequireColumn("n_runs"),
-                    c_ok = csv->RequireColumn("n_ok"), c_failed = csv->RequireColumn("n_failed");
-  const std::optional<std::size_t> c_context = csv->FindColumn("context");  // since across
+  const std::size_t c_factor = csv->RequireColumn(col::kFactor),
+                    c_level = csv->RequireColumn(col::kLevel),
+                    c_point = csv->RequireColumn(col::kPointId),
+                    c_scenario = csv->RequireColumn(col::kScenario),
+                    c_est = csv->RequireColumn(col::kEstimator),
+                    c_runs = csv->RequireColumn(col::kNRuns), c_ok = csv->RequireColumn(col::kNOk),
+                    c_failed = csv->RequireColumn(col::kNFailed);
+  const std::optional<std::size_t> c_context = csv->FindColumn(col::kContext);  // since across
   const auto stats = StatsColumns(*csv, info.metrics);
   std::vector<OatStatsRow> rows;
   while (csv->Next()) {
@@ -183,15 +191,17 @@ std::vector<OatStatsRow> ReadOatCsv(const std::filesystem::path& path, const Stu
 
 std::vector<TornadoRow> ReadTornadoCsv(const std::filesystem::path& path, const StudyInfo& info) {
   const std::unique_ptr<CsvReader> csv = CsvReader::Open(path);
-  const std::size_t c_est = csv->RequireColumn("estimator"),
-                    c_metric = csv->RequireColumn("metric"), c_rank = csv->RequireColumn("rank"),
-                    c_factor = csv->RequireColumn("factor"),
-                    c_nominal = csv->RequireColumn("nominal_mean"),
-                    c_min = csv->RequireColumn("min_mean"), c_max = csv->RequireColumn("max_mean"),
-                    c_lmin = csv->RequireColumn("level_at_min"),
-                    c_lmax = csv->RequireColumn("level_at_max"),
-                    c_range = csv->RequireColumn("range");
-  const std::optional<std::size_t> c_context = csv->FindColumn("context");
+  const std::size_t c_est = csv->RequireColumn(col::kEstimator),
+                    c_metric = csv->RequireColumn(col::kMetric),
+                    c_rank = csv->RequireColumn(col::kRank),
+                    c_factor = csv->RequireColumn(col::kFactor),
+                    c_nominal = csv->RequireColumn(col::kNominalMean),
+                    c_min = csv->RequireColumn(col::kMinMean),
+                    c_max = csv->RequireColumn(col::kMaxMean),
+                    c_lmin = csv->RequireColumn(col::kLevelAtMin),
+                    c_lmax = csv->RequireColumn(col::kLevelAtMax),
+                    c_range = csv->RequireColumn(col::kRange);
+  const std::optional<std::size_t> c_context = csv->FindColumn(col::kContext);
   std::vector<TornadoRow> rows;
   while (csv->Next()) {
     TornadoRow r;
@@ -215,14 +225,15 @@ std::vector<TornadoRow> ReadTornadoCsv(const std::filesystem::path& path, const 
 
 std::vector<MorrisRow> ReadMorrisCsv(const std::filesystem::path& path, const StudyInfo& info) {
   const std::unique_ptr<CsvReader> csv = CsvReader::Open(path);
-  const std::size_t c_est = csv->RequireColumn("estimator"),
-                    c_metric = csv->RequireColumn("metric"),
-                    c_factor = csv->RequireColumn("factor"), c_mu = csv->RequireColumn("mu"),
-                    c_mu_star = csv->RequireColumn("mu_star"),
-                    c_sigma = csv->RequireColumn("sigma"),
-                    c_conf = csv->RequireColumn("mu_star_conf"),
-                    c_n = csv->RequireColumn("num_effects"),
-                    c_dropped = csv->RequireColumn("effects_dropped");
+  const std::size_t c_est = csv->RequireColumn(col::kEstimator),
+                    c_metric = csv->RequireColumn(col::kMetric),
+                    c_factor = csv->RequireColumn(col::kFactor),
+                    c_mu = csv->RequireColumn(col::kMu),
+                    c_mu_star = csv->RequireColumn(col::kMuStar),
+                    c_sigma = csv->RequireColumn(col::kSigma),
+                    c_conf = csv->RequireColumn(col::kMuStarConf),
+                    c_n = csv->RequireColumn(col::kNumEffects),
+                    c_dropped = csv->RequireColumn(col::kEffectsDropped);
   std::vector<MorrisRow> rows;
   while (csv->Next()) {
     MorrisRow r;
@@ -245,17 +256,17 @@ std::vector<MorrisRow> ReadMorrisCsv(const std::filesystem::path& path, const St
 std::vector<RegressionRow> ReadRegressionCsv(const std::filesystem::path& path,
                                              const StudyInfo& info) {
   const std::unique_ptr<CsvReader> csv = CsvReader::Open(path);
-  const std::size_t c_est = csv->RequireColumn("estimator"),
-                    c_metric = csv->RequireColumn("metric"),
-                    c_scenario = csv->RequireColumn("scenario"),
-                    c_factor = csv->RequireColumn("factor");
+  const std::size_t c_est = csv->RequireColumn(col::kEstimator),
+                    c_metric = csv->RequireColumn(col::kMetric),
+                    c_scenario = csv->RequireColumn(col::kScenario),
+                    c_factor = csv->RequireColumn(col::kFactor);
   std::vector<std::size_t> c_values;
-  for (const char* name :
-       {"SRC", "SRC_low", "SRC_high", "PRCC", "PRCC_low", "PRCC_high", "R2", "R2_rank"}) {
+  for (const char* name : {col::kSrc, col::kSrcLow, col::kSrcHigh, col::kPrcc, col::kPrccLow,
+                           col::kPrccHigh, col::kR2, col::kR2Rank}) {
     c_values.push_back(csv->RequireColumn(name));
   }
-  const std::size_t c_n = csv->RequireColumn("n_points"),
-                    c_dropped = csv->RequireColumn("n_dropped");
+  const std::size_t c_n = csv->RequireColumn(col::kNPoints),
+                    c_dropped = csv->RequireColumn(col::kNDropped);
   std::vector<RegressionRow> rows;
   while (csv->Next()) {
     RegressionRow r;
@@ -277,16 +288,19 @@ std::vector<RegressionRow> ReadRegressionCsv(const std::filesystem::path& path,
 
 std::vector<SobolRow> ReadSobolCsv(const std::filesystem::path& path, const StudyInfo& info) {
   const std::unique_ptr<CsvReader> csv = CsvReader::Open(path);
-  const std::size_t c_est = csv->RequireColumn("estimator"),
-                    c_metric = csv->RequireColumn("metric"),
-                    c_factor = csv->RequireColumn("factor");
-  const std::size_t c_s1 = csv->RequireColumn("S1"), c_s1c = csv->RequireColumn("S1_conf"),
-                    c_s1l = csv->RequireColumn("S1_low"), c_s1h = csv->RequireColumn("S1_high");
-  const std::size_t c_st = csv->RequireColumn("ST"), c_stc = csv->RequireColumn("ST_conf"),
-                    c_stl = csv->RequireColumn("ST_low"), c_sth = csv->RequireColumn("ST_high");
-  const std::size_t c_base = csv->RequireColumn("n_base"), c_used = csv->RequireColumn("n_used"),
-                    c_dropped = csv->RequireColumn("n_dropped"),
-                    c_var = csv->RequireColumn("variance");
+  const std::size_t c_est = csv->RequireColumn(col::kEstimator),
+                    c_metric = csv->RequireColumn(col::kMetric),
+                    c_factor = csv->RequireColumn(col::kFactor);
+  const std::size_t c_s1 = csv->RequireColumn(col::kS1), c_s1c = csv->RequireColumn(col::kS1Conf),
+                    c_s1l = csv->RequireColumn(col::kS1Low),
+                    c_s1h = csv->RequireColumn(col::kS1High);
+  const std::size_t c_st = csv->RequireColumn(col::kST), c_stc = csv->RequireColumn(col::kSTConf),
+                    c_stl = csv->RequireColumn(col::kSTLow),
+                    c_sth = csv->RequireColumn(col::kSTHigh);
+  const std::size_t c_base = csv->RequireColumn(col::kNBase),
+                    c_used = csv->RequireColumn(col::kNUsed),
+                    c_dropped = csv->RequireColumn(col::kNDropped),
+                    c_var = csv->RequireColumn(col::kVariance);
   std::vector<SobolRow> rows;
   while (csv->Next()) {
     SobolRow r;
@@ -314,12 +328,13 @@ std::vector<SobolRow> ReadSobolCsv(const std::filesystem::path& path, const Stud
 
 void ReadResultsCsv(const std::filesystem::path& path, const StudyInfo& info, StudyDirectory* s) {
   const std::unique_ptr<CsvReader> csv = CsvReader::Open(path);
-  const std::size_t c_run = csv->RequireColumn("run_id"), c_point = csv->RequireColumn("point_id"),
-                    c_seed = csv->RequireColumn("seed"),
-                    c_scenario = csv->RequireColumn("scenario"),
-                    c_est = csv->RequireColumn("estimator"),
-                    c_status = csv->RequireColumn("status"),
-                    c_reason = csv->RequireColumn("reason");
+  const std::size_t c_run = csv->RequireColumn(col::kRunId),
+                    c_point = csv->RequireColumn(col::kPointId),
+                    c_seed = csv->RequireColumn(col::kSeed),
+                    c_scenario = csv->RequireColumn(col::kScenario),
+                    c_est = csv->RequireColumn(col::kEstimator),
+                    c_status = csv->RequireColumn(col::kStatus),
+                    c_reason = csv->RequireColumn(col::kReason);
   for (const auto& m : info.metrics) csv->RequireColumn(m);
   while (csv->Next()) {
     ++s->result_rows;
@@ -338,15 +353,6 @@ void ReadResultsCsv(const std::filesystem::path& path, const StudyInfo& info, St
 }
 
 }  // namespace
-
-std::vector<std::string> AnalysisFilesOf(const std::string& design_type) {
-  if (design_type == "oat") return {"oat.csv", "tornado.csv"};
-  if (design_type == "grid") return {"grid.csv", "regression.csv"};
-  if (design_type == "lhs") return {"regression.csv"};
-  if (design_type == "morris") return {"morris.csv"};
-  if (design_type == "sobol") return {"sobol.csv"};
-  return {};
-}
 
 StudyInfo ReadStudyJson(const std::filesystem::path& path) {
   const std::string file = path.string();
@@ -399,7 +405,7 @@ StudyInfo ReadStudyJson(const std::filesystem::path& path) {
   }
   const YAML::Node design = j.Child(root, "design", "design");
   info.design_type = j.String(design, "type", "design.type");
-  const std::vector<std::string> known = {"oat", "grid", "lhs", "morris", "sobol"};
+  const std::vector<std::string> known = {"oat", "grid", "lhs", "morris", "sobol", "table"};
   if (!Contains(known, info.design_type))
     j.Fail("design.type", "unknown design '" + info.design_type + "'");
   info.design_points = j.Unsigned(design, "points", "design.points");
@@ -474,7 +480,7 @@ StudyDirectory ReadStudyDirectory(const std::filesystem::path& dir) {
   if (!std::filesystem::is_directory(dir)) throw InputError(dir.string() + ": not a directory");
   StudyDirectory s;
   s.dir = dir;
-  s.info = ReadStudyJson(dir / "study.json");
+  s.info = ReadStudyJson(dir / study_files::kStudyJson);
   auto require = [&](const std::string& name) {
     const std::filesystem::path path = dir / name;
     if (!std::filesystem::exists(path)) {
@@ -485,23 +491,23 @@ StudyDirectory ReadStudyDirectory(const std::filesystem::path& dir) {
     }
     return path;
   };
-  ReadResultsCsv(require("results.csv"), s.info, &s);
-  s.summary = ReadSummaryCsv(require("summary.csv"), s.info, &s.factor_columns);
+  ReadResultsCsv(require(study_files::kResults), s.info, &s);
+  s.summary = ReadSummaryCsv(require(study_files::kSummary), s.info, &s.factor_columns);
   if (s.info.design_type == "oat") {
-    s.oat = ReadOatCsv(require("oat.csv"), s.info);
-    s.tornado = ReadTornadoCsv(require("tornado.csv"), s.info);
+    s.oat = ReadOatCsv(require(study_files::kOat), s.info);
+    s.tornado = ReadTornadoCsv(require(study_files::kTornado), s.info);
   } else if (s.info.design_type == "grid") {
-    s.grid = ReadSummaryCsv(require("grid.csv"), s.info, &s.factor_columns);
+    s.grid = ReadSummaryCsv(require(study_files::kGrid), s.info, &s.factor_columns);
   }
   // Written for lhs and grid designs since the regression analysis exists: an older directory
   // without it reports without that section.
   if ((s.info.design_type == "grid" || s.info.design_type == "lhs") &&
-      std::filesystem::exists(dir / "regression.csv")) {
-    s.regression = ReadRegressionCsv(dir / "regression.csv", s.info);
+      std::filesystem::exists(dir / study_files::kRegression)) {
+    s.regression = ReadRegressionCsv(dir / study_files::kRegression, s.info);
   } else if (s.info.design_type == "morris") {
-    s.morris = ReadMorrisCsv(require("morris.csv"), s.info);
+    s.morris = ReadMorrisCsv(require(study_files::kMorris), s.info);
   } else if (s.info.design_type == "sobol") {
-    s.sobol = ReadSobolCsv(require("sobol.csv"), s.info);
+    s.sobol = ReadSobolCsv(require(study_files::kSobol), s.info);
   }
   return s;
 }

@@ -153,7 +153,4 @@ struct StudyDirectory {
 StudyDirectory ReadStudyDirectory(const std::filesystem::path& dir);
 StudyInfo ReadStudyJson(const std::filesystem::path& path);
 
-// The analysis files that a design of this type has (besides summary.csv).
-std::vector<std::string> AnalysisFilesOf(const std::string& design_type);
-
 }  // namespace aerosens::reports

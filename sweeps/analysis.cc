@@ -13,11 +13,14 @@
 #include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
+#include "core/study_files/study_files.h"
 #include "sweeps/designs.h"
 #include "sweeps/sensitivity.h"
 
 namespace aerosens::sweeps {
 namespace {
+
+namespace col = study_files::col;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -57,7 +60,7 @@ std::vector<std::string> StringList(const YAML::Node& n) {
 
 StudyData Load(const std::filesystem::path& dir) {
   StudyData d;
-  const std::filesystem::path json = dir / "study.json";
+  const std::filesystem::path json = dir / study_files::kStudyJson;
   if (!std::filesystem::exists(json))
     throw InputError(dir.string() + ": no study.json: not a sweep directory");
   YAML::Node root;
@@ -79,12 +82,13 @@ StudyData Load(const std::filesystem::path& dir) {
   d.estimators = StringList(root["estimators"]);
   d.metrics = StringList(root["metrics"]);
 
-  auto design = CsvReader::Open(dir / "design.csv");
-  const std::size_t c_block = design->RequireColumn("block"), c_row = design->RequireColumn("row"),
-                    c_step = design->RequireColumn("step"),
-                    c_moved = design->RequireColumn("moved_factor"),
-                    c_scen = design->RequireColumn("scenario");
-  const std::size_t first_factor = design->RequireColumn("truth_variant") + 1;
+  auto design = CsvReader::Open(dir / study_files::kDesign);
+  const std::size_t c_block = design->RequireColumn(col::kBlock),
+                    c_row = design->RequireColumn(col::kRow),
+                    c_step = design->RequireColumn(col::kStep),
+                    c_moved = design->RequireColumn(col::kMovedFactor),
+                    c_scen = design->RequireColumn(col::kScenario);
+  const std::size_t first_factor = design->RequireColumn(col::kTruthVariant) + 1;
   for (std::size_t c = first_factor; c < design->columns().size(); ++c)
     d.factors.push_back(design->columns()[c]);
   while (design->Next()) {
@@ -107,11 +111,11 @@ StudyData Load(const std::filesystem::path& dir) {
     d.points.push_back(std::move(p));
   }
 
-  auto results = CsvReader::Open(dir / "results.csv");
-  const std::size_t c_run = results->RequireColumn("run_id"),
-                    c_point = results->RequireColumn("point_id"),
-                    c_est = results->RequireColumn("estimator"),
-                    c_status = results->RequireColumn("status");
+  auto results = CsvReader::Open(dir / study_files::kResults);
+  const std::size_t c_run = results->RequireColumn(col::kRunId),
+                    c_point = results->RequireColumn(col::kPointId),
+                    c_est = results->RequireColumn(col::kEstimator),
+                    c_status = results->RequireColumn(col::kStatus);
   std::vector<std::size_t> c_metric;
   for (const auto& m : d.metrics) c_metric.push_back(results->RequireColumn(m));
   std::map<std::string, std::size_t> est_index;
@@ -165,15 +169,16 @@ void AppendStats(const StudyData& d, const Cell* cell, std::string* line) {
 
 std::string StatsHeader(const StudyData& d) {
   std::string h;
-  for (const auto& m : d.metrics)
-    h += "," + m + "_mean," + m + "_sd," + m + "_ci_low," + m + "_ci_high";
+  for (const auto& m : d.metrics) {
+    for (const char* suffix : study_files::kStatSuffixes) h += "," + m + suffix;
+  }
   return h;
 }
 
 std::string SummaryCsv(const StudyData& d) {
-  std::string out = "point_id,scenario,estimator";
+  std::string out = study_files::Join(study_files::kSummaryLead);
   for (const auto& f : d.factors) out += "," + CsvQuote(f);
-  out += ",n_runs,n_ok,n_failed" + StatsHeader(d) + "\n";
+  out += "," + study_files::Join(study_files::kCounts) + StatsHeader(d) + "\n";
   for (std::size_t p = 0; p < d.points.size(); ++p) {
     for (std::size_t e = 0; e < d.estimators.size(); ++e) {
       auto it = d.cells.find({p, e});
@@ -284,8 +289,8 @@ std::vector<OatRow> OatRows(const StudyData& d) {
 }
 
 std::string OatCsv(const StudyData& d, const std::vector<OatRow>& rows) {
-  std::string out = "context,factor,level,point_id,scenario,estimator,n_runs,n_ok,n_failed" +
-                    StatsHeader(d) + "\n";
+  std::string out = study_files::Join(study_files::kOatLead) + "," +
+                    study_files::Join(study_files::kCounts) + StatsHeader(d) + "\n";
   for (const OatRow& r : rows) {
     for (std::size_t e = 0; e < d.estimators.size(); ++e) {
       auto it = d.cells.find({r.point, e});
@@ -310,9 +315,7 @@ std::string TornadoCsv(const StudyData& d, const std::vector<OatRow>& rows) {
     std::string factor, lo_level, hi_level;
     double nominal, lo, hi;
   };
-  std::string out =
-      "estimator,metric,context,rank,factor,nominal_mean,min_mean,max_mean,level_at_min,"
-      "level_at_max,range\n";
+  std::string out = study_files::Join(study_files::kTornadoColumns) + "\n";
   for (std::size_t e = 0; e < d.estimators.size(); ++e) {
     for (std::size_t m = 0; m < d.metrics.size(); ++m) {
       for (std::size_t block_start = 0; block_start < rows.size();) {
@@ -364,8 +367,7 @@ std::string TornadoCsv(const StudyData& d, const std::vector<OatRow>& rows) {
 }
 
 std::string MorrisCsv(const StudyData& d) {
-  std::string out =
-      "estimator,metric,factor,mu,mu_star,sigma,mu_star_conf,num_effects,effects_dropped\n";
+  std::string out = study_files::Join(study_files::kMorrisColumns) + "\n";
   std::vector<PointTag> tags;
   std::vector<std::vector<double>> values;
   int trajectories = 0;
@@ -402,9 +404,7 @@ std::string MorrisCsv(const StudyData& d) {
 }
 
 std::string SobolCsv(const StudyData& d) {
-  std::string out =
-      "estimator,metric,factor,S1,S1_conf,S1_low,S1_high,ST,ST_conf,ST_low,ST_high,n_base,n_used,n_"
-      "dropped,variance\n";
+  std::string out = study_files::Join(study_files::kSobolColumns) + "\n";
   const std::size_t k = d.factors.size();
   int n_base = 0;
   for (const auto& p : d.points) n_base = std::max(n_base, p.tag.row + 1);
@@ -456,9 +456,7 @@ std::string SobolCsv(const StudyData& d) {
 // SRC and PRCC of every factor column, per estimator, metric and scenario, from the per-point means
 // over seeds (points whose mean is not finite are dropped and counted).
 std::string RegressionCsv(const StudyData& d) {
-  std::string out =
-      "estimator,metric,scenario,factor,SRC,SRC_low,SRC_high,PRCC,PRCC_low,PRCC_high,R2,R2_rank,"
-      "n_points,n_dropped\n";
+  std::string out = study_files::Join(study_files::kRegressionColumns) + "\n";
   std::vector<std::string> scenarios;
   for (const auto& p : d.points) {
     if (std::find(scenarios.begin(), scenarios.end(), p.scenario) == scenarios.end())
@@ -517,20 +515,20 @@ AnalysisSummary AnalyzeStudy(const std::filesystem::path& dir) {
     WriteFileAtomically(dir / name, text);
     summary.files.push_back(name);
   };
-  write("summary.csv", SummaryCsv(d));
+  write(study_files::kSummary, SummaryCsv(d));
   if (d.design_type == "oat") {
     const std::vector<OatRow> rows = OatRows(d);
-    write("oat.csv", OatCsv(d, rows));
-    write("tornado.csv", TornadoCsv(d, rows));
+    write(study_files::kOat, OatCsv(d, rows));
+    write(study_files::kTornado, TornadoCsv(d, rows));
   } else if (d.design_type == "grid") {
-    write("grid.csv", SummaryCsv(d));
-    if (!d.factors.empty()) write("regression.csv", RegressionCsv(d));
-  } else if (d.design_type == "lhs") {
-    write("regression.csv", RegressionCsv(d));
+    write(study_files::kGrid, SummaryCsv(d));
+    if (!d.factors.empty()) write(study_files::kRegression, RegressionCsv(d));
+  } else if (d.design_type == "lhs" || d.design_type == "table") {
+    write(study_files::kRegression, RegressionCsv(d));
   } else if (d.design_type == "morris") {
-    write("morris.csv", MorrisCsv(d));
+    write(study_files::kMorris, MorrisCsv(d));
   } else if (d.design_type == "sobol") {
-    write("sobol.csv", SobolCsv(d));
+    write(study_files::kSobol, SobolCsv(d));
   }
   return summary;
 }

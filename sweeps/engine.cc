@@ -26,6 +26,7 @@
 #include "core/common/json.h"
 #include "core/common/version.h"
 #include "core/config/config_node.h"
+#include "core/study_files/study_files.h"
 #include "sweeps/progress.h"
 #include "sweeps/result_store.h"
 
@@ -59,7 +60,7 @@ struct Counts {
 };
 
 void WriteDesignCsv(const StudyPlan& plan, const std::filesystem::path& path) {
-  std::string text = "point_id,block,row,step,moved_factor,scenario,truth_variant";
+  std::string text = study_files::Join(study_files::kDesignLead);
   for (std::size_t f = 0; f < plan.factor_names.size(); ++f) {
     if (plan.factor_is_column[f]) text += "," + CsvQuote(plan.factor_names[f]);
   }
@@ -310,12 +311,12 @@ std::string CheckSameStudy(const std::map<std::string, std::string>& expected,
 }  // namespace
 
 std::string ResultsHeader(const StudyPlan& plan) {
-  std::string h = "run_id,point_id,seed,scenario,estimator,status,consistency";
+  std::string h = study_files::Join(study_files::kResultsLead);
   for (std::size_t f = 0; f < plan.factor_names.size(); ++f) {
     if (plan.factor_is_column[f]) h += "," + CsvQuote(plan.factor_names[f]);
   }
   for (const auto& m : plan.metrics) h += "," + m;
-  h += ",wall_ms,reason";
+  h += "," + study_files::Join(study_files::kResultsTail);
   return h;
 }
 
@@ -519,8 +520,8 @@ SweepSession::SweepSession(const StudyPlan& plan, const StudyProvenance& provena
   if (plan.num_runs() == 0) throw InputError("empty design: the study has no runs");
   if (plan.estimators.empty()) throw InputError("the study keeps no estimator");
 
-  const std::filesystem::path results_path = dir_ / "results.csv";
-  const std::filesystem::path study_json = dir_ / "study.json";
+  const std::filesystem::path results_path = dir_ / study_files::kResults;
+  const std::filesystem::path study_json = dir_ / study_files::kStudyJson;
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec || !std::filesystem::is_directory(dir_)) {
@@ -581,7 +582,7 @@ SweepSession::SweepSession(const StudyPlan& plan, const StudyProvenance& provena
   st.done_count = runs_resumed_;
   threads_ = ResolveThreads(options.threads);
 
-  WriteDesignCsv(plan, dir_ / "design.csv");
+  WriteDesignCsv(plan, dir_ / study_files::kDesign);
   WriteJson("running", "", nullptr);
   st.store = std::make_unique<ResultStore>(results_path, header);
   st.progress =
@@ -606,7 +607,7 @@ void SweepSession::WriteJson(const std::string& status, const std::string& reaso
   js.runs_in_scope = runs_in_scope_;
   js.ranks = &st.ranks;
   js.summary = summary;
-  const std::filesystem::path results_path = dir_ / "results.csv";
+  const std::filesystem::path results_path = dir_ / study_files::kResults;
   if (std::filesystem::exists(results_path)) {
     js.counts = CountResults(results_path);
   } else {
@@ -620,7 +621,7 @@ void SweepSession::WriteJson(const std::string& status, const std::string& reaso
     js.runs_missing = missing.size();
     js.missing_runs = FormatRunRanges(missing);
   }
-  WriteStudyJson(plan_, provenance_, js, dir_ / "study.json");
+  WriteStudyJson(plan_, provenance_, js, dir_ / study_files::kStudyJson);
 }
 
 bool SweepSession::Accept(RunRows&& rows) {
@@ -692,7 +693,7 @@ SweepSummary SweepSession::Finish(const GroupRunner::Stats& stats) {
   summary.simulate_thread_s = stats.simulate_thread_s;
   summary.evaluate_thread_s = stats.evaluate_thread_s;
   summary.threads = threads_;
-  const std::filesystem::path results_path = dir_ / "results.csv";
+  const std::filesystem::path results_path = dir_ / study_files::kResults;
   st.store->Sync();
   const std::vector<std::uint64_t> missing = MissingRuns();
   if (!missing.empty()) {
@@ -726,10 +727,19 @@ SweepSummary RunSweep(const StudyPlan& plan, const RunFunctions& functions,
   const std::vector<WorkGroup>& groups = session.pending();
   std::atomic<std::size_t> next_group{0};
   std::atomic<bool> cancelled{false};
+  // A cancel request stops the sweep through the error path: the pull or the sink throws, the
+  // other threads stop pulling, and the session records the runs that finished.
+  const auto check_cancel = [&] {
+    if (options.cancel != nullptr && options.cancel->load()) {
+      throw SweepCancelled("the sweep was cancelled (" + std::to_string(session.runs_remaining()) +
+                           " runs not done)");
+    }
+  };
   try {
     RunPulledGroups(
         session.threads(),
         [&](WorkGroup* g) {
+          check_cancel();
           const std::size_t i = next_group++;
           if (i >= groups.size()) return false;
           *g = groups[i];
@@ -738,7 +748,12 @@ SweepSummary RunSweep(const StudyPlan& plan, const RunFunctions& functions,
         [&](const WorkGroup& g) {
           try {
             runner.Run(
-                g, [&](RunRows&& rows) { session.Accept(std::move(rows)); }, cancelled);
+                g,
+                [&](RunRows&& rows) {
+                  session.Accept(std::move(rows));
+                  check_cancel();
+                },
+                cancelled);
           } catch (...) {
             cancelled = true;
             throw;

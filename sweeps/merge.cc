@@ -18,6 +18,7 @@
 #include "core/common/json.h"
 #include "core/common/read_file.h"
 #include "core/config/config_node.h"
+#include "core/study_files/study_files.h"
 #include "sweeps/analysis.h"
 #include "sweeps/result_store.h"
 #include "sweeps/shard.h"
@@ -98,7 +99,7 @@ Shard ReadShard(const fs::path& dir) {
   Shard s;
   s.dir = dir;
   if (!fs::is_directory(dir)) throw InputError(dir.string() + ": not a directory");
-  const fs::path json = dir / "study.json";
+  const fs::path json = dir / study_files::kStudyJson;
   if (!fs::exists(json)) {
     throw InputError(dir.string() +
                      ": not a shard directory: no study.json (expected the output "
@@ -126,7 +127,7 @@ Shard ReadShard(const fs::path& dir) {
     throw InputError(json.string() + ": shard " + std::to_string(s.index) + "/" +
                      std::to_string(s.count) + " is not a valid K/N");
   }
-  const fs::path design = dir / "design.csv", results = dir / "results.csv";
+  const fs::path design = dir / study_files::kDesign, results = dir / study_files::kResults;
   if (!fs::exists(design))
     throw InputError(dir.string() + ": no design.csv: not a shard directory");
   if (!fs::exists(results))
@@ -185,16 +186,17 @@ std::vector<std::size_t> PointTruth(const Shard& s) {
   std::vector<std::string> fields;
   std::getline(in, line);
   SplitCsvLine(line, &fields);
-  const auto col = std::find(fields.begin(), fields.end(), "truth_variant");
+  const auto col = std::find(fields.begin(), fields.end(), study_files::col::kTruthVariant);
   if (col == fields.end())
-    throw InputError((s.dir / "design.csv").string() + ": no truth_variant column");
+    throw InputError((s.dir / study_files::kDesign).string() + ": no truth_variant column");
   const std::size_t c = static_cast<std::size_t>(col - fields.begin());
   std::vector<std::size_t> truth;
   while (std::getline(in, line)) {
     if (!SplitCsvLine(line, &fields) || fields.size() <= c)
-      throw InputError((s.dir / "design.csv").string() + ": malformed row");
+      throw InputError((s.dir / study_files::kDesign).string() + ": malformed row");
     const auto v = ParseInt64(fields[c]);
-    if (!v || *v < 0) throw InputError((s.dir / "design.csv").string() + ": bad truth_variant");
+    if (!v || *v < 0)
+      throw InputError((s.dir / study_files::kDesign).string() + ": bad truth_variant");
     truth.push_back(static_cast<std::size_t>(*v));
   }
   return truth;
@@ -256,7 +258,8 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
   const std::vector<int> shard_of = ShardOfRuns(groups, num_runs, count);
   const std::size_t rows_per_run =
       first.json["estimators"].IsSequence() ? first.json["estimators"].size() : 0;
-  if (rows_per_run == 0) throw InputError((first.dir / "study.json").string() + ": no estimators");
+  if (rows_per_run == 0)
+    throw InputError((first.dir / study_files::kStudyJson).string() + ": no estimators");
   std::vector<std::string> header_fields;
   SplitCsvLine(first.header, &header_fields);
 
@@ -441,8 +444,8 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
                    (ec ? ": " + ec.message() : ""));
   }
   try {
-    WriteFileAtomically(tmp / "results.csv", results);
-    WriteFileAtomically(tmp / "design.csv", first.design_csv);
+    WriteFileAtomically(tmp / study_files::kResults, results);
+    WriteFileAtomically(tmp / study_files::kDesign, first.design_csv);
     WriteFileAtomically(tmp / "study.json", j.TakeString());
     summary.analysis_files = AnalyzeStudy(tmp).files;
     fs::rename(tmp, target, ec);

@@ -43,3 +43,8 @@ add_test(NAME apps_ulog_round_trip
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ulog_round_trip_test.sh $<TARGET_FILE:aerosens>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ulog_round_trip_work)
 set_tests_properties(apps_ulog_round_trip PROPERTIES TIMEOUT 120)
+
+add_test(NAME apps_flight_figures
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/flight_figures_test.sh $<TARGET_FILE:aerosens>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/flight_figures_work)
+set_tests_properties(apps_flight_figures PROPERTIES TIMEOUT 180)

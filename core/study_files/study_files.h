@@ -1,0 +1,134 @@
+// The files of a sweep's results directory and their fixed columns (docs/file-formats.md, "Sweep
+// results directory"), named once: the writers (sweeps/engine.cc, sweeps/analysis.cc,
+// sweeps/merge.cc) and the readers (sweeps/analysis.cc, sweeps/merge.cc, reports/study_reader.cc)
+// take the names from here, so a column cannot be spelled differently by the two sides.
+//
+// Variable columns sit between the fixed ones: the study's factor columns, its metrics (results.csv)
+// and each metric's statistics, <metric> followed by each of kStatSuffixes.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+
+namespace aerosens::study_files {
+
+inline constexpr char kStudyJson[] = "study.json";
+inline constexpr char kResults[] = "results.csv";
+inline constexpr char kDesign[] = "design.csv";
+inline constexpr char kSummary[] = "summary.csv";
+inline constexpr char kGrid[] = "grid.csv";
+inline constexpr char kOat[] = "oat.csv";
+inline constexpr char kTornado[] = "tornado.csv";
+inline constexpr char kMorris[] = "morris.csv";
+inline constexpr char kSobol[] = "sobol.csv";
+inline constexpr char kRegression[] = "regression.csv";
+// Every file a results directory can hold, results.csv first.
+inline constexpr std::array kFiles = {kResults, kStudyJson, kDesign, kSummary, kOat,
+                                      kTornado, kGrid,      kMorris, kSobol,   kRegression};
+
+// Column names, each shared by the files that have it.
+namespace col {
+inline constexpr char kRunId[] = "run_id";
+inline constexpr char kPointId[] = "point_id";
+inline constexpr char kSeed[] = "seed";
+inline constexpr char kScenario[] = "scenario";
+inline constexpr char kEstimator[] = "estimator";
+inline constexpr char kStatus[] = "status";
+inline constexpr char kConsistency[] = "consistency";
+inline constexpr char kWallMs[] = "wall_ms";
+inline constexpr char kReason[] = "reason";
+inline constexpr char kBlock[] = "block";
+inline constexpr char kRow[] = "row";
+inline constexpr char kStep[] = "step";
+inline constexpr char kMovedFactor[] = "moved_factor";
+inline constexpr char kTruthVariant[] = "truth_variant";
+inline constexpr char kContext[] = "context";
+inline constexpr char kFactor[] = "factor";
+inline constexpr char kLevel[] = "level";
+inline constexpr char kNRuns[] = "n_runs";
+inline constexpr char kNOk[] = "n_ok";
+inline constexpr char kNFailed[] = "n_failed";
+inline constexpr char kMetric[] = "metric";
+inline constexpr char kRank[] = "rank";
+inline constexpr char kNominalMean[] = "nominal_mean";
+inline constexpr char kMinMean[] = "min_mean";
+inline constexpr char kMaxMean[] = "max_mean";
+inline constexpr char kLevelAtMin[] = "level_at_min";
+inline constexpr char kLevelAtMax[] = "level_at_max";
+inline constexpr char kRange[] = "range";
+inline constexpr char kMu[] = "mu";
+inline constexpr char kMuStar[] = "mu_star";
+inline constexpr char kSigma[] = "sigma";
+inline constexpr char kMuStarConf[] = "mu_star_conf";
+inline constexpr char kNumEffects[] = "num_effects";
+inline constexpr char kEffectsDropped[] = "effects_dropped";
+inline constexpr char kS1[] = "S1";
+inline constexpr char kS1Conf[] = "S1_conf";
+inline constexpr char kS1Low[] = "S1_low";
+inline constexpr char kS1High[] = "S1_high";
+inline constexpr char kST[] = "ST";
+inline constexpr char kSTConf[] = "ST_conf";
+inline constexpr char kSTLow[] = "ST_low";
+inline constexpr char kSTHigh[] = "ST_high";
+inline constexpr char kNBase[] = "n_base";
+inline constexpr char kNUsed[] = "n_used";
+inline constexpr char kNDropped[] = "n_dropped";
+inline constexpr char kVariance[] = "variance";
+inline constexpr char kSrc[] = "SRC";
+inline constexpr char kSrcLow[] = "SRC_low";
+inline constexpr char kSrcHigh[] = "SRC_high";
+inline constexpr char kPrcc[] = "PRCC";
+inline constexpr char kPrccLow[] = "PRCC_low";
+inline constexpr char kPrccHigh[] = "PRCC_high";
+inline constexpr char kR2[] = "R2";
+inline constexpr char kR2Rank[] = "R2_rank";
+inline constexpr char kNPoints[] = "n_points";
+}  // namespace col
+
+// results.csv: these, the factor columns, the metrics, then kResultsTail.
+inline constexpr std::array kResultsLead = {col::kRunId,      col::kPointId,   col::kSeed,
+                                            col::kScenario,   col::kEstimator, col::kStatus,
+                                            col::kConsistency};
+inline constexpr std::array kResultsTail = {col::kWallMs, col::kReason};
+// design.csv: these, then the factor columns.
+inline constexpr std::array kDesignLead = {col::kPointId,     col::kBlock,       col::kRow,
+                                           col::kStep,        col::kMovedFactor, col::kScenario,
+                                           col::kTruthVariant};
+// summary.csv and grid.csv: these, the factor columns, kCounts, then the statistics.
+inline constexpr std::array kSummaryLead = {col::kPointId, col::kScenario, col::kEstimator};
+inline constexpr std::array kCounts = {col::kNRuns, col::kNOk, col::kNFailed};
+// oat.csv: these, kCounts, then the statistics.
+inline constexpr std::array kOatLead = {col::kContext, col::kFactor,   col::kLevel,
+                                        col::kPointId, col::kScenario, col::kEstimator};
+inline constexpr std::array kTornadoColumns = {col::kEstimator,  col::kMetric,  col::kContext,
+                                               col::kRank,       col::kFactor,  col::kNominalMean,
+                                               col::kMinMean,    col::kMaxMean, col::kLevelAtMin,
+                                               col::kLevelAtMax, col::kRange};
+inline constexpr std::array kMorrisColumns = {
+    col::kEstimator,  col::kMetric,     col::kFactor,        col::kMu, col::kMuStar, col::kSigma,
+    col::kMuStarConf, col::kNumEffects, col::kEffectsDropped};
+inline constexpr std::array kSobolColumns = {
+    col::kEstimator, col::kMetric, col::kFactor, col::kS1,       col::kS1Conf,
+    col::kS1Low,     col::kS1High, col::kST,     col::kSTConf,   col::kSTLow,
+    col::kSTHigh,    col::kNBase,  col::kNUsed,  col::kNDropped, col::kVariance};
+inline constexpr std::array kRegressionColumns = {
+    col::kEstimator, col::kMetric,  col::kScenario, col::kFactor,  col::kSrc,
+    col::kSrcLow,    col::kSrcHigh, col::kPrcc,     col::kPrccLow, col::kPrccHigh,
+    col::kR2,        col::kR2Rank,  col::kNPoints,  col::kNDropped};
+
+// The statistics columns of a metric: <metric>_mean, _sd, _ci_low, _ci_high.
+inline constexpr std::array kStatSuffixes = {"_mean", "_sd", "_ci_low", "_ci_high"};
+
+// "a,b,c" (the names need no CSV quoting).
+template <std::size_t N>
+std::string Join(const std::array<const char*, N>& names) {
+  std::string out;
+  for (const char* n : names) {
+    if (!out.empty()) out += ',';
+    out += n;
+  }
+  return out;
+}
+
+}  // namespace aerosens::study_files
