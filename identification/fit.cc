@@ -214,6 +214,186 @@ void CheckFreeParams(const Aircraft& prior, const FitOptions& options) {
 
 }  // namespace
 
+namespace {
+
+// The null directions of the information matrix `info` (n x n) scaled to unit diagonal: the
+// eigenvectors whose eigenvalue is below rank_tolerance times the largest. Eigenvalues first
+// (cheap); eigenvectors only when some are null.
+std::vector<Eigen::VectorXd> NullVectors(const Eigen::MatrixXd& info, double rank_tolerance) {
+  const Eigen::Index n = info.rows();
+  Eigen::VectorXd dscale(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    dscale(i) = info(i, i) > 0.0 ? 1.0 / std::sqrt(info(i, i)) : 1.0;
+  const Eigen::MatrixXd info_scaled = dscale.asDiagonal() * info * dscale.asDiagonal();
+  std::vector<Eigen::VectorXd> null_vectors;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(info_scaled, Eigen::EigenvaluesOnly);
+  const double lambda_max = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+  const double tol = rank_tolerance * lambda_max;
+  if (eig.eigenvalues().minCoeff() < tol) {
+    eig.compute(info_scaled, Eigen::ComputeEigenvectors);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (eig.eigenvalues()(i) < tol) null_vectors.push_back(eig.eigenvectors().col(i));
+    }
+  }
+  return null_vectors;
+}
+
+// The null directions expressed on the reported quantities `q` (in the layout's order; a wind
+// component collects its knots' shares).
+std::vector<NullDirection> NullDirectionsOf(const std::vector<Eigen::VectorXd>& null_vectors,
+                                            const ResidualLayout& layout,
+                                            const std::vector<EstimatedQuantity>& q,
+                                            std::size_t num_knots) {
+  std::vector<NullDirection> null_dirs;
+  for (const Eigen::VectorXd& v : null_vectors) {
+    NullDirection dir;
+    const auto share = [&](int column) { return v(column) * v(column); };
+    for (std::size_t i = 0; i < layout.free_params.size(); ++i)
+      dir.emplace_back(q[i].name, share(layout.CoefficientColumn(i)));
+    std::size_t qi = layout.free_params.size();
+    for (int i = 0; i < 3; ++i) {
+      if (layout.accel_axes[static_cast<std::size_t>(i)])
+        dir.emplace_back(q[qi++].name, share(layout.AccelBiasColumn(i)));
+    }
+    if (layout.airspeed_scale) dir.emplace_back(q[qi++].name, share(layout.AirspeedScaleColumn()));
+    if (num_knots > 0) {
+      for (int axis = 0; axis < 3; ++axis) {
+        double s = 0.0;
+        for (std::size_t j = 0; j < num_knots; ++j) {
+          const double x = v(layout.WindColumn(j, axis));
+          s += x * x;
+        }
+        dir.emplace_back(q[qi + static_cast<std::size_t>(axis)].name, s);
+      }
+    }
+    null_dirs.push_back(dir);
+  }
+  return null_dirs;
+}
+
+// Validation: the coefficients and biases frozen at the fit's, the wind of the held-out window
+// re-fitted; fills the validation series and channel statistics of *res.
+void Validate(const FitData& validation, const ResidualLayout& layout, const FitProblem& fp,
+              const FitOptions& options, std::ostream* progress, FitResult* res) {
+  if (validation.samples.size() < 10) {
+    res->warnings.push_back("validation skipped: only " +
+                            std::to_string(validation.samples.size()) + " held-out samples");
+  } else {
+    ResidualLayout vl = layout;
+    vl.free_params.clear();
+    vl.accel_axes = {false, false, false};
+    vl.airspeed_scale = false;
+    vl.fixed_accel_bias = fp.accel_bias();
+    vl.fixed_airspeed_scale = fp.airspeed_scale();
+    res->validation_samples = validation.samples.size();
+    if (vl.wind_knots == 0) {
+      WindKnots fixed;
+      fixed.fixed_ned = options.wind.fixed_ned;
+      res->validation_wind = fixed;
+    } else {
+      FitOptions vo = options;
+      vo.free_params.clear();
+      FitProblem vp(validation, res->fitted, vo, res->channels, vl, &res->warnings);
+      const ceres::Solver::Summary vs = vp.Solve(progress, "validation (wind only):");
+      CheckSolve(vs, "the validation wind re-fit");
+      res->validation_wind = vp.wind();
+    }
+    res->validation_series = EvaluateSeries(validation, res->fitted, res->validation_wind,
+                                            fp.accel_bias(), fp.airspeed_scale());
+    res->validation_stats = ComputeChannelStats(res->validation_series, res->channels);
+  }
+}
+
+// The reported quantities (the free coefficients, the estimated biases, the mean wind over the fit
+// samples), each with its row of A over the n unknowns (quantity = A x, columns in the layout's
+// order). Also keeps the true wind at the fit samples in res->truth_wind_fit when the data have it.
+void ReportedQuantities(const FitProblem& fp, const ResidualLayout& layout, const FitData& fit,
+                        const Aircraft& prior, const Aircraft* truth, const FitOptions& options,
+                        int n, FitResult* res, std::vector<EstimatedQuantity>* q,
+                        std::vector<Eigen::VectorXd>* rows) {
+  for (std::size_t i = 0; i < layout.free_params.size(); ++i) {
+    const int p = layout.free_params[i];
+    EstimatedQuantity e;
+    e.name = ParamName(p);
+    e.unit = ParamUnit(p);
+    e.prior = prior.params[p];
+    e.estimate = fp.coeffs()[i];
+    if (truth != nullptr) e.truth = truth->params[p];
+    const Bound b = EffectiveBound(options, p);
+    e.at_bound = (std::isfinite(b.lower) &&
+                  std::abs(e.estimate - b.lower) <= 1e-9 * std::max(1.0, std::abs(b.lower))) ||
+                 (std::isfinite(b.upper) &&
+                  std::abs(e.estimate - b.upper) <= 1e-9 * std::max(1.0, std::abs(b.upper)));
+    q->push_back(e);
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
+    a(layout.CoefficientColumn(i)) = 1.0;
+    rows->push_back(a);
+  }
+  const char* axis_names[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    if (!layout.accel_axes[static_cast<std::size_t>(i)]) continue;
+    EstimatedQuantity e;
+    e.name = std::string("accel_bias_") + axis_names[i];
+    e.unit = "m/s^2";
+    e.prior = 0.0;
+    e.estimate = fp.accel_bias()(i);
+    q->push_back(e);
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
+    a(layout.AccelBiasColumn(i)) = 1.0;
+    rows->push_back(a);
+  }
+  if (layout.airspeed_scale) {
+    EstimatedQuantity e;
+    e.name = "airspeed_scale";
+    e.unit = "-";
+    e.prior = 1.0;
+    e.estimate = fp.airspeed_scale();
+    q->push_back(e);
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
+    a(layout.AirspeedScaleColumn()) = 1.0;
+    rows->push_back(a);
+  }
+  const std::size_t num_knots = res->wind.wind_ned.size();
+  if (num_knots > 0) {
+    // Mean wind over the fit samples = sum_j c_j W_j with c_j the mean interpolation weight.
+    std::vector<double> c(num_knots, 0.0);
+    for (const FitSample& s : fit.samples) {
+      std::size_t j = 0;
+      double w = 0.0;
+      res->wind.Locate(s.t_s, &j, &w);
+      c[j] += 1.0 - w;
+      if (j + 1 < num_knots) c[j + 1] += w;
+    }
+    for (double& v : c) v /= static_cast<double>(fit.samples.size());
+    Vec3d truth_mean = Vec3d::Constant(kNaN);
+    if (fit.truth_wind_ned.size() == fit.samples.size()) {
+      truth_mean.setZero();
+      for (const Vec3d& w : fit.truth_wind_ned) truth_mean += w;
+      truth_mean /= static_cast<double>(fit.truth_wind_ned.size());
+      res->truth_wind_fit = fit.truth_wind_ned;
+    }
+    const Vec3d mean_fit = [&] {
+      Vec3d s = Vec3d::Zero();
+      for (std::size_t j = 0; j < num_knots; ++j) s += c[j] * res->wind.wind_ned[j];
+      return s;
+    }();
+    const char* wind_names[3] = {"wind_n", "wind_e", "wind_d"};
+    for (int axis = 0; axis < 3; ++axis) {
+      EstimatedQuantity e;
+      e.name = wind_names[axis];
+      e.unit = "m/s";
+      e.estimate = mean_fit(axis);
+      e.truth = truth_mean(axis);
+      q->push_back(e);
+      Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
+      for (std::size_t j = 0; j < num_knots; ++j) a(layout.WindColumn(j, axis)) = c[j];
+      rows->push_back(a);
+    }
+  }
+}
+
+}  // namespace
+
 FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, const Aircraft& prior,
                               const FitOptions& options, const Aircraft* truth,
                               std::ostream* progress) {
@@ -285,23 +465,8 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
   res.residual_variance = ss_samples / dof;
 
   // Rank of the information matrix scaled to unit diagonal, and its null directions.
-  const Eigen::MatrixXd info = Eigen::MatrixXd(jac.transpose() * jac);
-  Eigen::VectorXd dscale(n);
-  for (int i = 0; i < n; ++i) dscale(i) = info(i, i) > 0.0 ? 1.0 / std::sqrt(info(i, i)) : 1.0;
-  const Eigen::MatrixXd info_scaled = dscale.asDiagonal() * info * dscale.asDiagonal();
-  // Eigenvalues first (cheap); eigenvectors only when some are null.
-  std::vector<Eigen::VectorXd> null_vectors;
-  {
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(info_scaled, Eigen::EigenvaluesOnly);
-    const double lambda_max = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
-    const double tol = options.identifiability.rank_tolerance * lambda_max;
-    if (eig.eigenvalues().minCoeff() < tol) {
-      eig.compute(info_scaled, Eigen::ComputeEigenvectors);
-      for (int i = 0; i < n; ++i) {
-        if (eig.eigenvalues()(i) < tol) null_vectors.push_back(eig.eigenvectors().col(i));
-      }
-    }
-  }
+  const std::vector<Eigen::VectorXd> null_vectors =
+      NullVectors(Eigen::MatrixXd(jac.transpose() * jac), options.identifiability.rank_tolerance);
   res.rank = n - static_cast<int>(null_vectors.size());
 
   const CovarianceOutcome cov = CeresCovariance(&fp, options);
@@ -311,87 +476,7 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
   // Reported quantities as rows of A over the unknowns.
   std::vector<EstimatedQuantity> q;
   std::vector<Eigen::VectorXd> rows;
-  int col = 0;
-  for (std::size_t i = 0; i < layout.free_params.size(); ++i, ++col) {
-    const int p = layout.free_params[i];
-    EstimatedQuantity e;
-    e.name = ParamName(p);
-    e.unit = ParamUnit(p);
-    e.prior = prior.params[p];
-    e.estimate = fp.coeffs()[i];
-    if (truth != nullptr) e.truth = truth->params[p];
-    const Bound b = EffectiveBound(options, p);
-    e.at_bound = (std::isfinite(b.lower) &&
-                  std::abs(e.estimate - b.lower) <= 1e-9 * std::max(1.0, std::abs(b.lower))) ||
-                 (std::isfinite(b.upper) &&
-                  std::abs(e.estimate - b.upper) <= 1e-9 * std::max(1.0, std::abs(b.upper)));
-    q.push_back(e);
-    Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
-    a(col) = 1.0;
-    rows.push_back(a);
-  }
-  const char* axis_names[3] = {"x", "y", "z"};
-  for (int i = 0; i < 3; ++i) {
-    if (!layout.accel_axes[static_cast<std::size_t>(i)]) continue;
-    EstimatedQuantity e;
-    e.name = std::string("accel_bias_") + axis_names[i];
-    e.unit = "m/s^2";
-    e.prior = 0.0;
-    e.estimate = fp.accel_bias()(i);
-    q.push_back(e);
-    Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
-    a(col++) = 1.0;
-    rows.push_back(a);
-  }
-  if (layout.airspeed_scale) {
-    EstimatedQuantity e;
-    e.name = "airspeed_scale";
-    e.unit = "-";
-    e.prior = 1.0;
-    e.estimate = fp.airspeed_scale();
-    q.push_back(e);
-    Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
-    a(col++) = 1.0;
-    rows.push_back(a);
-  }
-  const std::size_t num_knots = res.wind.wind_ned.size();
-  if (num_knots > 0) {
-    // Mean wind over the fit samples = sum_j c_j W_j with c_j the mean interpolation weight.
-    std::vector<double> c(num_knots, 0.0);
-    for (const FitSample& s : fit.samples) {
-      std::size_t j = 0;
-      double w = 0.0;
-      res.wind.Locate(s.t_s, &j, &w);
-      c[j] += 1.0 - w;
-      if (j + 1 < num_knots) c[j + 1] += w;
-    }
-    for (double& v : c) v /= static_cast<double>(fit.samples.size());
-    Vec3d truth_mean = Vec3d::Constant(kNaN);
-    if (fit.truth_wind_ned.size() == fit.samples.size()) {
-      truth_mean.setZero();
-      for (const Vec3d& w : fit.truth_wind_ned) truth_mean += w;
-      truth_mean /= static_cast<double>(fit.truth_wind_ned.size());
-      res.truth_wind_fit = fit.truth_wind_ned;
-    }
-    const Vec3d mean_fit = [&] {
-      Vec3d s = Vec3d::Zero();
-      for (std::size_t j = 0; j < num_knots; ++j) s += c[j] * res.wind.wind_ned[j];
-      return s;
-    }();
-    const char* wind_names[3] = {"wind_n", "wind_e", "wind_d"};
-    for (int axis = 0; axis < 3; ++axis) {
-      EstimatedQuantity e;
-      e.name = wind_names[axis];
-      e.unit = "m/s";
-      e.estimate = mean_fit(axis);
-      e.truth = truth_mean(axis);
-      q.push_back(e);
-      Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
-      for (std::size_t j = 0; j < num_knots; ++j)
-        a(fp.first_wind_column() + 3 * static_cast<int>(j) + axis) = c[j];
-      rows.push_back(a);
-    }
-  }
+  ReportedQuantities(fp, layout, fit, prior, truth, options, n, &res, &q, &rows);
   const Eigen::Index nq = static_cast<Eigen::Index>(q.size());
   Eigen::MatrixXd amat(nq, n);
   for (Eigen::Index i = 0; i < nq; ++i) amat.row(i) = rows[static_cast<std::size_t>(i)].transpose();
@@ -419,36 +504,8 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
     }
   }
 
-  // Null directions on the reported quantities (a wind component collects its knots).
-  std::vector<NullDirection> null_dirs;
-  for (const Eigen::VectorXd& v : null_vectors) {
-    NullDirection dir;
-    int c0 = 0;
-    for (std::size_t i = 0; i < layout.free_params.size(); ++i)
-      dir.emplace_back(q[i].name, v(c0 + static_cast<int>(i)) * v(c0 + static_cast<int>(i)));
-    c0 += static_cast<int>(layout.free_params.size());
-    std::size_t qi = layout.free_params.size();
-    for (int i = 0; i < 3; ++i) {
-      if (!layout.accel_axes[static_cast<std::size_t>(i)]) continue;
-      dir.emplace_back(q[qi++].name, v(c0) * v(c0));
-      ++c0;
-    }
-    if (layout.airspeed_scale) {
-      dir.emplace_back(q[qi++].name, v(c0) * v(c0));
-      ++c0;
-    }
-    if (num_knots > 0) {
-      for (int axis = 0; axis < 3; ++axis) {
-        double s = 0.0;
-        for (std::size_t j = 0; j < num_knots; ++j) {
-          const double x = v(fp.first_wind_column() + 3 * static_cast<int>(j) + axis);
-          s += x * x;
-        }
-        dir.emplace_back(q[qi + static_cast<std::size_t>(axis)].name, s);
-      }
-    }
-    null_dirs.push_back(dir);
-  }
+  const std::vector<NullDirection> null_dirs =
+      NullDirectionsOf(null_vectors, layout, q, res.wind.wind_ned.size());
   res.issues = AnalyzeIdentifiability(&q, res.correlation, null_dirs, options.identifiability);
   for (auto& issue : ExcitationIssues(fit, options, &q)) res.issues.push_back(issue);
   res.quantities = q;
@@ -456,36 +513,8 @@ FitResult FitAerodynamicModel(const FitData& fit, const FitData* validation, con
   res.fit_series = EvaluateSeries(fit, res.fitted, res.wind, fp.accel_bias(), fp.airspeed_scale());
   res.fit_stats = ComputeChannelStats(res.fit_series, res.channels);
 
-  // Validation: coefficients and biases frozen, the wind of the held-out window re-fitted.
-  if (validation != nullptr && !validation->samples.empty()) {
-    if (validation->samples.size() < 10) {
-      res.warnings.push_back("validation skipped: only " +
-                             std::to_string(validation->samples.size()) + " held-out samples");
-    } else {
-      ResidualLayout vl = layout;
-      vl.free_params.clear();
-      vl.accel_axes = {false, false, false};
-      vl.airspeed_scale = false;
-      vl.fixed_accel_bias = fp.accel_bias();
-      vl.fixed_airspeed_scale = fp.airspeed_scale();
-      res.validation_samples = validation->samples.size();
-      if (vl.wind_knots == 0) {
-        WindKnots fixed;
-        fixed.fixed_ned = options.wind.fixed_ned;
-        res.validation_wind = fixed;
-      } else {
-        FitOptions vo = options;
-        vo.free_params.clear();
-        FitProblem vp(*validation, res.fitted, vo, res.channels, vl, &res.warnings);
-        const ceres::Solver::Summary vs = vp.Solve(progress, "validation (wind only):");
-        CheckSolve(vs, "the validation wind re-fit");
-        res.validation_wind = vp.wind();
-      }
-      res.validation_series = EvaluateSeries(*validation, res.fitted, res.validation_wind,
-                                             fp.accel_bias(), fp.airspeed_scale());
-      res.validation_stats = ComputeChannelStats(res.validation_series, res.channels);
-    }
-  }
+  if (validation != nullptr && !validation->samples.empty())
+    Validate(*validation, layout, fp, options, progress, &res);
   return res;
 }
 

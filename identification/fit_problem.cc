@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -231,8 +232,10 @@ void FitProblem::Build() {
     blocks_.push_back(&scale_);
     block_sizes_.push_back(1);
   }
-  wind_column_ = 0;
-  for (int s : block_sizes_) wind_column_ += s;
+  int columns = 0;
+  for (int s : block_sizes_) columns += s;
+  if (columns != layout_.FirstWindColumn())
+    throw std::logic_error("fit problem: parameter blocks out of the layout's column order");
   for (std::size_t j = 0; j < wind_.wind_ned.size(); ++j) {
     double* w = &wind_storage_[3 * j];
     pb.AddParameterBlock(w, 3);

@@ -40,7 +40,7 @@ class FitProblem {
   const WindKnots& wind() const { return wind_; }
   const ResidualLayout& layout() const { return layout_; }
   ceres::Problem& problem() { return *problem_; }
-  // Parameter blocks in the global unknown order: coefficients, bias axes, airspeed scale, knots.
+  // Parameter blocks in the unknowns' column order (ResidualLayout::FirstWindColumn and the rest).
   const std::vector<double*>& blocks() const { return blocks_; }
   const std::vector<int>& block_sizes() const { return block_sizes_; }
   int num_unknowns() const {
@@ -48,7 +48,6 @@ class FitProblem {
     for (int s : block_sizes_) n += s;
     return n;
   }
-  int first_wind_column() const { return wind_column_; }
   const std::vector<ceres::ResidualBlockId>& sample_blocks() const { return sample_blocks_; }
   const std::vector<ceres::ResidualBlockId>& all_blocks() const { return all_residual_blocks_; }
 
@@ -85,7 +84,6 @@ class FitProblem {
   std::vector<double> wind_storage_;
   std::vector<double*> blocks_;
   std::vector<int> block_sizes_;
-  int wind_column_ = 0;
   std::vector<ceres::ResidualBlockId> sample_blocks_;
   std::vector<ceres::ResidualBlockId> all_residual_blocks_;
 };

@@ -197,81 +197,82 @@ std::string FittedAircraftHeader(const FitResult& r, const FitReportContext& c) 
   return o.str();
 }
 
-void WriteFitReport(const FitResult& r, const FitReportContext& c, const std::filesystem::path& dir,
-                    bool plots, std::vector<std::string>* notes) {
+namespace {
+
+// The plots of fit_plots/ (data, gnuplot scripts, PNGs): residuals, measured against model
+// outputs, validation residuals, fitted against true wind. *figures receives (title, path relative
+// to `dir`) of each PNG drawn, *notes why one was not.
+void WriteFitPlots(const FitResult& r, const std::filesystem::path& dir,
+                   std::vector<std::pair<std::string, std::string>>* figures,
+                   std::vector<std::string>* notes) {
   std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec)
-    throw JobError("cannot create the report directory '" + dir.string() + "': " + ec.message());
-  std::vector<std::string> plot_notes;
-  std::vector<std::pair<std::string, std::string>> figures;  // (title, relative path)
-  if (plots) {
-    const std::filesystem::path pd = dir / "fit_plots";
-    std::filesystem::create_directories(pd, ec);
-    if (ec) throw JobError("cannot create '" + pd.string() + "': " + ec.message());
-    WriteText(pd / "fit_series.dat", SeriesData(r.fit_series, r.channels));
-    WriteText(pd / "residuals.gp",
-              ResidualScript((pd / "fit_series.dat").string(), (pd / "residuals.png").string(),
-                             r.channels, "fit residuals (model - measured)"));
-    WriteText(pd / "measured_vs_model.gp",
-              OverlayScript((pd / "fit_series.dat").string(),
-                            (pd / "measured_vs_model.png").string(), r.channels));
-    std::vector<std::pair<std::filesystem::path, std::pair<std::string, std::string>>> jobs = {
-        {pd / "residuals.gp", {"Fit residuals (model minus measured)", "fit_plots/residuals.png"}},
-        {pd / "measured_vs_model.gp",
-         {"Measured and model outputs", "fit_plots/measured_vs_model.png"}}};
-    if (!r.validation_series.t_s.empty()) {
-      WriteText(pd / "validation_series.dat", SeriesData(r.validation_series, r.channels));
-      WriteText(pd / "validation_residuals.gp",
-                ResidualScript((pd / "validation_series.dat").string(),
-                               (pd / "validation_residuals.png").string(), r.channels,
-                               "validation residuals (coefficients frozen, wind re-fitted)"));
-      jobs.push_back({pd / "validation_residuals.gp",
-                      {"Validation residuals", "fit_plots/validation_residuals.png"}});
+  const std::filesystem::path pd = dir / "fit_plots";
+  std::filesystem::create_directories(pd, ec);
+  if (ec) throw JobError("cannot create '" + pd.string() + "': " + ec.message());
+  WriteText(pd / "fit_series.dat", SeriesData(r.fit_series, r.channels));
+  WriteText(pd / "residuals.gp",
+            ResidualScript((pd / "fit_series.dat").string(), (pd / "residuals.png").string(),
+                           r.channels, "fit residuals (model - measured)"));
+  WriteText(pd / "measured_vs_model.gp",
+            OverlayScript((pd / "fit_series.dat").string(), (pd / "measured_vs_model.png").string(),
+                          r.channels));
+  std::vector<std::pair<std::filesystem::path, std::pair<std::string, std::string>>> jobs = {
+      {pd / "residuals.gp", {"Fit residuals (model minus measured)", "fit_plots/residuals.png"}},
+      {pd / "measured_vs_model.gp",
+       {"Measured and model outputs", "fit_plots/measured_vs_model.png"}}};
+  if (!r.validation_series.t_s.empty()) {
+    WriteText(pd / "validation_series.dat", SeriesData(r.validation_series, r.channels));
+    WriteText(pd / "validation_residuals.gp",
+              ResidualScript((pd / "validation_series.dat").string(),
+                             (pd / "validation_residuals.png").string(), r.channels,
+                             "validation residuals (coefficients frozen, wind re-fitted)"));
+    jobs.push_back({pd / "validation_residuals.gp",
+                    {"Validation residuals", "fit_plots/validation_residuals.png"}});
+  }
+  if (!r.wind.wind_ned.empty()) {
+    std::string d = "# t_s wind_n wind_e wind_d true_n true_e true_d\n";
+    const bool truth = r.truth_wind_fit.size() == r.fit_series.t_s.size();
+    for (std::size_t i = 0; i < r.fit_series.t_s.size(); i += 5) {
+      const double t = r.fit_series.t_s[i];
+      const Vec3d w = r.wind.At(t);
+      d += FormatDouble(t) + " " + FormatDouble(w(0)) + " " + FormatDouble(w(1)) + " " +
+           FormatDouble(w(2));
+      if (truth) {
+        d += " " + FormatDouble(r.truth_wind_fit[i](0)) + " " +
+             FormatDouble(r.truth_wind_fit[i](1)) + " " + FormatDouble(r.truth_wind_fit[i](2));
+      }
+      d += "\n";
     }
-    if (!r.wind.wind_ned.empty()) {
-      std::string d = "# t_s wind_n wind_e wind_d true_n true_e true_d\n";
-      const bool truth = r.truth_wind_fit.size() == r.fit_series.t_s.size();
-      for (std::size_t i = 0; i < r.fit_series.t_s.size(); i += 5) {
-        const double t = r.fit_series.t_s[i];
-        const Vec3d w = r.wind.At(t);
-        d += FormatDouble(t) + " " + FormatDouble(w(0)) + " " + FormatDouble(w(1)) + " " +
-             FormatDouble(w(2));
-        if (truth) {
-          d += " " + FormatDouble(r.truth_wind_fit[i](0)) + " " +
-               FormatDouble(r.truth_wind_fit[i](1)) + " " + FormatDouble(r.truth_wind_fit[i](2));
-        }
-        d += "\n";
-      }
-      WriteText(pd / "wind.dat", d);
-      std::ostringstream g;
-      g << "set terminal pngcairo size 1100,700 font 'Sans,9'\nset output '"
-        << (pd / "wind.png").string() << "'\n";
-      g << "set multiplot layout 3,1 title 'fitted wind (blue)"
-        << (truth ? " and true wind (grey)" : "") << "'\nset grid\nset key off\nset lmargin 12\n";
-      const char* names[3] = {"wind north [m/s]", "wind east [m/s]", "wind down [m/s]"};
-      for (int i = 0; i < 3; ++i) {
-        g << "set ylabel '" << names[i] << "'\n"
-          << (i == 2 ? "set xlabel 't [s]'\n" : "unset xlabel\n") << "plot '"
-          << (pd / "wind.dat").string() << "'";
-        if (truth) g << " using 1:" << 5 + i << " with lines lc rgb '#aaaaaa', ''";
-        g << " using 1:" << 2 + i << " with lines lw 2 lc rgb '#1f77b4'\n";
-      }
-      g << "unset multiplot\n";
-      WriteText(pd / "wind.gp", g.str());
-      jobs.push_back({pd / "wind.gp", {"Wind", "fit_plots/wind.png"}});
+    WriteText(pd / "wind.dat", d);
+    std::ostringstream g;
+    g << "set terminal pngcairo size 1100,700 font 'Sans,9'\nset output '"
+      << (pd / "wind.png").string() << "'\n";
+    g << "set multiplot layout 3,1 title 'fitted wind (blue)"
+      << (truth ? " and true wind (grey)" : "") << "'\nset grid\nset key off\nset lmargin 12\n";
+    const char* names[3] = {"wind north [m/s]", "wind east [m/s]", "wind down [m/s]"};
+    for (int i = 0; i < 3; ++i) {
+      g << "set ylabel '" << names[i] << "'\n"
+        << (i == 2 ? "set xlabel 't [s]'\n" : "unset xlabel\n") << "plot '"
+        << (pd / "wind.dat").string() << "'";
+      if (truth) g << " using 1:" << 5 + i << " with lines lc rgb '#aaaaaa', ''";
+      g << " using 1:" << 2 + i << " with lines lw 2 lc rgb '#1f77b4'\n";
     }
-    for (const auto& [script, fig] : jobs) {
-      const std::string note = RunGnuplot(script);
-      if (note.empty()) {
-        figures.push_back(fig);
-      } else {
-        plot_notes.push_back(note);
-      }
+    g << "unset multiplot\n";
+    WriteText(pd / "wind.gp", g.str());
+    jobs.push_back({pd / "wind.gp", {"Wind", "fit_plots/wind.png"}});
+  }
+  for (const auto& [script, fig] : jobs) {
+    const std::string note = RunGnuplot(script);
+    if (note.empty()) {
+      figures->push_back(fig);
+    } else {
+      notes->push_back(note);
     }
   }
+}
 
-  std::ostringstream md;
+// The title, provenance and run summary table.
+void SummarySection(const FitResult& r, const FitReportContext& c, std::ostream& md) {
   md << "# Aerodynamic fit report\n\n";
   md << "Produced by aerosens " << Version() << " (" << GitRevision() << ")"
      << (c.command.empty() ? "" : " with `" + c.command + "`") << ".\n\n";
@@ -313,7 +314,10 @@ void WriteFitReport(const FitResult& r, const FitReportContext& c, const std::fi
      << F("%.6g", r.initial_cost) << " -> " << F("%.6g", r.final_cost) << " |\n";
   md << "| covariance | ceres::Covariance " << r.covariance_method
      << "; residual variance s^2 = " << F("%.4g", r.residual_variance) << " |\n\n";
+}
 
+// The estimates with their standard errors, truth and status.
+void EstimatesSection(const FitResult& r, std::ostream& md) {
   md << "## Estimates\n\n";
   md << "Standard errors: `std. error` is the reported one (corrected for coloured residuals when "
         "enabled), `white` assumes white "
@@ -328,6 +332,10 @@ void WriteFitReport(const FitResult& r, const FitReportContext& c, const std::fi
        << F("%.3g", q.std_error_white) << " | " << F("%.3g", q.std_error_crb) << " | "
        << F("%.6g", q.truth) << " | " << F("%+.2f", Sigmas(q)) << " | " << Status(q) << " |\n";
   }
+}
+
+// The identifiability findings, or that every quantity is determined.
+void IdentifiabilitySection(const FitResult& r, std::ostream& md) {
   md << "\n## Identifiability\n\n";
   if (r.issues.empty()) {
     md << "Every estimated quantity is determined by the data: no rank deficiency, no "
@@ -343,6 +351,10 @@ void WriteFitReport(const FitResult& r, const FitReportContext& c, const std::fi
          << i.advice << " |\n";
     }
   }
+}
+
+// The correlation matrix of the estimates.
+void CorrelationSection(const FitResult& r, std::ostream& md) {
   md << "\n## Correlation matrix\n\n|   |";
   for (const auto& q : r.quantities) md << " " << q.name << " |";
   md << "\n|---|";
@@ -357,6 +369,10 @@ void WriteFitReport(const FitResult& r, const FitReportContext& c, const std::fi
     }
     md << "\n";
   }
+}
+
+// R^2, Theil's U and the RMS residual of each channel on the fit and validation data.
+void FitQualitySection(const FitResult& r, std::ostream& md) {
   md << "\n## Fit quality\n\nR^2 = 1 - SS_res / SS_tot; Theil's U = rms(model - measured) / "
         "(rms(model) + rms(measured)) (0 perfect, 1 "
         "no skill). Validation: the held-out end of the log with the coefficients and biases "
@@ -374,6 +390,10 @@ void WriteFitReport(const FitResult& r, const FitReportContext& c, const std::fi
        << (v ? F("%.4f", v->r_squared) : "-") << " | " << (v ? F("%.4f", v->theil_u) : "-")
        << " |\n";
   }
+}
+
+// The fitted wind knots (when there are 2 to 60 of them).
+void WindKnotsSection(const FitResult& r, std::ostream& md) {
   if (r.wind.wind_ned.size() > 1 && r.wind.wind_ned.size() <= 60) {
     md << "\n## Wind knots\n\n| t [s] | north [m/s] | east [m/s] | down [m/s] "
           "|\n|---|---|---|---|\n";
@@ -382,6 +402,27 @@ void WriteFitReport(const FitResult& r, const FitReportContext& c, const std::fi
          << F("%.3f", r.wind.wind_ned[j](1)) << " | " << F("%.3f", r.wind.wind_ned[j](2)) << " |\n";
     }
   }
+}
+
+}  // namespace
+
+void WriteFitReport(const FitResult& r, const FitReportContext& c, const std::filesystem::path& dir,
+                    bool plots, std::vector<std::string>* notes) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec)
+    throw JobError("cannot create the report directory '" + dir.string() + "': " + ec.message());
+  std::vector<std::string> plot_notes;
+  std::vector<std::pair<std::string, std::string>> figures;  // (title, relative path)
+  if (plots) WriteFitPlots(r, dir, &figures, &plot_notes);
+
+  std::ostringstream md;
+  SummarySection(r, c, md);
+  EstimatesSection(r, md);
+  IdentifiabilitySection(r, md);
+  CorrelationSection(r, md);
+  FitQualitySection(r, md);
+  WindKnotsSection(r, md);
   if (!figures.empty() || !plot_notes.empty()) {
     md << "\n## Plots\n\n";
     for (const auto& [title, path] : figures)

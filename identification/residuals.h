@@ -104,6 +104,29 @@ struct ResidualLayout {
   Vec3d fixed_wind_ned = Vec3d::Zero();    // m/s, the wind when wind_knots == 0
   Vec3d fixed_accel_bias = Vec3d::Zero();  // m/s^2, on the axes not estimated
   double fixed_airspeed_scale = 1.0;       // when airspeed_scale is not estimated
+
+  // The columns of the unknowns, in the one order that the problem's parameter blocks
+  // (fit_problem.cc), the reported quantities and their covariance rows (fit.cc) follow: the free
+  // coefficients, the estimated accelerometer-bias axes (x, y, z), the airspeed scale, then three
+  // per wind knot (north, east, down).
+  int CoefficientColumn(std::size_t i) const { return static_cast<int>(i); }
+  // -1 when the axis (0 = x) is not estimated.
+  int AccelBiasColumn(int axis) const {
+    if (!accel_axes[static_cast<std::size_t>(axis)]) return -1;
+    int c = static_cast<int>(free_params.size());
+    for (int a = 0; a < axis; ++a) c += accel_axes[static_cast<std::size_t>(a)] ? 1 : 0;
+    return c;
+  }
+  // -1 when the scale is not estimated.
+  int AirspeedScaleColumn() const { return airspeed_scale ? FirstWindColumn() - 1 : -1; }
+  int FirstWindColumn() const {
+    int c = static_cast<int>(free_params.size()) + (airspeed_scale ? 1 : 0);
+    for (bool a : accel_axes) c += a ? 1 : 0;
+    return c;
+  }
+  int WindColumn(std::size_t knot, int axis) const {
+    return FirstWindColumn() + 3 * static_cast<int>(knot) + axis;
+  }
 };
 
 // One sample's residual vector (the active channels in FitChannel order).

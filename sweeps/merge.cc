@@ -206,6 +206,97 @@ std::string ShardName(int index, int count) {
   return std::to_string(index) + "/" + std::to_string(count);
 }
 
+// study.json of the merged study: the first shard's, made whole (status complete, no shard
+// identity, the earliest start and latest end, summed counts and timing, per-shard provenance).
+std::string MergedStudyJson(const std::vector<Shard>& shards,
+                            const std::map<int, std::size_t>& by_index,
+                            const std::map<int, std::uint64_t>& expected, std::uint64_t num_runs,
+                            const MergeSummary& summary) {
+  const Shard& first = shards.front();
+  const int count = first.count;
+  std::string start_time, end_time;
+  double wall_max = 0, wall_sum = 0, sim_s = 0, eval_s = 0;
+  std::uint64_t simulations = 0, resumed = 0, executed = 0;
+  for (const Shard& s : shards) {
+    const std::string st = s.json["start_time"].as<std::string>("");
+    const std::string et = s.json["end_time"].IsScalar() ? s.json["end_time"].Scalar() : "";
+    if (!st.empty() && (start_time.empty() || st < start_time)) start_time = st;
+    if (et > end_time) end_time = et;
+    const YAML::Node t = s.json["timing"];
+    if (t && t.IsMap()) {
+      const double w = t["wall_s"].as<double>(0);
+      wall_max = std::max(wall_max, w);
+      wall_sum += w;
+      sim_s += t["simulate_thread_s"].as<double>(0);
+      eval_s += t["evaluate_thread_s"].as<double>(0);
+      simulations += t["simulations"].as<std::uint64_t>(0);
+    }
+    resumed += Child(s.json, "counts", "runs_resumed").as<std::uint64_t>(0);
+    executed += Child(s.json, "counts", "runs_executed").as<std::uint64_t>(0);
+  }
+  JsonWriter j;
+  j.BeginObject();
+  for (const auto& kv : first.json) {
+    const std::string key = kv.first.Scalar();
+    if (key == "shard" || key == "missing_runs" || key == "interruption" || key == "mpi") continue;
+    j.Key(key);
+    if (key == "status") {
+      j.Value("complete");
+    } else if (key == "identity") {
+      j.BeginObject();
+      for (const auto& id : kv.second) {
+        if (id.first.Scalar() != "shard") j.Field(id.first.Scalar(), id.second.Scalar());
+      }
+      j.EndObject();
+    } else if (key == "start_time") {
+      j.Value(start_time);
+    } else if (key == "end_time") {
+      j.Value(end_time);
+    } else if (key == "counts") {
+      j.BeginObject();
+      j.Field("runs_total", num_runs);
+      j.Field("runs_done", num_runs);
+      j.Field("runs_failed", summary.runs_failed);
+      j.Field("rows_failed", summary.rows_failed);
+      j.Field("runs_resumed", resumed);
+      j.Field("runs_executed", executed);
+      j.EndObject();
+    } else if (key == "timing") {
+      j.BeginObject();
+      j.Field("wall_s", wall_max);
+      j.Field("simulate_thread_s", sim_s);
+      j.Field("evaluate_thread_s", eval_s);
+      j.Field("simulations", simulations);
+      j.Field("shards_wall_s_sum", wall_sum);
+      j.EndObject();
+    } else {
+      EmitJson(kv.second, &j);
+    }
+  }
+  j.Key("merged_from").BeginObject();
+  j.Field("shards", count);
+  j.Field("assignment", "round-robin over truth-flight groups");
+  j.Key("per_shard").BeginArray();
+  for (const auto& [k, si] : by_index) {
+    const Shard& s = shards[si];
+    j.BeginObject();
+    j.Field("shard", ShardName(k, count));
+    j.Field("dir", fs::absolute(s.dir).lexically_normal().string());
+    j.Field("runs", expected.at(k));
+    j.Field("host", s.json["host"].as<std::string>(""));
+    j.Field("threads", s.json["threads"].as<int>(0));
+    j.Field("start_time", s.json["start_time"].as<std::string>(""));
+    j.Field("end_time", s.json["end_time"].IsScalar() ? s.json["end_time"].Scalar() : "");
+    j.Field("wall_s", Child(s.json, "timing", "wall_s").as<double>(0));
+    j.Field("mpi_ranks", Child(s.json, "mpi", "ranks").as<int>(0));
+    j.EndObject();
+  }
+  j.EndArray();
+  j.EndObject();
+  j.EndObject();
+  return j.TakeString();
+}
+
 }  // namespace
 
 MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path& out) {
@@ -339,13 +430,18 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
   summary.shards = count;
   summary.runs_total = num_runs;
   std::string results = first.header + "\n";
+  const std::size_t status_column = static_cast<std::size_t>(
+      std::find(header_fields.begin(), header_fields.end(), study_files::col::kStatus) -
+      header_fields.begin());
+  if (status_column == header_fields.size())
+    throw InputError((first.dir / study_files::kResults).string() + ": no status column");
   std::vector<std::string> fields;
   for (const auto& [id, entry] : runs) {
     bool failed = false;
     for (const std::string* line : entry.second) {
       results += *line + "\n";
       SplitCsvLine(*line, &fields);
-      if (fields[5] != "ok") {
+      if (fields[status_column] != "ok") {
         failed = true;
         ++summary.rows_failed;
       }
@@ -354,86 +450,7 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
   }
 
   // study.json: the first shard's, made whole.
-  std::string start_time, end_time;
-  double wall_max = 0, wall_sum = 0, sim_s = 0, eval_s = 0;
-  std::uint64_t simulations = 0, resumed = 0, executed = 0;
-  for (const Shard& s : shards) {
-    const std::string st = s.json["start_time"].as<std::string>("");
-    const std::string et = s.json["end_time"].IsScalar() ? s.json["end_time"].Scalar() : "";
-    if (!st.empty() && (start_time.empty() || st < start_time)) start_time = st;
-    if (et > end_time) end_time = et;
-    const YAML::Node t = s.json["timing"];
-    if (t && t.IsMap()) {
-      const double w = t["wall_s"].as<double>(0);
-      wall_max = std::max(wall_max, w);
-      wall_sum += w;
-      sim_s += t["simulate_thread_s"].as<double>(0);
-      eval_s += t["evaluate_thread_s"].as<double>(0);
-      simulations += t["simulations"].as<std::uint64_t>(0);
-    }
-    resumed += Child(s.json, "counts", "runs_resumed").as<std::uint64_t>(0);
-    executed += Child(s.json, "counts", "runs_executed").as<std::uint64_t>(0);
-  }
-  JsonWriter j;
-  j.BeginObject();
-  for (const auto& kv : first.json) {
-    const std::string key = kv.first.Scalar();
-    if (key == "shard" || key == "missing_runs" || key == "interruption" || key == "mpi") continue;
-    j.Key(key);
-    if (key == "status") {
-      j.Value("complete");
-    } else if (key == "identity") {
-      j.BeginObject();
-      for (const auto& id : kv.second) {
-        if (id.first.Scalar() != "shard") j.Field(id.first.Scalar(), id.second.Scalar());
-      }
-      j.EndObject();
-    } else if (key == "start_time") {
-      j.Value(start_time);
-    } else if (key == "end_time") {
-      j.Value(end_time);
-    } else if (key == "counts") {
-      j.BeginObject();
-      j.Field("runs_total", num_runs);
-      j.Field("runs_done", num_runs);
-      j.Field("runs_failed", summary.runs_failed);
-      j.Field("rows_failed", summary.rows_failed);
-      j.Field("runs_resumed", resumed);
-      j.Field("runs_executed", executed);
-      j.EndObject();
-    } else if (key == "timing") {
-      j.BeginObject();
-      j.Field("wall_s", wall_max);
-      j.Field("simulate_thread_s", sim_s);
-      j.Field("evaluate_thread_s", eval_s);
-      j.Field("simulations", simulations);
-      j.Field("shards_wall_s_sum", wall_sum);
-      j.EndObject();
-    } else {
-      EmitJson(kv.second, &j);
-    }
-  }
-  j.Key("merged_from").BeginObject();
-  j.Field("shards", count);
-  j.Field("assignment", "round-robin over truth-flight groups");
-  j.Key("per_shard").BeginArray();
-  for (const auto& [k, si] : by_index) {
-    const Shard& s = shards[si];
-    j.BeginObject();
-    j.Field("shard", ShardName(k, count));
-    j.Field("dir", fs::absolute(s.dir).lexically_normal().string());
-    j.Field("runs", expected[k]);
-    j.Field("host", s.json["host"].as<std::string>(""));
-    j.Field("threads", s.json["threads"].as<int>(0));
-    j.Field("start_time", s.json["start_time"].as<std::string>(""));
-    j.Field("end_time", s.json["end_time"].IsScalar() ? s.json["end_time"].Scalar() : "");
-    j.Field("wall_s", Child(s.json, "timing", "wall_s").as<double>(0));
-    j.Field("mpi_ranks", Child(s.json, "mpi", "ranks").as<int>(0));
-    j.EndObject();
-  }
-  j.EndArray();
-  j.EndObject();
-  j.EndObject();
+  const std::string json = MergedStudyJson(shards, by_index, expected, num_runs, summary);
 
   // Written into a temporary directory beside OUT, renamed into place when everything is there.
   const fs::path tmp =
@@ -446,7 +463,7 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
   try {
     WriteFileAtomically(tmp / study_files::kResults, results);
     WriteFileAtomically(tmp / study_files::kDesign, first.design_csv);
-    WriteFileAtomically(tmp / "study.json", j.TakeString());
+    WriteFileAtomically(tmp / study_files::kStudyJson, json);
     summary.analysis_files = AnalyzeStudy(tmp).files;
     fs::rename(tmp, target, ec);
     if (ec) {

@@ -127,6 +127,27 @@ TEST(SampleResidual, AutodiffJacobianMatchesCentralDifferences) {
 // the variance of the sample mean is (1/N) (1 + rho) / (1 - rho) for N much larger than the
 // correlation time; with the Bartlett taper over L lags it is (1/N) sum_{|tau| <= L} (1 - |tau| /
 // (L + 1)) rho^|tau|.
+// The unknowns' columns, counted by hand for three coefficients, the x and z accelerometer biases,
+// the airspeed scale and the wind knots.
+TEST(ResidualLayout, ColumnsFollowTheOneOrder) {
+  ResidualLayout l;
+  l.free_params = {kCL0, kCLalpha, kCD0};
+  l.accel_axes = {true, false, true};
+  l.airspeed_scale = true;
+  EXPECT_EQ(l.CoefficientColumn(2), 2);
+  EXPECT_EQ(l.AccelBiasColumn(0), 3);
+  EXPECT_EQ(l.AccelBiasColumn(1), -1);
+  EXPECT_EQ(l.AccelBiasColumn(2), 4);
+  EXPECT_EQ(l.AirspeedScaleColumn(), 5);
+  EXPECT_EQ(l.FirstWindColumn(), 6);
+  EXPECT_EQ(l.WindColumn(2, 1), 6 + 3 * 2 + 1);
+  l.airspeed_scale = false;
+  l.accel_axes = {false, true, false};
+  EXPECT_EQ(l.AirspeedScaleColumn(), -1);
+  EXPECT_EQ(l.AccelBiasColumn(1), 3);
+  EXPECT_EQ(l.FirstWindColumn(), 4);
+}
+
 TEST(ColouredResidualCovariance, MatchesAr1LongRunVariance) {
   // The Bartlett estimate has a relative standard deviation of about sqrt(4 lag / (3 n)): 2 % here,
   // so the 10 % tolerance is 5 sigma (with n = 20000 it was 1 sigma, and passed only for lucky draws).
