@@ -1,7 +1,10 @@
 #include "identification/fit_options.h"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "core/aircraft/parameters.h"
 #include "core/common/error.h"
@@ -29,8 +32,8 @@ void ReadWind(const ConfigNode& n, WindFitOptions* o) {
   o->model = model == "fixed"      ? WindModel::kFixed
              : model == "constant" ? WindModel::kConstant
                                    : WindModel::kPiecewiseLinear;
-  n.ReadPositive("segment_s", &o->segment_s);
-  n.ReadInRange("random_walk_m_s_per_sqrt_s", &o->random_walk_m_s_per_sqrt_s, 0.0, 1e6);
+  n.Read("segment_s", &o->segment_s);
+  n.Read("random_walk_m_s_per_sqrt_s", &o->random_walk_m_s_per_sqrt_s);
   if (n.Has("fixed_ned_m_s")) {
     std::vector<double> v;
     n.Read("fixed_ned_m_s", &v);
@@ -77,38 +80,32 @@ void ReadResiduals(const ConfigNode& n, ResidualOptions* o) {
              : vanes == "yes" ? UseChannel::kYes
                               : UseChannel::kNo;
   n.Read("moments", &o->moments);
-  n.ReadPositive("angular_accel_window_s", &o->angular_accel_window_s);
+  n.Read("angular_accel_window_s", &o->angular_accel_window_s);
   n.CheckNoUnknownKeys();
 }
 
 void ReadSigmas(const ConfigNode& n, SigmaOptions* o) {
-  n.ReadPositive("accel_m_s2", &o->accel_m_s2);
-  n.ReadPositive("airspeed_m_s", &o->airspeed_m_s);
+  n.Read("accel_m_s2", &o->accel_m_s2);
+  n.Read("airspeed_m_s", &o->airspeed_m_s);
   n.ReadAngleDeg("vane_deg", &o->vane_rad);
-  if (!(o->vane_rad > 0.0)) n.Fail("vane_deg", "must be > 0");
-  n.ReadPositive("moment_N_m", &o->moment_n_m);
+  n.Read("moment_N_m", &o->moment_n_m);
   n.CheckNoUnknownKeys();
-}
-
-void ReadPositiveAngle(const ConfigNode& n, const std::string& key, double* out_rad) {
-  n.ReadAngleDeg(key, out_rad);
-  if (!(*out_rad > 0.0)) n.Fail(key, "must be > 0");
 }
 
 void ReadReconstruction(const ConfigNode& n, ReconstructionOptions* o) {
   n.Read("enabled", &o->enabled);
-  ReadPositiveAngle(n, "attitude_sigma_deg", &o->attitude_sigma_rad);
+  n.ReadAngleDeg("attitude_sigma_deg", &o->attitude_sigma_rad);
   double v = o->gyro_sigma_rad_s * kRadToDeg;
-  n.ReadPositive("gyro_sigma_deg_s", &v);
+  n.Read("gyro_sigma_deg_s", &v);
   o->gyro_sigma_rad_s = v * kDegToRad;
   v = o->gyro_bias_sigma_rad_s * kRadToDeg;
-  n.ReadPositive("gyro_bias_sigma_deg_s", &v);
+  n.Read("gyro_bias_sigma_deg_s", &v);
   o->gyro_bias_sigma_rad_s = v * kDegToRad;
-  n.ReadPositive("gyro_bias_walk_rad_s", &o->gyro_bias_walk_rad_s);
-  n.ReadPositive("gnss_velocity_sigma_m_s", &o->gnss_velocity_sigma_m_s);
-  n.ReadPositive("accel_sigma_m_s2", &o->accel_sigma_m_s2);
-  n.ReadPositive("accel_bias_sigma_m_s2", &o->accel_bias_sigma_m_s2);
-  n.ReadPositive("accel_bias_walk_m_s2", &o->accel_bias_walk_m_s2);
+  n.Read("gyro_bias_walk_rad_s", &o->gyro_bias_walk_rad_s);
+  n.Read("gnss_velocity_sigma_m_s", &o->gnss_velocity_sigma_m_s);
+  n.Read("accel_sigma_m_s2", &o->accel_sigma_m_s2);
+  n.Read("accel_bias_sigma_m_s2", &o->accel_bias_sigma_m_s2);
+  n.Read("accel_bias_walk_m_s2", &o->accel_bias_walk_m_s2);
   n.CheckNoUnknownKeys();
 }
 
@@ -120,7 +117,7 @@ void ReadLoss(const ConfigNode& n, LossOptions* o) {
   o->type = type == "none"    ? LossType::kNone
             : type == "huber" ? LossType::kHuber
                               : LossType::kCauchy;
-  n.ReadPositive("scale", &o->scale);
+  n.Read("scale", &o->scale);
   n.CheckNoUnknownKeys();
 }
 
@@ -133,9 +130,6 @@ void ReadBounds(const ConfigNode& n, std::map<int, Bound>* bounds) {
     b.Read("lower", &bound.lower);
     b.Read("upper", &bound.upper);
     b.CheckNoUnknownKeys();
-    if (!(bound.lower < bound.upper))
-      b.Fail("",
-             "lower bound " + Num(bound.lower) + " must be below upper bound " + Num(bound.upper));
     (*bounds)[index] = bound;
   }
 }
@@ -185,6 +179,117 @@ std::vector<int> ParseFreeList(const std::string& list, const std::string& conte
   return out;
 }
 
+namespace {
+
+// An out-of-range option: its config key ("validation.fraction") and what is wrong with it.
+struct FitOptionsProblem {
+  std::string key;
+  std::string what;
+};
+
+// Every range of the fit options, in one place: the first option outside its range, if any.
+std::optional<FitOptionsProblem> FirstProblem(const FitOptions& o) {
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  for (int p : o.free_params) {
+    if (p < 0 || p >= kNumParams)
+      return FitOptionsProblem{"free", "index " + std::to_string(p) + " is out of range"};
+  }
+  if (!positive(o.wind.segment_s)) return FitOptionsProblem{"wind.segment_s", "must be > 0"};
+  if (!(o.wind.random_walk_m_s_per_sqrt_s >= 0.0 && o.wind.random_walk_m_s_per_sqrt_s <= 1e6))
+    return FitOptionsProblem{"wind.random_walk_m_s_per_sqrt_s", "must be in [0, 1e6]"};
+  if (!o.wind.fixed_ned.allFinite())
+    return FitOptionsProblem{"wind.fixed_ned_m_s", "must be finite"};
+  if (!positive(o.residuals.angular_accel_window_s))
+    return FitOptionsProblem{"residuals.angular_accel_window_s", "must be > 0"};
+  if (!o.residuals.specific_force && !o.residuals.airspeed &&
+      o.residuals.vanes == UseChannel::kNo && !o.residuals.moments) {
+    return FitOptionsProblem{"residuals", "no residual channel is enabled"};
+  }
+  for (const auto& [key, v] :
+       {std::pair<const char*, double>{"sigmas.accel_m_s2", o.sigmas.accel_m_s2},
+        {"sigmas.airspeed_m_s", o.sigmas.airspeed_m_s},
+        {"sigmas.vane_deg", o.sigmas.vane_rad},
+        {"sigmas.moment_N_m", o.sigmas.moment_n_m}}) {
+    if (!positive(v)) return FitOptionsProblem{key, "must be > 0"};
+  }
+  const auto& r = o.reconstruction;
+  for (const auto& [key, v] :
+       {std::pair<const char*, double>{"reconstruction.attitude_sigma_deg", r.attitude_sigma_rad},
+        {"reconstruction.gyro_sigma_deg_s", r.gyro_sigma_rad_s},
+        {"reconstruction.gyro_bias_sigma_deg_s", r.gyro_bias_sigma_rad_s},
+        {"reconstruction.gyro_bias_walk_rad_s", r.gyro_bias_walk_rad_s},
+        {"reconstruction.gnss_velocity_sigma_m_s", r.gnss_velocity_sigma_m_s},
+        {"reconstruction.accel_sigma_m_s2", r.accel_sigma_m_s2},
+        {"reconstruction.accel_bias_sigma_m_s2", r.accel_bias_sigma_m_s2},
+        {"reconstruction.accel_bias_walk_m_s2", r.accel_bias_walk_m_s2}}) {
+    if (!positive(v)) return FitOptionsProblem{key, "must be > 0"};
+  }
+  if (!positive(o.loss.scale)) return FitOptionsProblem{"loss.scale", "must be > 0"};
+  for (const auto& [p, b] : o.bounds) {
+    if (p < 0 || p >= kNumParams)
+      return FitOptionsProblem{"bounds", "bound on an unknown parameter index"};
+    if (!(b.lower < b.upper)) {
+      return FitOptionsProblem{
+          "bounds." + std::string(kParamNames[static_cast<std::size_t>(p)]),
+          "lower bound " + Num(b.lower) + " must be below upper bound " + Num(b.upper)};
+    }
+  }
+  if (!(o.density_kg_m3 >= 0.0) || !std::isfinite(o.density_kg_m3))
+    return FitOptionsProblem{"air.density_kg_m3", "must be > 0 (or 0 for the log's metadata)"};
+  if (!(o.t_start_s < o.t_end_s))
+    return FitOptionsProblem{"window.end_s", "must be greater than window.start_s"};
+  if (o.sample_stride < 1 || o.sample_stride > 1000)
+    return FitOptionsProblem{"window.sample_stride", "must be in [1, 1000]"};
+  if (!(o.segments.min_airspeed_m_s >= 0.0) || !std::isfinite(o.segments.min_airspeed_m_s))
+    return FitOptionsProblem{"segments.min_airspeed_m_s",
+                             "must be > 0 (or 0 for the prior's default)"};
+  if (!(o.segments.min_duration_s >= 0.0 && o.segments.min_duration_s <= 1e9))
+    return FitOptionsProblem{"segments.min_duration_s", "must be in [0, 1e9]"};
+  if (!positive(o.segments.max_gap_s))
+    return FitOptionsProblem{"segments.max_gap_s", "must be > 0"};
+  if (!(o.validation_fraction >= 0.0 && o.validation_fraction <= 0.9))
+    return FitOptionsProblem{"validation.fraction", "must be in [0, 0.9]"};
+  if (!positive(o.covariance.max_lag_s))
+    return FitOptionsProblem{"covariance.max_lag_s", "must be > 0"};
+  if (!(o.covariance.min_reciprocal_condition >= 1e-300 &&
+        o.covariance.min_reciprocal_condition <= 1e-2))
+    return FitOptionsProblem{"covariance.min_reciprocal_condition", "must be in [1e-300, 1e-2]"};
+  const auto& id = o.identifiability;
+  if (!(id.correlation_threshold >= 1e-6 && id.correlation_threshold <= 1.0 - 1e-9))
+    return FitOptionsProblem{"identifiability.correlation_threshold",
+                             "must be in [1e-6, 1 - 1e-9]"};
+  if (!positive(id.relative_error_threshold))
+    return FitOptionsProblem{"identifiability.relative_error_threshold", "must be > 0"};
+  if (!(id.rank_tolerance >= 1e-300 && id.rank_tolerance <= 1e-2))
+    return FitOptionsProblem{"identifiability.rank_tolerance", "must be in [1e-300, 1e-2]"};
+  if (o.solver.max_iterations < 1 || o.solver.max_iterations > 100000)
+    return FitOptionsProblem{"solver.max_iterations", "must be in [1, 100000]"};
+  for (const auto& [key, v] :
+       {std::pair<const char*, double>{"solver.function_tolerance", o.solver.function_tolerance},
+        {"solver.gradient_tolerance", o.solver.gradient_tolerance},
+        {"solver.parameter_tolerance", o.solver.parameter_tolerance}}) {
+    if (!positive(v)) return FitOptionsProblem{key, "must be > 0"};
+  }
+  if (o.solver.threads < 1 || o.solver.threads > 256)
+    return FitOptionsProblem{"solver.threads", "must be in [1, 256]"};
+  return std::nullopt;
+}
+
+// Fails at the key of `problem` in the mapping that holds the fit options (its line), or at the
+// mapping itself when the key is not in the file.
+[[noreturn]] void FailAtKey(const ConfigNode& node, const FitOptionsProblem& problem) {
+  std::optional<ConfigNode> at = node;
+  std::string rest = problem.key;
+  for (std::size_t dot = rest.find('.'); dot != std::string::npos && at; dot = rest.find('.')) {
+    at = at->OptionalChild(rest.substr(0, dot));
+    rest = rest.substr(dot + 1);
+  }
+  if (at && at->Has(rest)) at->Fail(rest, problem.what);
+  node.Fail("", problem.key + " " + problem.what);
+}
+
+}  // namespace
+
 FitOptions ParseFitOptions(const ConfigNode& node) {
   FitOptions o;
   if (node.Has("free")) {
@@ -207,111 +312,53 @@ FitOptions ParseFitOptions(const ConfigNode& node) {
   if (auto n = node.OptionalChild("loss")) ReadLoss(*n, &o.loss);
   if (auto n = node.OptionalChild("bounds")) ReadBounds(*n, &o.bounds);
   if (auto n = node.OptionalChild("air")) {
-    n->ReadPositive("density_kg_m3", &o.density_kg_m3);
+    n->Read("density_kg_m3", &o.density_kg_m3);
     n->CheckNoUnknownKeys();
   }
   if (auto n = node.OptionalChild("window")) {
     n->Read("start_s", &o.t_start_s);
     n->Read("end_s", &o.t_end_s);
-    if (!(o.t_start_s < o.t_end_s)) n->Fail("end_s", "must be greater than start_s");
-    n->ReadInRange("sample_stride", &o.sample_stride, 1, 1000);
+    n->Read("sample_stride", &o.sample_stride);
     n->CheckNoUnknownKeys();
   }
   if (auto n = node.OptionalChild("segments")) {
-    n->ReadPositive("min_airspeed_m_s", &o.segments.min_airspeed_m_s);
-    n->ReadInRange("min_duration_s", &o.segments.min_duration_s, 0.0, 1e9);
-    n->ReadPositive("max_gap_s", &o.segments.max_gap_s);
+    n->Read("min_airspeed_m_s", &o.segments.min_airspeed_m_s);
+    n->Read("min_duration_s", &o.segments.min_duration_s);
+    n->Read("max_gap_s", &o.segments.max_gap_s);
     n->CheckNoUnknownKeys();
   }
   if (auto n = node.OptionalChild("validation")) {
-    n->ReadInRange("fraction", &o.validation_fraction, 0.0, 0.9);
+    n->Read("fraction", &o.validation_fraction);
     n->CheckNoUnknownKeys();
   }
   if (auto n = node.OptionalChild("covariance")) {
     n->Read("coloured_residuals", &o.covariance.coloured_residuals);
-    n->ReadPositive("max_lag_s", &o.covariance.max_lag_s);
-    n->ReadInRange("min_reciprocal_condition", &o.covariance.min_reciprocal_condition, 1e-300,
-                   1e-2);
+    n->Read("max_lag_s", &o.covariance.max_lag_s);
+    n->Read("min_reciprocal_condition", &o.covariance.min_reciprocal_condition);
     n->CheckNoUnknownKeys();
   }
   if (auto n = node.OptionalChild("identifiability")) {
-    n->ReadInRange("correlation_threshold", &o.identifiability.correlation_threshold, 1e-6,
-                   1.0 - 1e-9);
-    n->ReadPositive("relative_error_threshold", &o.identifiability.relative_error_threshold);
-    n->ReadInRange("rank_tolerance", &o.identifiability.rank_tolerance, 1e-300, 1e-2);
+    n->Read("correlation_threshold", &o.identifiability.correlation_threshold);
+    n->Read("relative_error_threshold", &o.identifiability.relative_error_threshold);
+    n->Read("rank_tolerance", &o.identifiability.rank_tolerance);
     n->CheckNoUnknownKeys();
   }
   if (auto n = node.OptionalChild("solver")) {
-    n->ReadInRange("max_iterations", &o.solver.max_iterations, 1, 100000);
-    n->ReadPositive("function_tolerance", &o.solver.function_tolerance);
-    n->ReadPositive("gradient_tolerance", &o.solver.gradient_tolerance);
-    n->ReadPositive("parameter_tolerance", &o.solver.parameter_tolerance);
-    n->ReadInRange("threads", &o.solver.threads, 1, 256);
+    n->Read("max_iterations", &o.solver.max_iterations);
+    n->Read("function_tolerance", &o.solver.function_tolerance);
+    n->Read("gradient_tolerance", &o.solver.gradient_tolerance);
+    n->Read("parameter_tolerance", &o.solver.parameter_tolerance);
+    n->Read("threads", &o.solver.threads);
     n->Read("progress", &o.solver.progress);
     n->CheckNoUnknownKeys();
   }
+  if (const auto problem = FirstProblem(o)) FailAtKey(node, *problem);
   return o;
 }
 
 void ValidateFitOptions(const FitOptions& o, const std::string& context) {
-  const auto fail = [&](const std::string& what) { throw InputError(context + ": " + what); };
-  for (int p : o.free_params) {
-    if (p < 0 || p >= kNumParams)
-      fail("free parameter index " + std::to_string(p) + " out of range");
-  }
-  if (!(o.wind.segment_s > 0.0)) fail("wind.segment_s must be > 0");
-  if (!(o.wind.random_walk_m_s_per_sqrt_s >= 0.0))
-    fail("wind.random_walk_m_s_per_sqrt_s must be >= 0");
-  if (!o.wind.fixed_ned.allFinite()) fail("wind.fixed_ned_m_s must be finite");
-  if (!(o.residuals.angular_accel_window_s > 0.0))
-    fail("residuals.angular_accel_window_s must be > 0");
-  if (!o.residuals.specific_force && !o.residuals.airspeed &&
-      o.residuals.vanes == UseChannel::kNo && !o.residuals.moments) {
-    fail("no residual channel is enabled");
-  }
-  if (!(o.sigmas.accel_m_s2 > 0.0 && o.sigmas.airspeed_m_s > 0.0 && o.sigmas.vane_rad > 0.0 &&
-        o.sigmas.moment_n_m > 0.0)) {
-    fail("every sigma must be > 0");
-  }
-  const auto& r = o.reconstruction;
-  if (!(r.attitude_sigma_rad > 0.0 && r.gyro_sigma_rad_s > 0.0 && r.gyro_bias_sigma_rad_s > 0.0 &&
-        r.gyro_bias_walk_rad_s > 0.0 && r.gnss_velocity_sigma_m_s > 0.0 &&
-        r.accel_sigma_m_s2 > 0.0 && r.accel_bias_sigma_m_s2 > 0.0 &&
-        r.accel_bias_walk_m_s2 > 0.0)) {
-    fail("every reconstruction sigma must be > 0");
-  }
-  if (!(o.loss.scale > 0.0)) fail("loss.scale must be > 0");
-  for (const auto& [p, b] : o.bounds) {
-    if (p < 0 || p >= kNumParams) fail("bound on an unknown parameter index");
-    if (!(b.lower < b.upper))
-      fail("bound on " + std::string(kParamNames[static_cast<std::size_t>(p)]) +
-           ": lower must be below upper");
-  }
-  if (!(o.density_kg_m3 >= 0.0))
-    fail("air.density_kg_m3 must be > 0 (or 0 for the log's metadata)");
-  if (!(o.t_start_s < o.t_end_s)) fail("window.end_s must be greater than window.start_s");
-  if (o.sample_stride < 1) fail("window.sample_stride must be >= 1");
-  if (!(o.segments.min_airspeed_m_s >= 0.0))
-    fail("segments.min_airspeed_m_s must be > 0 (or 0 for the prior's default)");
-  if (!(o.segments.min_duration_s >= 0.0)) fail("segments.min_duration_s must be >= 0");
-  if (!(o.segments.max_gap_s > 0.0)) fail("segments.max_gap_s must be > 0");
-  if (!(o.validation_fraction >= 0.0 && o.validation_fraction <= 0.9))
-    fail("validation.fraction must be in [0, 0.9]");
-  if (!(o.covariance.max_lag_s > 0.0)) fail("covariance.max_lag_s must be > 0");
-  if (!(o.covariance.min_reciprocal_condition > 0.0))
-    fail("covariance.min_reciprocal_condition must be > 0");
-  const auto& id = o.identifiability;
-  if (!(id.correlation_threshold > 0.0 && id.correlation_threshold < 1.0))
-    fail("identifiability.correlation_threshold must be in (0, 1)");
-  if (!(id.relative_error_threshold > 0.0))
-    fail("identifiability.relative_error_threshold must be > 0");
-  if (!(id.rank_tolerance > 0.0)) fail("identifiability.rank_tolerance must be > 0");
-  if (o.solver.max_iterations < 1) fail("solver.max_iterations must be >= 1");
-  if (!(o.solver.function_tolerance > 0.0 && o.solver.gradient_tolerance > 0.0 &&
-        o.solver.parameter_tolerance > 0.0)) {
-    fail("solver tolerances must be > 0");
-  }
-  if (o.solver.threads < 1) fail("solver.threads must be >= 1");
+  if (const auto problem = FirstProblem(o))
+    throw InputError(context + ": " + problem->key + " " + problem->what);
 }
 
 }  // namespace aerosens
