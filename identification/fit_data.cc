@@ -4,6 +4,7 @@
 #include <cmath>
 #include <span>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "core/aircraft/parameters.h"
@@ -132,6 +133,21 @@ double BinnedStdDev(const std::vector<double>& t, const std::vector<double>& x, 
   return StdDev(means);
 }
 
+// "skipped 2 INS rows with non-finite or out-of-bounds values", one per stream with skipped rows.
+std::vector<std::string> SkippedRowWarnings(const FitDataReport& rep) {
+  std::vector<std::string> w;
+  for (const auto& [n, what] : {std::pair<std::size_t, const char*>{rep.skipped_ins_rows, "INS"},
+                                {rep.skipped_gnss_rows, "GNSS"},
+                                {rep.skipped_airspeed_rows, "airspeed"},
+                                {rep.skipped_control_rows, "control"},
+                                {rep.skipped_vane_rows, "vane"}}) {
+    if (n > 0)
+      w.push_back("skipped " + std::to_string(n) + " " + what +
+                  " rows with non-finite or out-of-bounds values");
+  }
+  return w;
+}
+
 }  // namespace
 
 void CheckFitLog(const FlightLog& log, const FitOptions& options) {
@@ -161,7 +177,8 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options,
     o.t_end_s = std::min(options.t_end_s, w.end_s);
     if (!(o.t_end_s - o.t_start_s >= options.segments.min_duration_s) || !(o.t_end_s > o.t_start_s))
       continue;
-    pieces.push_back(PrepareFitData(log, o));
+    // Each window prepares its own slice of the log, so no piece copies or scans the whole log.
+    pieces.push_back(PrepareFitData(SliceFlightLog(log, {o.t_start_s, o.t_end_s}), o));
     if (pieces.back().t_end() - pieces.back().t_begin() >
         pieces[longest].t_end() - pieces[longest].t_begin())
       longest = pieces.size() - 1;
@@ -174,8 +191,12 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options,
   FitData all = pieces[longest];  // density, flags, the reconstruction's biases
   all.samples.clear();
   all.truth_wind_ned.clear();
-  all.report.warnings.clear();
-  all.report.samples = 0;
+  FitDataReport& rep = all.report;
+  std::vector<std::string> other_warnings;
+  rep.ins_rows = log.ins.size();
+  rep.samples = 0;
+  rep.skipped_ins_rows = rep.skipped_gnss_rows = rep.skipped_airspeed_rows = 0;
+  rep.skipped_control_rows = rep.skipped_vane_rows = 0;
   std::size_t inside = 0;
   bool truth = true;
   for (const FitData& p : pieces) truth = truth && p.truth_wind_ned.size() == p.samples.size();
@@ -185,14 +206,22 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options,
       all.truth_wind_ned.insert(all.truth_wind_ned.end(), p.truth_wind_ned.begin(),
                                 p.truth_wind_ned.end());
     inside += p.report.ins_rows - p.report.outside_window;
+    rep.skipped_ins_rows += p.report.skipped_ins_rows;
+    rep.skipped_gnss_rows += p.report.skipped_gnss_rows;
+    rep.skipped_airspeed_rows += p.report.skipped_airspeed_rows;
+    rep.skipped_control_rows += p.report.skipped_control_rows;
+    rep.skipped_vane_rows += p.report.skipped_vane_rows;
+    const std::vector<std::string> skipped = SkippedRowWarnings(p.report);
     for (const std::string& w : p.report.warnings) {
-      if (std::find(all.report.warnings.begin(), all.report.warnings.end(), w) ==
-          all.report.warnings.end())
-        all.report.warnings.push_back(w);
+      if (std::find(skipped.begin(), skipped.end(), w) == skipped.end() &&
+          std::find(other_warnings.begin(), other_warnings.end(), w) == other_warnings.end())
+        other_warnings.push_back(w);
     }
   }
-  all.report.samples = all.samples.size();
-  all.report.outside_window = all.report.ins_rows - inside;
+  rep.warnings = SkippedRowWarnings(rep);  // the totals over the windows
+  rep.warnings.insert(rep.warnings.end(), other_warnings.begin(), other_warnings.end());
+  rep.samples = all.samples.size();
+  rep.outside_window = rep.ins_rows - inside;
   return all;
 }
 
@@ -213,16 +242,7 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
   if (air.size() > 0) rep.skipped_airspeed_rows = KeepFinite(air.Columns());
   rep.skipped_control_rows = KeepFinite(ctl.Columns());
   if (vanes.size() > 0) rep.skipped_vane_rows = KeepFinite(vanes.Columns());
-  const auto note_skipped = [&](std::size_t n, const char* what) {
-    if (n > 0)
-      rep.warnings.push_back("skipped " + std::to_string(n) + " " + what +
-                             " rows with non-finite or out-of-bounds values");
-  };
-  note_skipped(rep.skipped_ins_rows, "INS");
-  note_skipped(rep.skipped_gnss_rows, "GNSS");
-  note_skipped(rep.skipped_airspeed_rows, "airspeed");
-  note_skipped(rep.skipped_control_rows, "control");
-  note_skipped(rep.skipped_vane_rows, "vane");
+  rep.warnings = SkippedRowWarnings(rep);
   if (gnss.size() < 2)
     throw InputError(
         "flight log has fewer than 2 finite GNSS samples; the fit needs the ground velocity");

@@ -68,8 +68,10 @@ struct FitData {
 FitData PrepareFitData(const FlightLog& log, const FitOptions& options);
 // The same for several windows (the airborne segments, each intersected with the options' window;
 // a piece shorter than options.segments.min_duration_s is left out), joined in time order: each
-// window is reconstructed and differentiated on its own, so nothing is interpolated across a gap.
-// InputError when no piece remains.
+// window is reconstructed and differentiated on its own, from its own slice of the log
+// (SliceFlightLog), so nothing is interpolated across a gap. The report counts rows over the whole
+// log (ins_rows, outside_window) and skipped rows within the windows. InputError when no piece
+// remains.
 FitData PrepareFitData(const FlightLog& log, const FitOptions& options,
                        const std::vector<TimeRange>& windows);
 // The stream checks of PrepareFitData alone (InputError for an empty required stream or columns of

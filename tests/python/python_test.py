@@ -327,31 +327,9 @@ class Library(unittest.TestCase):
 
     def test_fit_equals_the_command_line(self):
         (WORK / "fit").mkdir(exist_ok=True)
-        scenario = WORK / "fit/short_ident.yaml"
-        scenario.write_text(f"""format_version: 1
-name: short_identification
-aircraft: {WORK}/aircraft/study_flying_wing.yaml
-sensors: {WORK}/sensors/low_cost.yaml
-sim: {{duration_s: 40}}
-wind:
-  profile: {{type: steady, wind_ned_m_s: [4.0, 3.0, -0.5]}}
-maneuvers:
-  - {{type: 3211, start_s: 2, channel: elevator, amplitude_deg: 12, pulse_width_s: 0.4}}
-  - {{type: 3211, start_s: 6, channel: throttle, amplitude: 0.4, pulse_width_s: 0.8}}
-  - type: multisine
-    start_s: 12
-    period_s: 12
-    cycles: 2
-    f_min_hz: 0.15
-    f_max_hz: 2.5
-    channels:
-      - {{channel: elevator, amplitude_deg: 12}}
-      - {{channel: throttle, amplitude: 0.25}}
-  - {{type: turn, start_s: 14, heading_change_deg: 180, rate_deg_s: 12}}
-""")
         config = WORK / "fit/fit.yaml"
         config.write_text(f"""format_version: 1
-log: {{simulate: {{scenario: short_ident.yaml, seed: 3}}}}
+log: {{simulate: {{scenario: {SOURCE}/tests/data/short_identification.yaml, seed: 3}}}}
 prior: {WORK}/identification/prior_wrong.yaml
 free: [CL0, CLalpha, CD0]
 wind: {{model: piecewise_linear, segment_s: 0.2, random_walk_m_s_per_sqrt_s: 0.1}}
