@@ -11,6 +11,7 @@
 #include "core/atmosphere/isa.h"
 #include "core/common/error.h"
 #include "core/flight_log/flight_log_csv.h"
+#include "core/flight_log/log_air_density.h"
 #include "core/math/rotations.h"
 #include "identification/flight_path_reconstruction.h"
 
@@ -225,47 +226,47 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options,
   return all;
 }
 
-FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
-  FitData data;
-  FitDataReport& rep = data.report;
-  CheckFitLog(log, options);
+namespace {
 
-  InsStream ins = log.ins;
-  GnssStream gnss = log.gnss;
-  AirspeedStream air = log.airspeed;
-  ControlStream ctl = log.controls;
-  VaneStream vanes = log.vanes;
-  rep.ins_rows = ins.size();
+// The log's streams with every row that has a non-finite value dropped (and counted in `rep`).
+struct FiniteStreams {
+  InsStream ins;
+  GnssStream gnss;
+  AirspeedStream air;
+  ControlStream ctl;
+  VaneStream vanes;
+};
 
-  rep.skipped_ins_rows = KeepFinite(ins.Columns());
-  rep.skipped_gnss_rows = KeepFinite(gnss.Columns());
-  if (air.size() > 0) rep.skipped_airspeed_rows = KeepFinite(air.Columns());
-  rep.skipped_control_rows = KeepFinite(ctl.Columns());
-  if (vanes.size() > 0) rep.skipped_vane_rows = KeepFinite(vanes.Columns());
-  rep.warnings = SkippedRowWarnings(rep);
-  if (gnss.size() < 2)
+FiniteStreams KeepFiniteRows(const FlightLog& log, FitDataReport* rep) {
+  FiniteStreams s{log.ins, log.gnss, log.airspeed, log.controls, log.vanes};
+  rep->ins_rows = s.ins.size();
+  rep->skipped_ins_rows = KeepFinite(s.ins.Columns());
+  rep->skipped_gnss_rows = KeepFinite(s.gnss.Columns());
+  if (s.air.size() > 0) rep->skipped_airspeed_rows = KeepFinite(s.air.Columns());
+  rep->skipped_control_rows = KeepFinite(s.ctl.Columns());
+  if (s.vanes.size() > 0) rep->skipped_vane_rows = KeepFinite(s.vanes.Columns());
+  rep->warnings = SkippedRowWarnings(*rep);
+  if (s.gnss.size() < 2)
     throw InputError(
         "flight log has fewer than 2 finite GNSS samples; the fit needs the ground velocity");
-  if (ctl.size() < 1) throw InputError("flight log has no finite control samples");
+  if (s.ctl.size() < 1) throw InputError("flight log has no finite control samples");
+  return s;
+}
 
-  const bool want_vanes = options.residuals.vanes != UseChannel::kNo;
-  if (options.residuals.vanes == UseChannel::kYes && vanes.size() == 0) {
-    throw InputError("residuals.vanes is 'yes' but the flight log has no vane samples (columns " +
-                     GroupColumns(FlightLogGroup::kVanes) + ")");
+// The INS rows within the fitted window and covered by the GNSS (and airspeed) records; the rows
+// left out are counted in rep->outside_window.
+InsStream InsWithinWindow(const FiniteStreams& s, const FitOptions& options, FitDataReport* rep) {
+  double t_lo = std::max(options.t_start_s, s.gnss.t.front());
+  double t_hi = std::min(options.t_end_s, s.gnss.t.back());
+  if (options.residuals.airspeed && s.air.size() > 0) {
+    t_lo = std::max(t_lo, s.air.t.front());
+    t_hi = std::min(t_hi, s.air.t.back());
   }
-  data.has_vanes = want_vanes && vanes.size() > 0;
-
-  // Epochs within the window and covered by the GNSS (and airspeed) records.
-  double t_lo = std::max(options.t_start_s, gnss.t.front());
-  double t_hi = std::min(options.t_end_s, gnss.t.back());
-  if (options.residuals.airspeed && air.size() > 0) {
-    t_lo = std::max(t_lo, air.t.front());
-    t_hi = std::min(t_hi, air.t.back());
-  }
+  const InsStream& ins = s.ins;
   InsStream win;
   for (std::size_t i = 0; i < ins.size(); ++i) {
     if (ins.t[i] < t_lo || ins.t[i] > t_hi) {
-      ++rep.outside_window;
+      ++rep->outside_window;
       continue;
     }
     win.t.push_back(ins.t[i]);
@@ -284,67 +285,88 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
                      " usable INS samples in the fitted window [" + Fmt(t_lo) + ", " + Fmt(t_hi) +
                      "] s (GNSS and airspeed must cover it); the fit needs at least 10");
   }
+  return win;
+}
 
-  std::vector<Vec3d> euler(win.size()), v_ground(win.size()), omega(win.size());
-  const double gnss_gap = std::max(1.0, 5.0 * MedianStep(gnss.t));
+// Attitude, ground velocity and body rates at every windowed INS row: from the flight-path
+// reconstruction when enabled, else the INS values with the GNSS velocity interpolated.
+struct Kinematics {
+  std::vector<Vec3d> euler, v_ground, omega;
+};
+
+Kinematics AttitudeAndGroundVelocity(const InsStream& win, const GnssStream& gnss,
+                                     const FitOptions& options, FitDataReport* rep) {
+  Kinematics k{std::vector<Vec3d>(win.size()), std::vector<Vec3d>(win.size()),
+               std::vector<Vec3d>(win.size())};
   if (options.reconstruction.enabled && win.size() >= 2) {
     const ReconstructedPath path = ReconstructFlightPath(win, gnss, options.reconstruction);
-    euler = path.euler;
-    v_ground = path.v_ground_ned;
-    omega = path.omega_body;
-    rep.reconstructed_gyro_bias_rad_s = path.gyro_bias_rad_s;
-    rep.reconstructed_accel_bias_m_s2 = path.accel_bias_m_s2;
-  } else {
-    std::size_t h = 0;
-    for (std::size_t i = 0; i < win.size(); ++i) {
-      euler[i] = Vec3d(win.psi[i], win.theta[i], win.phi[i]);
-      omega[i] = Vec3d(win.p[i], win.q[i], win.r[i]);
-      std::size_t h1 = h, h2 = h;
-      v_ground[i] = Vec3d(Interp(gnss.t, gnss.vn, win.t[i], gnss_gap, &h),
+    k.euler = path.euler;
+    k.v_ground = path.v_ground_ned;
+    k.omega = path.omega_body;
+    rep->reconstructed_gyro_bias_rad_s = path.gyro_bias_rad_s;
+    rep->reconstructed_accel_bias_m_s2 = path.accel_bias_m_s2;
+    return k;
+  }
+  const double gnss_gap = std::max(1.0, 5.0 * MedianStep(gnss.t));
+  std::size_t h = 0;
+  for (std::size_t i = 0; i < win.size(); ++i) {
+    k.euler[i] = Vec3d(win.psi[i], win.theta[i], win.phi[i]);
+    k.omega[i] = Vec3d(win.p[i], win.q[i], win.r[i]);
+    std::size_t h1 = h, h2 = h;
+    k.v_ground[i] = Vec3d(Interp(gnss.t, gnss.vn, win.t[i], gnss_gap, &h),
                           Interp(gnss.t, gnss.ve, win.t[i], gnss_gap, &h1),
                           Interp(gnss.t, gnss.vd, win.t[i], gnss_gap, &h2));
-    }
   }
+  return k;
+}
 
-  // Angular acceleration: least-squares slope of the rates over the window (Savitzky-Golay, degree
-  // 1).
-  std::vector<Vec3d> omega_dot(win.size(), Vec3d::Zero());
-  std::vector<bool> omega_dot_ok(win.size(), true);
-  data.has_omega_dot = options.residuals.moments;
-  if (options.residuals.moments) {
-    const double half = 0.5 * options.residuals.angular_accel_window_s;
-    std::size_t lo = 0, hi = 0;
-    for (std::size_t i = 0; i < win.size(); ++i) {
-      const double t = win.t[i];
-      if (t - half < win.t.front() || t + half > win.t.back()) {
-        omega_dot_ok[i] = false;
-        continue;
-      }
-      while (win.t[lo] < t - half) ++lo;
-      while (hi + 1 < win.size() && win.t[hi + 1] <= t + half) ++hi;
-      if (hi - lo < 2) {
-        omega_dot_ok[i] = false;
-        continue;
-      }
-      double tm = 0.0;
-      Vec3d wm = Vec3d::Zero();
-      for (std::size_t k = lo; k <= hi; ++k) {
-        tm += win.t[k];
-        wm += omega[k];
-      }
-      const double cnt = static_cast<double>(hi - lo + 1);
-      tm /= cnt;
-      wm /= cnt;
-      double stt = 0.0;
-      Vec3d stw = Vec3d::Zero();
-      for (std::size_t k = lo; k <= hi; ++k) {
-        stt += (win.t[k] - tm) * (win.t[k] - tm);
-        stw += (win.t[k] - tm) * (omega[k] - wm);
-      }
-      omega_dot[i] = stw / stt;
+// Angular acceleration: the least-squares slope of the rates over a centred window of `window_s`
+// (Savitzky-Golay, degree 1). ok[i] is false where the window does not fit in the data or holds
+// fewer than 3 samples.
+void AngularAccelerations(const std::vector<double>& t, const std::vector<Vec3d>& omega,
+                          double window_s, std::vector<Vec3d>* omega_dot, std::vector<bool>* ok) {
+  const double half = 0.5 * window_s;
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double ti = t[i];
+    if (ti - half < t.front() || ti + half > t.back()) {
+      (*ok)[i] = false;
+      continue;
     }
+    while (t[lo] < ti - half) ++lo;
+    while (hi + 1 < t.size() && t[hi + 1] <= ti + half) ++hi;
+    if (hi - lo < 2) {
+      (*ok)[i] = false;
+      continue;
+    }
+    double tm = 0.0;
+    Vec3d wm = Vec3d::Zero();
+    for (std::size_t k = lo; k <= hi; ++k) {
+      tm += t[k];
+      wm += omega[k];
+    }
+    const double cnt = static_cast<double>(hi - lo + 1);
+    tm /= cnt;
+    wm /= cnt;
+    double stt = 0.0;
+    Vec3d stw = Vec3d::Zero();
+    for (std::size_t k = lo; k <= hi; ++k) {
+      stt += (t[k] - tm) * (t[k] - tm);
+      stw += (t[k] - tm) * (omega[k] - wm);
+    }
+    (*omega_dot)[i] = stw / stt;
   }
+}
 
+// The fit's samples: every `sample_stride`-th windowed INS row with the controls, airspeed and vanes
+// interpolated to it; a row whose interpolation falls in a gap (or lacks its angular acceleration)
+// is left out and counted in rep.outside_window. The true wind too when the log has it.
+void InterpolateSamples(const FiniteStreams& s, const InsStream& win, const Kinematics& k,
+                        const std::vector<Vec3d>& omega_dot, const std::vector<bool>& omega_dot_ok,
+                        const FlightLog& log, const FitOptions& options, FitData* data) {
+  const AirspeedStream& air = s.air;
+  const ControlStream& ctl = s.ctl;
+  const VaneStream& vanes = s.vanes;
   const double air_gap = air.size() > 1 ? std::max(0.05, 5.0 * MedianStep(air.t)) : 1.0;
   const double ctl_gap = ctl.size() > 1 ? std::max(0.05, 5.0 * MedianStep(ctl.t)) : 1.0;
   const double vane_gap = vanes.size() > 1 ? std::max(0.05, 5.0 * MedianStep(vanes.t)) : 1.0;
@@ -354,78 +376,93 @@ FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
                      log.truth.wd.size() == log.truth.size();
   for (std::size_t i = 0; i < win.size(); i += static_cast<std::size_t>(options.sample_stride)) {
     const double t = win.t[i];
-    FitSample s;
-    s.t_s = t;
-    s.euler = euler[i];
-    s.r_body_ned = RotationNedFromBody(euler[i](0), euler[i](1), euler[i](2)).transpose();
-    s.v_ground_ned = v_ground[i];
-    s.omega_body = omega[i];
-    s.omega_dot_body = omega_dot[i];
-    s.specific_force_body = Vec3d(win.ax[i], win.ay[i], win.az[i]);
+    FitSample smp;
+    smp.t_s = t;
+    smp.euler = k.euler[i];
+    smp.r_body_ned = RotationNedFromBody(k.euler[i](0), k.euler[i](1), k.euler[i](2)).transpose();
+    smp.v_ground_ned = k.v_ground[i];
+    smp.omega_body = k.omega[i];
+    smp.omega_dot_body = omega_dot[i];
+    smp.specific_force_body = Vec3d(win.ax[i], win.ay[i], win.az[i]);
     if (ctl.size() == 1) {
-      s.controls = {ctl.delta_a[0], ctl.delta_e[0], ctl.delta_p[0]};
+      smp.controls = {ctl.delta_a[0], ctl.delta_e[0], ctl.delta_p[0]};
     } else {
-      s.controls.delta_a = Interp(ctl.t, ctl.delta_a, t, ctl_gap, &hc0);
-      s.controls.delta_e = Interp(ctl.t, ctl.delta_e, t, ctl_gap, &hc1);
-      s.controls.delta_p = Interp(ctl.t, ctl.delta_p, t, ctl_gap, &hc2);
+      smp.controls.delta_a = Interp(ctl.t, ctl.delta_a, t, ctl_gap, &hc0);
+      smp.controls.delta_e = Interp(ctl.t, ctl.delta_e, t, ctl_gap, &hc1);
+      smp.controls.delta_p = Interp(ctl.t, ctl.delta_p, t, ctl_gap, &hc2);
     }
-    s.airspeed_m_s = air.size() > 0 ? Interp(air.t, air.v, t, air_gap, &ha) : 0.0;
-    if (data.has_vanes) {
-      s.alpha_vane_rad = Interp(vanes.t, vanes.alpha, t, vane_gap, &hv0);
-      s.beta_vane_rad = Interp(vanes.t, vanes.beta, t, vane_gap, &hv1);
+    smp.airspeed_m_s = air.size() > 0 ? Interp(air.t, air.v, t, air_gap, &ha) : 0.0;
+    if (data->has_vanes) {
+      smp.alpha_vane_rad = Interp(vanes.t, vanes.alpha, t, vane_gap, &hv0);
+      smp.beta_vane_rad = Interp(vanes.t, vanes.beta, t, vane_gap, &hv1);
     }
-    const bool ok =
-        omega_dot_ok[i] && s.v_ground_ned.allFinite() && std::isfinite(s.controls.delta_a) &&
-        std::isfinite(s.controls.delta_e) && std::isfinite(s.controls.delta_p) &&
-        (!options.residuals.airspeed || std::isfinite(s.airspeed_m_s)) &&
-        (!data.has_vanes || (std::isfinite(s.alpha_vane_rad) && std::isfinite(s.beta_vane_rad)));
+    const bool ok = omega_dot_ok[i] && smp.v_ground_ned.allFinite() &&
+                    std::isfinite(smp.controls.delta_a) && std::isfinite(smp.controls.delta_e) &&
+                    std::isfinite(smp.controls.delta_p) &&
+                    (!options.residuals.airspeed || std::isfinite(smp.airspeed_m_s)) &&
+                    (!data->has_vanes ||
+                     (std::isfinite(smp.alpha_vane_rad) && std::isfinite(smp.beta_vane_rad)));
     if (!ok) {
-      ++rep.outside_window;
+      ++data->report.outside_window;
       continue;
     }
-    data.samples.push_back(s);
+    data->samples.push_back(smp);
     if (truth) {
-      data.truth_wind_ned.emplace_back(Interp(log.truth.t, log.truth.wn, t, 1.0, &ht0),
-                                       Interp(log.truth.t, log.truth.we, t, 1.0, &ht1),
-                                       Interp(log.truth.t, log.truth.wd, t, 1.0, &ht2));
+      data->truth_wind_ned.emplace_back(Interp(log.truth.t, log.truth.wn, t, 1.0, &ht0),
+                                        Interp(log.truth.t, log.truth.we, t, 1.0, &ht1),
+                                        Interp(log.truth.t, log.truth.wd, t, 1.0, &ht2));
     }
   }
-  rep.samples = data.samples.size();
-  if (data.samples.size() < 10) {
-    throw InputError("only " + std::to_string(data.samples.size()) +
+  data->report.samples = data->samples.size();
+  if (data->samples.size() < 10) {
+    throw InputError("only " + std::to_string(data->samples.size()) +
                      " usable samples after interpolation (gaps in the GNSS, airspeed or control "
                      "records); the fit needs at least 10");
   }
+}
 
-  // Air density.
+// Air density: the fit config's, else the log's (its density, else ISA at its altitude).
+void SetAirDensity(const FlightLog& log, const FitOptions& options, FitData* data) {
   if (options.density_kg_m3 > 0.0) {
-    data.density_kg_m3 = options.density_kg_m3;
-    rep.density_source = "fit config air.density_kg_m3";
-  } else {
-    const auto parse = [&](const char* key, double* out) {
-      const auto it = log.metadata.find(key);
-      if (it == log.metadata.end()) return false;
-      try {
-        std::size_t used = 0;
-        *out = std::stod(it->second, &used);
-        return std::isfinite(*out) && *out > 0.0;
-      } catch (const std::exception&) {
-        return false;
-      }
-    };
-    double v = 0.0;
-    if (parse("density_kg_m3", &v)) {
-      data.density_kg_m3 = v;
-      rep.density_source = "log metadata density_kg_m3";
-    } else if (parse("altitude_m", &v) && v < 11000.0) {
-      data.density_kg_m3 = IsaDensity(v);
-      rep.density_source = "ISA at the log metadata altitude_m = " + Fmt(v, 6) + " m";
-    } else {
-      throw InputError(
-          "the flight log has no usable 'density_kg_m3' or 'altitude_m' metadata; set "
-          "air.density_kg_m3 in the fit config");
-    }
+    data->density_kg_m3 = options.density_kg_m3;
+    data->report.density_source = "fit config air.density_kg_m3";
+    return;
   }
+  if (const std::optional<double> rho = MetadataDensity(log)) {
+    data->density_kg_m3 = *rho;
+    data->report.density_source = kMetadataDensitySource;
+  } else if (const std::optional<double> h = MetadataAltitude(log)) {
+    data->density_kg_m3 = IsaDensity(*h);
+    data->report.density_source = "ISA at the log metadata altitude_m = " + Fmt(*h, 6) + " m";
+  } else {
+    throw InputError(
+        "the flight log has no 'density_kg_m3' or 'altitude_m' metadata; set air.density_kg_m3 in "
+        "the fit config");
+  }
+}
+
+}  // namespace
+
+FitData PrepareFitData(const FlightLog& log, const FitOptions& options) {
+  CheckFitLog(log, options);
+  FitData data;
+  const FiniteStreams s = KeepFiniteRows(log, &data.report);
+  if (options.residuals.vanes == UseChannel::kYes && s.vanes.size() == 0) {
+    throw InputError("residuals.vanes is 'yes' but the flight log has no vane samples (columns " +
+                     GroupColumns(FlightLogGroup::kVanes) + ")");
+  }
+  data.has_vanes = options.residuals.vanes != UseChannel::kNo && s.vanes.size() > 0;
+  const InsStream win = InsWithinWindow(s, options, &data.report);
+  const Kinematics k = AttitudeAndGroundVelocity(win, s.gnss, options, &data.report);
+  std::vector<Vec3d> omega_dot(win.size(), Vec3d::Zero());
+  std::vector<bool> omega_dot_ok(win.size(), true);
+  data.has_omega_dot = options.residuals.moments;
+  if (options.residuals.moments) {
+    AngularAccelerations(win.t, k.omega, options.residuals.angular_accel_window_s, &omega_dot,
+                         &omega_dot_ok);
+  }
+  InterpolateSamples(s, win, k, omega_dot, omega_dot_ok, log, options, &data);
+  SetAirDensity(log, options, &data);
   return data;
 }
 

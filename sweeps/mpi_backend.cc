@@ -4,6 +4,7 @@
 #include <pthread.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
@@ -221,213 +222,275 @@ std::string StopMessage(bool peer_lost) {
   return w.Take();
 }
 
-SweepSummary Coordinate(Session& session, const StudyPlan& plan, const RunFunctions& functions,
-                        const EngineOptions& options, const MpiOptions& mpi_options,
-                        SweepSession& sweep, std::vector<RankRecord> ranks) {
-  const int size = session.size();
-  GroupRunner runner(plan, functions, options.common_random_numbers);
-  GroupQueue queue;
-  {
+// Rank 0's side of the sweep: its own threads run groups from the queue while the loop of Run()
+// handles the other ranks' messages one at a time (reports, final counts), gives a lost rank's
+// unfinished groups back to the queue, hands out groups on request, and stops every rank when the
+// study is complete.
+class Coordinator {
+ public:
+  Coordinator(Session& session, const StudyPlan& plan, const RunFunctions& functions,
+              const EngineOptions& options, const MpiOptions& mpi_options, SweepSession& sweep,
+              std::vector<RankRecord> ranks)
+      : session_(session),
+        mpi_options_(mpi_options),
+        sweep_(sweep),
+        ranks_(std::move(ranks)),
+        runner_(plan, functions, options.common_random_numbers),
+        workers_(static_cast<std::size_t>(session.size())) {
     std::vector<WorkGroup> pending = sweep.pending();
     std::stable_sort(pending.begin(), pending.end(), [](const WorkGroup& a, const WorkGroup& b) {
       return a.runs.size() > b.runs.size();  // largest first: the tail stays short
     });
-    for (auto& g : pending) queue.groups.push_back(std::move(g));
+    for (auto& g : pending) queue_.groups.push_back(std::move(g));
+    for (auto& w : workers_) w.last_seen = w.last_alive_sent = Clock::now();
+    if (!workers_.empty()) workers_[0].alive = false;  // rank 0 itself
   }
-  std::mutex ranks_mutex;
-  auto accept = [&](RunRows&& rows, int rank) {
-    if (sweep.Accept(std::move(rows))) {
-      std::lock_guard<std::mutex> lock(ranks_mutex);
-      ++ranks[static_cast<std::size_t>(rank)].runs;
+
+  SweepSummary Run() {
+    std::thread local([this] { RunLocalGroups(); });
+    for (;;) {
+      bool busy = ReceiveMessages();
+      outbox_.Poll();
+      if (LocalFailure()) break;
+      RequeueLostRanks();
+      busy |= ServeRequests();
+      if (!stop_sent_ && sweep_.runs_remaining() == 0) StopEveryRank();
+      if (stop_sent_ && !AnyWorkerAlive()) break;
+      if (!busy) Sleep(mpi_options_.poll_s);
     }
-  };
-  std::atomic<bool> cancelled{false};
-  std::exception_ptr fatal;
-  std::mutex fatal_mutex;
-  std::thread local([&] {
+    if (!stop_sent_) StopAfterLocalFailure();
+    local.join();
+    return Finish();
+  }
+
+ private:
+  // A finished run's rows, counted for the rank that ran it when the sweep keeps them.
+  void Accept(RunRows&& rows, int rank) {
+    if (sweep_.Accept(std::move(rows))) {
+      std::lock_guard<std::mutex> lock(ranks_mutex_);
+      ++ranks_[static_cast<std::size_t>(rank)].runs;
+    }
+  }
+
+  // Rank 0's own threads; an exception stops the sweep (LocalFailure) and is rethrown by Finish.
+  void RunLocalGroups() {
     try {
       RunPulledGroups(
-          sweep.threads(), [&](WorkGroup* g) { return queue.Pop(g); },
+          sweep_.threads(), [&](WorkGroup* g) { return queue_.Pop(g); },
           [&](const WorkGroup& g) {
             try {
-              runner.Run(
-                  g, [&](RunRows&& rows) { accept(std::move(rows), 0); }, cancelled);
+              runner_.Run(
+                  g, [&](RunRows&& rows) { Accept(std::move(rows), 0); }, cancelled_);
             } catch (...) {
-              queue.Done();
+              queue_.Done();
               throw;
             }
-            queue.Done();
+            queue_.Done();
           });
     } catch (...) {
-      std::lock_guard<std::mutex> lock(fatal_mutex);
-      fatal = std::current_exception();
-      cancelled = true;
+      std::lock_guard<std::mutex> lock(fatal_mutex_);
+      fatal_ = std::current_exception();
+      cancelled_ = true;
     }
-  });
+  }
 
-  std::vector<WorkerState> workers(static_cast<std::size_t>(size));
-  for (auto& w : workers) w.last_seen = w.last_alive_sent = Clock::now();
-  if (!workers.empty()) workers[0].alive = false;  // rank 0 itself
-  Outbox outbox;
-  bool stop_sent = false;
-  std::uint64_t worker_sims = 0;
-  double worker_sim_s = 0, worker_eval_s = 0;
-  Message m;
-  for (;;) {
-    bool busy = false;
-    while (TryReceive(MPI_ANY_SOURCE, &m)) {
-      busy = true;
-      WorkerState& w = workers[static_cast<std::size_t>(m.source)];
+  bool LocalFailure() {
+    std::lock_guard<std::mutex> lock(fatal_mutex_);
+    return fatal_ != nullptr;
+  }
+
+  // Every message waiting; true if there was one.
+  bool ReceiveMessages() {
+    bool any = false;
+    while (TryReceive(MPI_ANY_SOURCE, &message_)) {
+      any = true;
+      WorkerState& w = workers_[static_cast<std::size_t>(message_.source)];
       w.last_seen = Clock::now();
-      Reader r(m.data);
-      if (m.tag == kTagReport) {
-        const std::uint64_t n_rows = r.U64();
-        for (std::uint64_t i = 0; i < n_rows; ++i) {
-          RunRows rows;
-          rows.run_id = r.U64();
-          rows.failed = r.U64() != 0;
-          rows.text = r.Str();
-          accept(std::move(rows), m.source);
-        }
-        const std::uint64_t n_done = r.U64();
-        for (std::uint64_t i = 0; i < n_done; ++i) w.outstanding.erase(r.U64());
-        const std::uint64_t capacity = r.U64();
-        if (w.alive) w.want += capacity;
-      } else if (m.tag == kTagFinal) {
-        std::lock_guard<std::mutex> lock(ranks_mutex);
-        RankRecord& rec = ranks[static_cast<std::size_t>(m.source)];
-        rec.groups = r.U64();
-        rec.simulations = r.U64();
-        worker_sims += rec.simulations;
-        worker_sim_s += static_cast<double>(r.U64()) * 1e-6;
-        worker_eval_s += static_cast<double>(r.U64()) * 1e-6;
-        w.final = true;
-        w.alive = false;
-      }
+      Reader r(message_.data);
+      if (message_.tag == kTagReport) HandleReport(message_.source, &r, &w);
+      if (message_.tag == kTagFinal) HandleFinal(message_.source, &r, &w);
     }
-    outbox.Poll();
-    {
-      std::lock_guard<std::mutex> lock(fatal_mutex);
-      if (fatal) break;
+    return any;
+  }
+
+  // A worker's finished runs, the groups it completed and how many more it can take.
+  void HandleReport(int source, Reader* r, WorkerState* w) {
+    const std::uint64_t n_rows = r->U64();
+    for (std::uint64_t i = 0; i < n_rows; ++i) {
+      RunRows rows;
+      rows.run_id = r->U64();
+      rows.failed = r->U64() != 0;
+      rows.text = r->Str();
+      Accept(std::move(rows), source);
     }
-    // Lost ranks: their unfinished groups go back to the queue.
-    for (int rank = 1; rank < size; ++rank) {
-      WorkerState& w = workers[static_cast<std::size_t>(rank)];
+    const std::uint64_t n_done = r->U64();
+    for (std::uint64_t i = 0; i < n_done; ++i) w->outstanding.erase(r->U64());
+    const std::uint64_t capacity = r->U64();
+    if (w->alive) w->want += capacity;
+  }
+
+  // A worker's last message: its counts; it has stopped.
+  void HandleFinal(int source, Reader* r, WorkerState* w) {
+    std::lock_guard<std::mutex> lock(ranks_mutex_);
+    RankRecord& rec = ranks_[static_cast<std::size_t>(source)];
+    rec.groups = r->U64();
+    rec.simulations = r->U64();
+    worker_sims_ += rec.simulations;
+    worker_sim_s_ += static_cast<double>(r->U64()) * 1e-6;
+    worker_eval_s_ += static_cast<double>(r->U64()) * 1e-6;
+    w->final = true;
+    w->alive = false;
+  }
+
+  // A rank silent (or not reading) for longer than the timeout is lost: its unfinished runs go back
+  // to the front of the queue.
+  void RequeueLostRanks() {
+    for (int rank = 1; rank < session_.size(); ++rank) {
+      WorkerState& w = workers_[static_cast<std::size_t>(rank)];
       if (!w.alive) continue;
       const double silent = Since(w.last_seen);
-      if (silent <= mpi_options.rank_timeout_s &&
-          outbox.OldestTo(rank) <= mpi_options.rank_timeout_s)
+      if (silent <= mpi_options_.rank_timeout_s &&
+          outbox_.OldestTo(rank) <= mpi_options_.rank_timeout_s)
         continue;
       w.alive = false;
       w.lost = true;
-      session.MarkPeerLost();
-      outbox.Abandon(rank);
+      session_.MarkPeerLost();
+      outbox_.Abandon(rank);
       std::uint64_t requeued = 0;
       {
-        std::lock_guard<std::mutex> lock(queue.mutex);
+        std::lock_guard<std::mutex> lock(queue_.mutex);
         for (auto& [index, g] : w.outstanding) {
           WorkGroup todo = g;
           todo.runs.clear();
           for (std::uint64_t id : g.runs) {
-            if (!sweep.IsDone(id)) todo.runs.push_back(id);
+            if (!sweep_.IsDone(id)) todo.runs.push_back(id);
           }
           requeued += todo.runs.size();
-          if (!todo.runs.empty()) queue.groups.push_front(std::move(todo));
+          if (!todo.runs.empty()) queue_.groups.push_front(std::move(todo));
         }
-        queue.cv.notify_all();
+        queue_.cv.notify_all();
       }
       w.outstanding.clear();
-      std::lock_guard<std::mutex> lock(ranks_mutex);
-      ranks[static_cast<std::size_t>(rank)].lost = true;
+      std::lock_guard<std::mutex> lock(ranks_mutex_);
+      ranks_[static_cast<std::size_t>(rank)].lost = true;
       std::fprintf(stderr,
                    "sweep: MPI rank %d (%s) silent for %.0f s: treated as lost; its %llu "
                    "unfinished runs go to the other ranks\n",
-                   rank, ranks[static_cast<std::size_t>(rank)].host.c_str(), silent,
+                   rank, ranks_[static_cast<std::size_t>(rank)].host.c_str(), silent,
                    static_cast<unsigned long long>(requeued));
-      sweep.SetRanks(ranks);
+      sweep_.SetRanks(ranks_);
     }
-    // Serve requests, largest groups first.
-    for (int rank = 1; rank < size && !stop_sent; ++rank) {
-      WorkerState& w = workers[static_cast<std::size_t>(rank)];
+  }
+
+  // Groups for every rank that asked, largest first; a heartbeat to a waiting rank when there is
+  // nothing to give. True if a group was sent.
+  bool ServeRequests() {
+    bool sent = false;
+    for (int rank = 1; rank < session_.size() && !stop_sent_; ++rank) {
+      WorkerState& w = workers_[static_cast<std::size_t>(rank)];
       if (!w.alive || w.want == 0) continue;
-      Writer msg;
       std::vector<WorkGroup> give;
       {
-        std::lock_guard<std::mutex> lock(queue.mutex);
-        while (w.want > 0 && !queue.groups.empty()) {
-          give.push_back(std::move(queue.groups.front()));
-          queue.groups.pop_front();
+        std::lock_guard<std::mutex> lock(queue_.mutex);
+        while (w.want > 0 && !queue_.groups.empty()) {
+          give.push_back(std::move(queue_.groups.front()));
+          queue_.groups.pop_front();
           --w.want;
         }
       }
       if (give.empty()) {
-        if (Since(w.last_alive_sent) >= mpi_options.heartbeat_s) {
-          outbox.Send("", rank, kTagAlive);
+        if (Since(w.last_alive_sent) >= mpi_options_.heartbeat_s) {
+          outbox_.Send("", rank, kTagAlive);
           w.last_alive_sent = Clock::now();
         }
         continue;
       }
+      Writer msg;
       msg.U64(give.size());
       for (const WorkGroup& g : give) PutGroup(g, &msg);
-      outbox.Send(msg.Take(), rank, kTagAssign);
+      outbox_.Send(msg.Take(), rank, kTagAssign);
       w.last_alive_sent = Clock::now();
       for (auto& g : give) w.outstanding.emplace(g.index, std::move(g));
-      busy = true;
+      sent = true;
     }
-    if (!stop_sent && sweep.runs_remaining() == 0) {
-      for (int rank = 1; rank < size; ++rank) {
-        const WorkerState& w = workers[static_cast<std::size_t>(rank)];
-        if (w.final) continue;
-        outbox.Send(StopMessage(session.peer_lost()), rank, kTagStop);
-        if (w.lost) outbox.Abandon(rank);  // it may still be alive, but nothing waits for it
+    return sent;
+  }
+
+  // The study is complete: every rank that has not sent its counts is told to stop.
+  void StopEveryRank() {
+    for (int rank = 1; rank < session_.size(); ++rank) {
+      const WorkerState& w = workers_[static_cast<std::size_t>(rank)];
+      if (w.final) continue;
+      outbox_.Send(StopMessage(session_.peer_lost()), rank, kTagStop);
+      if (w.lost) outbox_.Abandon(rank);  // it may still be alive, but nothing waits for it
+    }
+    stop_sent_ = true;
+    cancelled_ = true;
+    queue_.Close();
+  }
+
+  // A local failure: the live ranks are told to stop.
+  void StopAfterLocalFailure() {
+    for (int rank = 1; rank < session_.size(); ++rank) {
+      if (workers_[static_cast<std::size_t>(rank)].alive)
+        outbox_.Send(StopMessage(session_.peer_lost()), rank, kTagStop);
+    }
+    queue_.Close();
+  }
+
+  bool AnyWorkerAlive() const {
+    for (int rank = 1; rank < session_.size(); ++rank)
+      if (workers_[static_cast<std::size_t>(rank)].alive) return true;
+    return false;
+  }
+
+  // Rank 0's counts recorded, the stop messages let out, then the sweep finished (or the local
+  // failure rethrown after marking the study interrupted).
+  SweepSummary Finish() {
+    const GroupRunner::Stats own = runner_.stats();
+    {
+      std::lock_guard<std::mutex> lock(ranks_mutex_);
+      ranks_[0].groups = own.groups;
+      ranks_[0].simulations = own.simulations;
+      sweep_.SetRanks(ranks_);
+    }
+    const auto t_drain = Clock::now();
+    while (!outbox_.Empty() && Since(t_drain) < mpi_options_.rank_timeout_s) {
+      outbox_.Poll();
+      Sleep(mpi_options_.poll_s);
+    }
+    if (fatal_) {
+      try {
+        std::rethrow_exception(fatal_);
+      } catch (const std::exception& e) {
+        sweep_.MarkInterrupted(e.what());
       }
-      stop_sent = true;
-      cancelled = true;
-      queue.Close();
+      std::rethrow_exception(fatal_);
     }
-    if (stop_sent) {
-      bool waiting = false;
-      for (int rank = 1; rank < size; ++rank)
-        waiting |= workers[static_cast<std::size_t>(rank)].alive;
-      if (!waiting) break;
-    }
-    if (!busy) Sleep(mpi_options.poll_s);
+    GroupRunner::Stats total = own;
+    total.simulations += worker_sims_;
+    total.simulate_thread_s += worker_sim_s_;
+    total.evaluate_thread_s += worker_eval_s_;
+    return sweep_.Finish(total);
   }
-  if (!stop_sent) {  // a local failure: tell the others and stop
-    for (int rank = 1; rank < size; ++rank) {
-      if (workers[static_cast<std::size_t>(rank)].alive)
-        outbox.Send(StopMessage(session.peer_lost()), rank, kTagStop);
-    }
-    queue.Close();
-  }
-  local.join();
-  const GroupRunner::Stats own = runner.stats();
-  {
-    std::lock_guard<std::mutex> lock(ranks_mutex);
-    ranks[0].groups = own.groups;
-    ranks[0].simulations = own.simulations;
-    sweep.SetRanks(ranks);
-  }
-  // Let the stop messages leave.
-  const auto t_drain = Clock::now();
-  while (!outbox.Empty() && Since(t_drain) < mpi_options.rank_timeout_s) {
-    outbox.Poll();
-    Sleep(mpi_options.poll_s);
-  }
-  if (fatal) {
-    try {
-      std::rethrow_exception(fatal);
-    } catch (const std::exception& e) {
-      sweep.MarkInterrupted(e.what());
-    }
-    std::rethrow_exception(fatal);
-  }
-  GroupRunner::Stats total = own;
-  total.simulations += worker_sims;
-  total.simulate_thread_s += worker_sim_s;
-  total.evaluate_thread_s += worker_eval_s;
-  return sweep.Finish(total);
-}
+
+  Session& session_;
+  const MpiOptions& mpi_options_;
+  SweepSession& sweep_;
+  std::vector<RankRecord> ranks_;
+  std::mutex ranks_mutex_;
+  GroupRunner runner_;
+  GroupQueue queue_;
+  std::atomic<bool> cancelled_{false};
+  std::exception_ptr fatal_;
+  std::mutex fatal_mutex_;
+  std::vector<WorkerState> workers_;
+  Outbox outbox_;
+  bool stop_sent_ = false;
+  std::uint64_t worker_sims_ = 0;
+  double worker_sim_s_ = 0, worker_eval_s_ = 0;
+  Message message_;
+};
 
 // ------------------------------------------------------------------------------------------------
 // The other ranks.
@@ -688,7 +751,8 @@ SweepSummary RunSweepMpi(Session& session, const StudyPlan& plan, const RunFunct
   MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (error) std::rethrow_exception(error);
   SignalWatcher watcher(sweep.get());
-  return Coordinate(session, plan, functions, options, mpi_options, *sweep, std::move(ranks));
+  return Coordinator(session, plan, functions, options, mpi_options, *sweep, std::move(ranks))
+      .Run();
 }
 
 }  // namespace aerosens::sweeps::mpi

@@ -11,6 +11,7 @@
 #include "core/common/error.h"
 #include "core/estimation/amae.h"
 #include "core/estimation/direct.h"
+#include "core/flight_log/log_air_density.h"
 #include "core/math/rotations.h"
 
 namespace aerosens {
@@ -120,15 +121,9 @@ void EkfDiagnostics::Reset() {
 }
 
 double EstimatorAirDensity(const FlightLog& log, const EkfOptions& options, std::string* source) {
-  const auto it = log.metadata.find("density_kg_m3");
-  if (it != log.metadata.end()) {
-    const auto v = ParseDouble(it->second);
-    if (!v || !(*v > 0.0) || !std::isfinite(*v)) {
-      throw InputError("flight log metadata 'density_kg_m3': expected a positive number, got '" +
-                       it->second + "'");
-    }
-    if (source) *source = "log metadata density_kg_m3";
-    return *v;
+  if (const std::optional<double> rho = MetadataDensity(log)) {
+    if (source) *source = kMetadataDensitySource;
+    return *rho;
   }
   if (source) *source = "ISA at ekf.altitude_m = " + FormatDouble(options.altitude_m) + " m";
   return IsaDensity(options.altitude_m);

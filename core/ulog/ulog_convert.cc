@@ -376,6 +376,266 @@ double Mean(const std::vector<double>& v) {
                    : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
+// The INS of the mapping (rates, specific force and attitude, joined on the rates' time axis) and
+// the sentence that says where each part came from; nullopt when not mapped or not convertible.
+struct ChosenIns {
+  InsParts parts;
+  std::string label;
+};
+
+std::optional<ChosenIns> ChooseIns(const UlogFile& ulog, const UlogMap& map, FlightLog* log,
+                                   std::vector<std::string>* notes) {
+  if (!map.ins.present) return std::nullopt;
+  std::optional<Series> rates =
+      Choose(ulog, map, "ins.rates", map.ins.rates, map.ins.required, notes);
+  std::optional<Series> accel =
+      Choose(ulog, map, "ins.specific_force", map.ins.specific_force, map.ins.required, notes);
+  std::optional<Series> att =
+      Choose(ulog, map, "ins.attitude", map.ins.attitude, map.ins.required, notes);
+  if (!rates || !accel || !att) return std::nullopt;
+  ChosenIns ins{BuildIns(*rates, *accel, *att, map.ins.time_base), ""};
+  if (ins.parts.t_us.empty()) {
+    const std::string m = "stream 'ins' of the mapping " + map.origin + ": rates (" + rates->label +
+                          "), specific force (" + accel->label + ") and attitude (" + att->label +
+                          ") of " + ulog.origin() + " do not overlap in time";
+    if (map.ins.required) throw InputError(m);
+    notes->push_back("ins: not converted: " + m);
+    return std::nullopt;
+  }
+  log->metadata["ulog_ins_rates"] = rates->label;
+  log->metadata["ulog_ins_specific_force"] = accel->label;
+  log->metadata["ulog_ins_attitude"] = att->label;
+  ins.label =
+      "rates " + rates->label + "; specific force " + accel->label + "; attitude " + att->label;
+  const InsParts& p = ins.parts;
+  if (p.dropped_outside + p.dropped_quaternion + rates->dropped + accel->dropped + att->dropped >
+      0) {
+    ins.label +=
+        "; dropped " + std::to_string(p.dropped_outside) + " outside another part's span, " +
+        std::to_string(p.dropped_quaternion) + " with a zero quaternion, " +
+        std::to_string(rates->dropped + accel->dropped + att->dropped) + " unusable source samples";
+  }
+  return ins;
+}
+
+// The first of the mapping's control sources that converts; nullopt when none does (an error when
+// the stream is required).
+std::optional<ControlParts> ChooseControls(const UlogFile& ulog, const UlogMap& map,
+                                           std::vector<std::string>* notes) {
+  if (!map.controls.present) return std::nullopt;
+  std::optional<ControlParts> controls;
+  std::vector<std::string> reasons;
+  for (const UlogControlsSource& c : map.controls.sources) {
+    std::string why;
+    controls = BuildControls(ulog, c, &why);
+    if (controls) break;
+    reasons.push_back(c.where + ": " + why);
+  }
+  if (!controls && map.controls.required)
+    throw InputError(NoSourceMessage("controls", map, ulog, reasons));
+  if (!controls) notes->push_back("controls: not converted (optional; no usable source)");
+  for (const std::string& r : reasons) notes->push_back("controls: skipped " + r);
+  return controls;
+}
+
+// Every stream chosen from the log, before it is put on the flight log's time axis.
+struct ChosenStreams {
+  std::optional<ChosenIns> ins;
+  std::optional<Series> gnss, airspeed, wind, state;
+  std::optional<ControlParts> controls;
+
+  // Time zero of the flight log: the earliest sample of any converted stream (infinity if none).
+  double EarliestUs() const {
+    double t0 = std::numeric_limits<double>::infinity();
+    if (ins) t0 = std::min(t0, ins->parts.t_us.front());
+    for (const std::optional<Series>* s : {&gnss, &airspeed, &wind, &state})
+      if (*s) t0 = std::min(t0, (*s)->t_us.front());
+    if (controls) t0 = std::min(t0, controls->t_us.front());
+    return t0;
+  }
+};
+
+ChosenStreams ChooseStreams(const UlogFile& ulog, const UlogMap& map, FlightLog* log,
+                            std::vector<std::string>* notes) {
+  ChosenStreams c;
+  c.ins = ChooseIns(ulog, map, log, notes);
+  if (map.gnss.present)
+    c.gnss = Choose(ulog, map, "gnss", map.gnss.sources, map.gnss.required, notes, map.gnss.choose);
+  if (map.airspeed.present) {
+    c.airspeed = Choose(ulog, map, "airspeed", map.airspeed.sources, map.airspeed.required, notes,
+                        map.airspeed.choose, /*drop_negative=*/true);
+  }
+  if (map.wind.present)
+    c.wind = Choose(ulog, map, "wind", map.wind.sources, map.wind.required, notes, map.wind.choose);
+  if (map.flight_state.present) {
+    c.state = Choose(ulog, map, "flight_state", map.flight_state.sources, map.flight_state.required,
+                     notes, map.flight_state.choose);
+  }
+  c.controls = ChooseControls(ulog, map, notes);
+  return c;
+}
+
+// Writes the chosen streams into `log` on the time axis that starts at t0_us, with a note for each;
+// returns the time of the last sample written (s).
+double WriteStreams(const ChosenStreams& c, double t0_us, FlightLog* log,
+                    std::vector<std::string>* notes) {
+  auto seconds = [&](double t_us) { return (t_us - t0_us) * 1e-6; };
+  double t_end = 0.0;
+  if (c.ins) {
+    const InsParts& ins = c.ins->parts;
+    for (std::size_t i = 0; i < ins.t_us.size(); ++i) {
+      const auto& v = ins.v[i];
+      log->ins.t.push_back(seconds(ins.t_us[i]));
+      log->ins.p.push_back(v[0]);
+      log->ins.q.push_back(v[1]);
+      log->ins.r.push_back(v[2]);
+      log->ins.psi.push_back(v[3]);
+      log->ins.theta.push_back(v[4]);
+      log->ins.phi.push_back(v[5]);
+      log->ins.ax.push_back(v[6]);
+      log->ins.ay.push_back(v[7]);
+      log->ins.az.push_back(v[8]);
+    }
+    t_end = std::max(t_end, log->ins.t.back());
+    notes->push_back("ins: " + RateText(log->ins.t) + "; " + c.ins->label);
+  }
+  if (const std::optional<Series>& gnss = c.gnss) {
+    for (std::size_t i = 0; i < gnss->size(); ++i) {
+      log->gnss.t.push_back(seconds(gnss->t_us[i]));
+      log->gnss.vn.push_back(gnss->cols[0][i]);
+      log->gnss.ve.push_back(gnss->cols[1][i]);
+      log->gnss.vd.push_back(gnss->cols[2][i]);
+    }
+    t_end = std::max(t_end, log->gnss.t.back());
+    log->metadata["ulog_gnss"] = gnss->label;
+    notes->push_back("gnss: " + RateText(log->gnss.t) + "; " + gnss->label +
+                     (gnss->dropped > 0
+                          ? "; dropped " + std::to_string(gnss->dropped) + " unusable samples"
+                          : ""));
+  }
+  if (const std::optional<Series>& airspeed = c.airspeed) {
+    for (std::size_t i = 0; i < airspeed->size(); ++i) {
+      log->airspeed.t.push_back(seconds(airspeed->t_us[i]));
+      log->airspeed.v.push_back(airspeed->cols[0][i]);
+    }
+    t_end = std::max(t_end, log->airspeed.t.back());
+    log->metadata["ulog_airspeed"] = airspeed->label;
+    std::string dropped;
+    if (airspeed->dropped > 0) {
+      dropped = "; dropped " + std::to_string(airspeed->dropped) + " unusable samples";
+      if (airspeed->negative > 0)
+        dropped += " (" + std::to_string(airspeed->negative) + " negative true airspeeds)";
+    }
+    notes->push_back("airspeed: " + RateText(log->airspeed.t) + "; " + airspeed->label + dropped);
+  }
+  if (const std::optional<ControlParts>& controls = c.controls) {
+    for (std::size_t i = 0; i < controls->t_us.size(); ++i) {
+      log->controls.t.push_back(seconds(controls->t_us[i]));
+      log->controls.delta_a.push_back(controls->v[i][0]);
+      log->controls.delta_e.push_back(controls->v[i][1]);
+      log->controls.delta_p.push_back(controls->v[i][2]);
+    }
+    t_end = std::max(t_end, log->controls.t.back());
+    log->metadata["ulog_controls"] = controls->label;
+    notes->push_back("controls: " + RateText(log->controls.t) + "; " + controls->label +
+                     (controls->dropped_outside > 0
+                          ? "; dropped " + std::to_string(controls->dropped_outside) +
+                                " outside another channel's span"
+                          : ""));
+  }
+  if (const std::optional<Series>& wind = c.wind) {
+    const bool has_down = wind->cols.size() == 3;
+    for (std::size_t i = 0; i < wind->size(); ++i) {
+      log->autopilot_wind.t.push_back(seconds(wind->t_us[i]));
+      log->autopilot_wind.wn.push_back(wind->cols[0][i]);
+      log->autopilot_wind.we.push_back(wind->cols[1][i]);
+      log->autopilot_wind.wd.push_back(has_down ? wind->cols[2][i]
+                                                : std::numeric_limits<double>::quiet_NaN());
+    }
+    t_end = std::max(t_end, log->autopilot_wind.t.back());
+    log->metadata["ulog_wind"] = wind->label;
+    const double wn = Mean(log->autopilot_wind.wn), we = Mean(log->autopilot_wind.we);
+    notes->push_back("wind (autopilot estimate): " + RateText(log->autopilot_wind.t) + "; " +
+                     wind->label + "; mean north " + Fixed(wn, 2) + " m/s, east " + Fixed(we, 2) +
+                     " m/s");
+  }
+  if (const std::optional<Series>& state = c.state) {
+    std::size_t landed = 0;
+    for (std::size_t i = 0; i < state->size(); ++i) {
+      log->flight_state.t.push_back(seconds(state->t_us[i]));
+      log->flight_state.landed.push_back(state->cols[0][i] != 0.0 ? 1.0 : 0.0);
+      landed += state->cols[0][i] != 0.0 ? 1 : 0;
+    }
+    t_end = std::max(t_end, log->flight_state.t.back());
+    log->metadata["ulog_flight_state"] = state->label;
+    notes->push_back("flight state: " + std::to_string(state->size()) + " samples (" +
+                     std::to_string(landed) + " landed), " + Fixed(log->flight_state.t.front(), 3) +
+                     ".." + Fixed(log->flight_state.t.back(), 3) + " s; " + state->label);
+  }
+  return t_end;
+}
+
+// The mean altitude and density of the mapping's air-data sources as metadata (the density from
+// ISA at the mean altitude when only the altitude is logged).
+void ReadAirData(const UlogFile& ulog, const UlogMap& map, FlightLog* log,
+                 std::vector<std::string>* notes) {
+  if (!map.air_data.present) return;
+  std::optional<Series> altitude, density;
+  if (!map.air_data.altitude.empty()) {
+    altitude =
+        Choose(ulog, map, "air_data.altitude", map.air_data.altitude, map.air_data.required, notes);
+  }
+  if (!map.air_data.density.empty()) {
+    density =
+        Choose(ulog, map, "air_data.density", map.air_data.density, map.air_data.required, notes);
+  }
+  if (altitude) {
+    const double h = Mean(altitude->cols[0]);
+    log->metadata["altitude_m"] = FormatDouble(h);
+    log->metadata["ulog_altitude"] = altitude->label + " (mean)";
+    notes->push_back("air data: mean altitude " + Fixed(h, 1) + " m from " + altitude->label);
+  }
+  if (density) {
+    const double rho = Mean(density->cols[0]);
+    log->metadata["density_kg_m3"] = FormatDouble(rho);
+    log->metadata["ulog_density"] = density->label + " (mean)";
+    notes->push_back("air data: mean density " + Fixed(rho, 4) + " kg/m^3 from " + density->label);
+  } else if (altitude) {
+    const double h = Mean(altitude->cols[0]);
+    if (h > -500.0 && h < 11000.0) {
+      const double rho = IsaDensity(h);
+      log->metadata["density_kg_m3"] = FormatDouble(rho);
+      log->metadata["ulog_density"] = "ISA at the mean altitude";
+      notes->push_back("air data: density " + Fixed(rho, 4) + " kg/m^3 (ISA at the mean altitude)");
+    }
+  }
+}
+
+// Where the log came from: the file, the mapping, the logger's system info, the time axis, the
+// logger's dropouts and a truncation.
+void WriteProvenance(const UlogFile& ulog, const UlogMap& map, double t0_us, double t_end_s,
+                     FlightLog* log) {
+  log->metadata["source"] = ulog.origin();
+  log->metadata["ulog_map"] = map.origin + (map.name.empty() ? "" : " (" + map.name + ")");
+  for (const char* key : {"sys_name", "ver_hw", "ver_sw"}) {
+    const std::string v = ulog.InfoString(key);
+    if (!v.empty() && v.find_first_of("\r\n") == std::string::npos)
+      log->metadata[std::string("ulog_") + key] = v;
+  }
+  if (std::isfinite(t0_us)) {
+    log->metadata["ulog_t0_us"] = std::to_string(static_cast<std::uint64_t>(t0_us));
+    log->metadata["duration_s"] = FormatDouble(t_end_s);
+  }
+  if (!ulog.dropouts().empty()) {
+    std::uint64_t total = 0;
+    for (const UlogDropout& d : ulog.dropouts()) total += d.duration_ms;
+    log->metadata["ulog_dropouts"] =
+        std::to_string(ulog.dropouts().size()) + " (" + std::to_string(total) + " ms)";
+  }
+  if (ulog.truncated_at())
+    log->metadata["ulog_truncated_at"] = std::to_string(*ulog.truncated_at());
+}
+
 }  // namespace
 
 FlightLog ConvertUlogToFlightLog(const UlogFile& ulog, const UlogMap& map,
@@ -383,231 +643,12 @@ FlightLog ConvertUlogToFlightLog(const UlogFile& ulog, const UlogMap& map,
   std::vector<std::string> local_notes;
   if (notes == nullptr) notes = &local_notes;
   FlightLog log;
-
-  std::optional<InsParts> ins;
-  std::string ins_label;
-  if (map.ins.present) {
-    std::optional<Series> rates =
-        Choose(ulog, map, "ins.rates", map.ins.rates, map.ins.required, notes);
-    std::optional<Series> accel =
-        Choose(ulog, map, "ins.specific_force", map.ins.specific_force, map.ins.required, notes);
-    std::optional<Series> att =
-        Choose(ulog, map, "ins.attitude", map.ins.attitude, map.ins.required, notes);
-    if (rates && accel && att) {
-      ins = BuildIns(*rates, *accel, *att, map.ins.time_base);
-      if (ins->t_us.empty()) {
-        const std::string m = "stream 'ins' of the mapping " + map.origin + ": rates (" +
-                              rates->label + "), specific force (" + accel->label +
-                              ") and attitude (" + att->label + ") of " + ulog.origin() +
-                              " do not overlap in time";
-        if (map.ins.required) throw InputError(m);
-        notes->push_back("ins: not converted: " + m);
-        ins.reset();
-      } else {
-        log.metadata["ulog_ins_rates"] = rates->label;
-        log.metadata["ulog_ins_specific_force"] = accel->label;
-        log.metadata["ulog_ins_attitude"] = att->label;
-        ins_label = "rates " + rates->label + "; specific force " + accel->label + "; attitude " +
-                    att->label;
-        if (ins->dropped_outside + ins->dropped_quaternion + rates->dropped + accel->dropped +
-                att->dropped >
-            0) {
-          ins_label += "; dropped " + std::to_string(ins->dropped_outside) +
-                       " outside another part's span, " + std::to_string(ins->dropped_quaternion) +
-                       " with a zero quaternion, " +
-                       std::to_string(rates->dropped + accel->dropped + att->dropped) +
-                       " unusable source samples";
-        }
-      }
-    }
-  }
-
-  std::optional<Series> gnss, airspeed, wind, state;
-  if (map.gnss.present)
-    gnss = Choose(ulog, map, "gnss", map.gnss.sources, map.gnss.required, notes, map.gnss.choose);
-  if (map.airspeed.present) {
-    airspeed = Choose(ulog, map, "airspeed", map.airspeed.sources, map.airspeed.required, notes,
-                      map.airspeed.choose, /*drop_negative=*/true);
-  }
-  if (map.wind.present)
-    wind = Choose(ulog, map, "wind", map.wind.sources, map.wind.required, notes, map.wind.choose);
-  if (map.flight_state.present) {
-    state = Choose(ulog, map, "flight_state", map.flight_state.sources, map.flight_state.required,
-                   notes, map.flight_state.choose);
-  }
-
-  std::optional<ControlParts> controls;
-  if (map.controls.present) {
-    std::vector<std::string> reasons;
-    for (const UlogControlsSource& c : map.controls.sources) {
-      std::string why;
-      controls = BuildControls(ulog, c, &why);
-      if (controls) break;
-      reasons.push_back(c.where + ": " + why);
-    }
-    if (!controls && map.controls.required)
-      throw InputError(NoSourceMessage("controls", map, ulog, reasons));
-    if (!controls) notes->push_back("controls: not converted (optional; no usable source)");
-    for (const std::string& r : reasons) notes->push_back("controls: skipped " + r);
-  }
-
-  // Time zero: the earliest sample of any converted stream.
-  double t0 = std::numeric_limits<double>::infinity();
-  if (ins) t0 = std::min(t0, ins->t_us.front());
-  if (gnss) t0 = std::min(t0, gnss->t_us.front());
-  if (airspeed) t0 = std::min(t0, airspeed->t_us.front());
-  if (wind) t0 = std::min(t0, wind->t_us.front());
-  if (state) t0 = std::min(t0, state->t_us.front());
-  if (controls) t0 = std::min(t0, controls->t_us.front());
-  auto seconds = [&](double t_us) { return (t_us - t0) * 1e-6; };
-
-  double t_end = 0.0;
-  if (ins) {
-    for (std::size_t i = 0; i < ins->t_us.size(); ++i) {
-      const auto& v = ins->v[i];
-      log.ins.t.push_back(seconds(ins->t_us[i]));
-      log.ins.p.push_back(v[0]);
-      log.ins.q.push_back(v[1]);
-      log.ins.r.push_back(v[2]);
-      log.ins.psi.push_back(v[3]);
-      log.ins.theta.push_back(v[4]);
-      log.ins.phi.push_back(v[5]);
-      log.ins.ax.push_back(v[6]);
-      log.ins.ay.push_back(v[7]);
-      log.ins.az.push_back(v[8]);
-    }
-    t_end = std::max(t_end, log.ins.t.back());
-    notes->push_back("ins: " + RateText(log.ins.t) + "; " + ins_label);
-  }
-  if (gnss) {
-    for (std::size_t i = 0; i < gnss->size(); ++i) {
-      log.gnss.t.push_back(seconds(gnss->t_us[i]));
-      log.gnss.vn.push_back(gnss->cols[0][i]);
-      log.gnss.ve.push_back(gnss->cols[1][i]);
-      log.gnss.vd.push_back(gnss->cols[2][i]);
-    }
-    t_end = std::max(t_end, log.gnss.t.back());
-    log.metadata["ulog_gnss"] = gnss->label;
-    notes->push_back("gnss: " + RateText(log.gnss.t) + "; " + gnss->label +
-                     (gnss->dropped > 0
-                          ? "; dropped " + std::to_string(gnss->dropped) + " unusable samples"
-                          : ""));
-  }
-  if (airspeed) {
-    for (std::size_t i = 0; i < airspeed->size(); ++i) {
-      log.airspeed.t.push_back(seconds(airspeed->t_us[i]));
-      log.airspeed.v.push_back(airspeed->cols[0][i]);
-    }
-    t_end = std::max(t_end, log.airspeed.t.back());
-    log.metadata["ulog_airspeed"] = airspeed->label;
-    std::string dropped;
-    if (airspeed->dropped > 0) {
-      dropped = "; dropped " + std::to_string(airspeed->dropped) + " unusable samples";
-      if (airspeed->negative > 0)
-        dropped += " (" + std::to_string(airspeed->negative) + " negative true airspeeds)";
-    }
-    notes->push_back("airspeed: " + RateText(log.airspeed.t) + "; " + airspeed->label + dropped);
-  }
-  if (controls) {
-    for (std::size_t i = 0; i < controls->t_us.size(); ++i) {
-      log.controls.t.push_back(seconds(controls->t_us[i]));
-      log.controls.delta_a.push_back(controls->v[i][0]);
-      log.controls.delta_e.push_back(controls->v[i][1]);
-      log.controls.delta_p.push_back(controls->v[i][2]);
-    }
-    t_end = std::max(t_end, log.controls.t.back());
-    log.metadata["ulog_controls"] = controls->label;
-    notes->push_back("controls: " + RateText(log.controls.t) + "; " + controls->label +
-                     (controls->dropped_outside > 0
-                          ? "; dropped " + std::to_string(controls->dropped_outside) +
-                                " outside another channel's span"
-                          : ""));
-  }
-  if (wind) {
-    const bool has_down = wind->cols.size() == 3;
-    for (std::size_t i = 0; i < wind->size(); ++i) {
-      log.autopilot_wind.t.push_back(seconds(wind->t_us[i]));
-      log.autopilot_wind.wn.push_back(wind->cols[0][i]);
-      log.autopilot_wind.we.push_back(wind->cols[1][i]);
-      log.autopilot_wind.wd.push_back(has_down ? wind->cols[2][i]
-                                               : std::numeric_limits<double>::quiet_NaN());
-    }
-    t_end = std::max(t_end, log.autopilot_wind.t.back());
-    log.metadata["ulog_wind"] = wind->label;
-    const double wn = Mean(log.autopilot_wind.wn), we = Mean(log.autopilot_wind.we);
-    notes->push_back("wind (autopilot estimate): " + RateText(log.autopilot_wind.t) + "; " +
-                     wind->label + "; mean north " + Fixed(wn, 2) + " m/s, east " + Fixed(we, 2) +
-                     " m/s");
-  }
-
-  if (state) {
-    std::size_t landed = 0;
-    for (std::size_t i = 0; i < state->size(); ++i) {
-      log.flight_state.t.push_back(seconds(state->t_us[i]));
-      log.flight_state.landed.push_back(state->cols[0][i] != 0.0 ? 1.0 : 0.0);
-      landed += state->cols[0][i] != 0.0 ? 1 : 0;
-    }
-    t_end = std::max(t_end, log.flight_state.t.back());
-    log.metadata["ulog_flight_state"] = state->label;
-    notes->push_back("flight state: " + std::to_string(state->size()) + " samples (" +
-                     std::to_string(landed) + " landed), " + Fixed(log.flight_state.t.front(), 3) +
-                     ".." + Fixed(log.flight_state.t.back(), 3) + " s; " + state->label);
-  }
-
-  if (std::isfinite(t0)) ReadAerosensTopics(ulog, t0, &log, notes);
-
-  if (map.air_data.present) {
-    std::optional<Series> altitude, density;
-    if (!map.air_data.altitude.empty()) {
-      altitude = Choose(ulog, map, "air_data.altitude", map.air_data.altitude,
-                        map.air_data.required, notes);
-    }
-    if (!map.air_data.density.empty()) {
-      density =
-          Choose(ulog, map, "air_data.density", map.air_data.density, map.air_data.required, notes);
-    }
-    if (altitude) {
-      const double h = Mean(altitude->cols[0]);
-      log.metadata["altitude_m"] = FormatDouble(h);
-      log.metadata["ulog_altitude"] = altitude->label + " (mean)";
-      notes->push_back("air data: mean altitude " + Fixed(h, 1) + " m from " + altitude->label);
-    }
-    if (density) {
-      const double rho = Mean(density->cols[0]);
-      log.metadata["density_kg_m3"] = FormatDouble(rho);
-      log.metadata["ulog_density"] = density->label + " (mean)";
-      notes->push_back("air data: mean density " + Fixed(rho, 4) + " kg/m^3 from " +
-                       density->label);
-    } else if (altitude) {
-      const double h = Mean(altitude->cols[0]);
-      if (h > -500.0 && h < 11000.0) {
-        const double rho = IsaDensity(h);
-        log.metadata["density_kg_m3"] = FormatDouble(rho);
-        log.metadata["ulog_density"] = "ISA at the mean altitude";
-        notes->push_back("air data: density " + Fixed(rho, 4) +
-                         " kg/m^3 (ISA at the mean altitude)");
-      }
-    }
-  }
-
-  log.metadata["source"] = ulog.origin();
-  log.metadata["ulog_map"] = map.origin + (map.name.empty() ? "" : " (" + map.name + ")");
-  for (const char* key : {"sys_name", "ver_hw", "ver_sw"}) {
-    const std::string v = ulog.InfoString(key);
-    if (!v.empty() && v.find_first_of("\r\n") == std::string::npos)
-      log.metadata[std::string("ulog_") + key] = v;
-  }
-  if (std::isfinite(t0)) {
-    log.metadata["ulog_t0_us"] = std::to_string(static_cast<std::uint64_t>(t0));
-    log.metadata["duration_s"] = FormatDouble(t_end);
-  }
-  if (!ulog.dropouts().empty()) {
-    std::uint64_t total = 0;
-    for (const UlogDropout& d : ulog.dropouts()) total += d.duration_ms;
-    log.metadata["ulog_dropouts"] =
-        std::to_string(ulog.dropouts().size()) + " (" + std::to_string(total) + " ms)";
-  }
-  if (ulog.truncated_at()) log.metadata["ulog_truncated_at"] = std::to_string(*ulog.truncated_at());
+  const ChosenStreams chosen = ChooseStreams(ulog, map, &log, notes);
+  const double t0_us = chosen.EarliestUs();
+  const double t_end_s = WriteStreams(chosen, t0_us, &log, notes);
+  if (std::isfinite(t0_us)) ReadAerosensTopics(ulog, t0_us, &log, notes);
+  ReadAirData(ulog, map, &log, notes);
+  WriteProvenance(ulog, map, t0_us, t_end_s, &log);
   return log;
 }
 
