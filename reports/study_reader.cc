@@ -14,6 +14,9 @@
 #include "core/study_files/study_files.h"
 
 namespace aerosens::reports {
+
+namespace key = study_files::key;
+namespace status = study_files::status;
 namespace {
 
 namespace col = study_files::col;
@@ -370,31 +373,31 @@ StudyInfo ReadStudyJson(const std::filesystem::path& path) {
   if (!root.IsMap()) throw InputError(file + ": expected a JSON object");
   const JsonReader j(file);
   StudyInfo info;
-  info.format_version = static_cast<int>(j.Unsigned(root, "format_version", "format_version"));
-  if (info.format_version != 1) {
+  info.format_version = static_cast<int>(j.Unsigned(root, key::kFormatVersion, "format_version"));
+  if (info.format_version != study_files::kStudyJsonFormatVersion) {
     j.Fail("format_version", "version " + std::to_string(info.format_version) +
                                  " is not supported (this aerosens reads 1)");
   }
-  info.study = j.String(root, "study", "study");
-  info.status = j.String(root, "status", "status");
-  if (info.status != "complete") {
+  info.study = j.String(root, key::kStudy, "study");
+  info.status = j.String(root, key::kStatus, "status");
+  if (info.status != status::kComplete) {
     throw InputError(
         file + ": the sweep is not complete (status '" + info.status +
         "'); finish it with `aerosens sweep STUDY.yaml -o DIR --resume` before reporting");
   }
-  info.spec_file = j.String(root, "spec_file", "spec_file", false);
-  info.spec_text = j.String(root, "spec_text", "spec_text", false);
-  if (const YAML::Node hashes = j.Child(root, "config_hashes", "config_hashes", false);
+  info.spec_file = j.String(root, key::kSpecFile, "spec_file", false);
+  info.spec_text = j.String(root, key::kSpecText, "spec_text", false);
+  if (const YAML::Node hashes = j.Child(root, key::kConfigHashes, "config_hashes", false);
       hashes && hashes.IsMap()) {
     for (const auto& kv : hashes) {
       info.config_hashes.emplace_back(kv.first.Scalar(),
                                       kv.second.IsScalar() ? kv.second.Scalar() : "");
     }
   }
-  info.aerosens_version = j.String(root, "aerosens_version", "aerosens_version", false);
-  info.git_revision = j.String(root, "git_revision", "git_revision", false);
-  info.seed = j.Unsigned(root, "seed", "seed", false);
-  if (const YAML::Node seeds = j.Child(root, "seeds", "seeds", false);
+  info.aerosens_version = j.String(root, key::kAerosensVersion, "aerosens_version", false);
+  info.git_revision = j.String(root, key::kGitRevision, "git_revision", false);
+  info.seed = j.Unsigned(root, key::kSeed, "seed", false);
+  if (const YAML::Node seeds = j.Child(root, key::kSeeds, "seeds", false);
       seeds && seeds.IsSequence()) {
     for (std::size_t i = 0; i < seeds.size(); ++i) {
       const std::optional<std::int64_t> v =
@@ -403,12 +406,12 @@ StudyInfo ReadStudyJson(const std::filesystem::path& path) {
       info.seeds.push_back(static_cast<std::uint64_t>(*v));
     }
   }
-  const YAML::Node design = j.Child(root, "design", "design");
-  info.design_type = j.String(design, "type", "design.type");
+  const YAML::Node design = j.Child(root, key::kDesign, "design");
+  info.design_type = j.String(design, key::kType, "design.type");
   const std::vector<std::string> known = {"oat", "grid", "lhs", "morris", "sobol", "table"};
   if (!Contains(known, info.design_type))
     j.Fail("design.type", "unknown design '" + info.design_type + "'");
-  info.design_points = j.Unsigned(design, "points", "design.points");
+  info.design_points = j.Unsigned(design, key::kPoints, "design.points");
   for (const auto& kv : design) {
     const std::string key = kv.first.Scalar();
     if (key == "type" || key == "points") continue;
@@ -421,29 +424,29 @@ StudyInfo ReadStudyJson(const std::filesystem::path& path) {
     }
     info.design_parameters.emplace_back(key, value);
   }
-  const YAML::Node factors = j.Child(root, "factors", "factors");
+  const YAML::Node factors = j.Child(root, key::kFactors, "factors");
   if (!factors.IsSequence()) j.Fail("factors", "expected a list");
   for (std::size_t i = 0; i < factors.size(); ++i) {
     const std::string at = "factors[" + std::to_string(i) + "]";
     StudyFactorInfo f;
-    f.name = j.String(factors[i], "name", at + ".name");
-    f.target = j.String(factors[i], "target", at + ".target", false);
-    f.mode = j.String(factors[i], "mode", at + ".mode", false);
-    f.domain = j.String(factors[i], "domain", at + ".domain", false);
-    f.nominal = j.Double(factors[i], "nominal", at + ".nominal", false);
+    f.name = j.String(factors[i], key::kName, at + ".name");
+    f.target = j.String(factors[i], key::kTarget, at + ".target", false);
+    f.mode = j.String(factors[i], key::kMode, at + ".mode", false);
+    f.domain = j.String(factors[i], key::kDomain, at + ".domain", false);
+    f.nominal = j.Double(factors[i], key::kNominal, at + ".nominal", false);
     info.factors.push_back(std::move(f));
   }
-  if (const YAML::Node refs = j.Child(root, "reference", "reference", false); refs) {
+  if (const YAML::Node refs = j.Child(root, key::kReference, "reference", false); refs) {
     if (!refs.IsSequence()) j.Fail("reference", "expected a list");
     for (std::size_t i = 0; i < refs.size(); ++i) {
       const std::string at = "reference[" + std::to_string(i) + "]";
       ReferenceInfo r;
-      r.citation = j.String(refs[i], "citation", at + ".citation");
-      r.scenario = j.String(refs[i], "scenario", at + ".scenario", false);
-      r.estimator = j.String(refs[i], "estimator", at + ".estimator");
-      r.metric = j.String(refs[i], "metric", at + ".metric");
-      r.value = j.Double(refs[i], "value", at + ".value");
-      if (const YAML::Node f = j.Child(refs[i], "factors", at + ".factors", false);
+      r.citation = j.String(refs[i], key::kCitation, at + ".citation");
+      r.scenario = j.String(refs[i], key::kScenario, at + ".scenario", false);
+      r.estimator = j.String(refs[i], key::kEstimator, at + ".estimator");
+      r.metric = j.String(refs[i], key::kMetric, at + ".metric");
+      r.value = j.Double(refs[i], key::kValue, at + ".value");
+      if (const YAML::Node f = j.Child(refs[i], key::kFactors, at + ".factors", false);
           f && f.IsMap()) {
         for (const auto& kv : f) {
           const std::string name = kv.first.Scalar();
@@ -453,24 +456,25 @@ StudyInfo ReadStudyJson(const std::filesystem::path& path) {
       info.references.push_back(std::move(r));
     }
   }
-  info.estimators = j.Strings(root, "estimators", "estimators");
-  info.metrics = j.Strings(root, "metrics", "metrics");
+  info.estimators = j.Strings(root, key::kEstimators, "estimators");
+  info.metrics = j.Strings(root, key::kMetrics, "metrics");
   if (info.estimators.empty()) j.Fail("estimators", "empty");
-  info.threads = static_cast<int>(j.Unsigned(root, "threads", "threads", false));
-  if (const YAML::Node crn = j.Child(root, "common_random_numbers", "common_random_numbers", false);
+  info.threads = static_cast<int>(j.Unsigned(root, key::kThreads, "threads", false));
+  if (const YAML::Node crn =
+          j.Child(root, key::kCommonRandomNumbers, "common_random_numbers", false);
       crn && crn.IsScalar()) {
     info.common_random_numbers = crn.Scalar() == "true";
   }
-  info.start_time = j.String(root, "start_time", "start_time", false);
-  info.end_time = j.String(root, "end_time", "end_time", false);
-  const YAML::Node counts = j.Child(root, "counts", "counts");
-  info.runs_total = j.Unsigned(counts, "runs_total", "counts.runs_total");
-  info.runs_done = j.Unsigned(counts, "runs_done", "counts.runs_done");
-  info.runs_failed = j.Unsigned(counts, "runs_failed", "counts.runs_failed");
-  info.rows_failed = j.Unsigned(counts, "rows_failed", "counts.rows_failed", false);
-  if (const YAML::Node timing = j.Child(root, "timing", "timing", false);
+  info.start_time = j.String(root, key::kStartTime, "start_time", false);
+  info.end_time = j.String(root, key::kEndTime, "end_time", false);
+  const YAML::Node counts = j.Child(root, key::kCounts, "counts");
+  info.runs_total = j.Unsigned(counts, key::kRunsTotal, "counts.runs_total");
+  info.runs_done = j.Unsigned(counts, key::kRunsDone, "counts.runs_done");
+  info.runs_failed = j.Unsigned(counts, key::kRunsFailed, "counts.runs_failed");
+  info.rows_failed = j.Unsigned(counts, key::kRowsFailed, "counts.rows_failed", false);
+  if (const YAML::Node timing = j.Child(root, key::kTiming, "timing", false);
       timing && timing.IsMap()) {
-    const double wall = j.Double(timing, "wall_s", "timing.wall_s", false);
+    const double wall = j.Double(timing, key::kWallS, "timing.wall_s", false);
     if (std::isfinite(wall)) info.wall_s = wall;
   }
   return info;

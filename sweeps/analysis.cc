@@ -18,6 +18,9 @@
 #include "sweeps/sensitivity.h"
 
 namespace aerosens::sweeps {
+
+namespace key = study_files::key;
+namespace status = study_files::status;
 namespace {
 
 namespace col = study_files::col;
@@ -69,18 +72,18 @@ StudyData Load(const std::filesystem::path& dir) {
   } catch (const YAML::Exception& e) {
     throw InputError(json.string() + ": unreadable: " + e.msg);
   }
-  if (root["status"].as<std::string>("") != "complete") {
+  if (root[key::kStatus].as<std::string>("") != status::kComplete) {
     throw InputError(json.string() + ": the sweep is not complete (status '" +
-                     root["status"].as<std::string>("?") +
+                     root[key::kStatus].as<std::string>("?") +
                      "'); finish it with `aerosens sweep ... --resume`");
   }
-  d.design_type = root["design"]["type"].as<std::string>("oat");
-  d.confidence = root["design"]["confidence"].as<double>(0.95);
-  d.bootstrap = static_cast<int>(root["design"]["bootstrap"].as<double>(1000));
-  d.morris_levels = static_cast<int>(root["design"]["levels"].as<double>(4));
-  d.seed = root["seed"].as<std::uint64_t>(1);
-  d.estimators = StringList(root["estimators"]);
-  d.metrics = StringList(root["metrics"]);
+  d.design_type = root[key::kDesign][key::kType].as<std::string>("oat");
+  d.confidence = root[key::kDesign][key::kConfidence].as<double>(0.95);
+  d.bootstrap = static_cast<int>(root[key::kDesign][key::kBootstrap].as<double>(1000));
+  d.morris_levels = static_cast<int>(root[key::kDesign][key::kLevels].as<double>(4));
+  d.seed = root[key::kSeed].as<std::uint64_t>(1);
+  d.estimators = StringList(root[key::kEstimators]);
+  d.metrics = StringList(root[key::kMetrics]);
 
   auto design = CsvReader::Open(dir / study_files::kDesign);
   const std::size_t c_block = design->RequireColumn(col::kBlock),

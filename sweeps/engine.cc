@@ -31,9 +31,10 @@
 #include "sweeps/result_store.h"
 
 namespace aerosens::sweeps {
-namespace {
 
-constexpr int kStudyJsonFormatVersion = 1;
+namespace key = study_files::key;
+namespace status = study_files::status;
+namespace {
 
 double SecondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -110,7 +111,7 @@ Counts CountResults(const std::filesystem::path& path) {
 std::string IdentityHash(const std::map<std::string, std::string>& identity) {
   std::string text;
   for (const auto& [k, v] : identity) {
-    if (k != "shard") text += k + "=" + v + "\n";
+    if (k != key::kShard) text += k + "=" + v + "\n";
   }
   return HashHex(text);
 }
@@ -135,121 +136,121 @@ void WriteStudyJson(const StudyPlan& plan, const StudyProvenance& prov, const St
                     const std::filesystem::path& path) {
   JsonWriter j;
   j.BeginObject();
-  j.Field("format_version", kStudyJsonFormatVersion);
-  j.Field("study", plan.study_name);
-  j.Field("status", st.status);
-  if (!st.reason.empty()) j.Field("interruption", st.reason);
-  j.Field("spec_file", prov.spec_file.string());
-  j.Field("spec_text", prov.spec_text);
-  j.Key("identity").BeginObject();
+  j.Field(key::kFormatVersion, study_files::kStudyJsonFormatVersion);
+  j.Field(key::kStudy, plan.study_name);
+  j.Field(key::kStatus, st.status);
+  if (!st.reason.empty()) j.Field(key::kInterruption, st.reason);
+  j.Field(key::kSpecFile, prov.spec_file.string());
+  j.Field(key::kSpecText, prov.spec_text);
+  j.Key(key::kIdentity).BeginObject();
   for (const auto& [k, v] : *st.identity) j.Field(k, v);
   j.EndObject();
-  j.Field("identity_hash", IdentityHash(*st.identity));
-  j.Key("config_hashes").BeginObject();
+  j.Field(key::kIdentityHash, IdentityHash(*st.identity));
+  j.Key(key::kConfigHashes).BeginObject();
   for (const auto& [k, v] : prov.config_hashes) j.Field(k, v);
   j.EndObject();
-  j.Field("aerosens_version", std::string(Version()));
-  j.Field("git_revision", std::string(GitRevision()));
-  j.Field("host", HostName());
-  j.Field("seed", prov.study_seed);
-  j.Key("seeds").BeginArray(true);
+  j.Field(key::kAerosensVersion, std::string(Version()));
+  j.Field(key::kGitRevision, std::string(GitRevision()));
+  j.Field(key::kHost, HostName());
+  j.Field(key::kSeed, prov.study_seed);
+  j.Key(key::kSeeds).BeginArray(true);
   for (auto s : plan.seeds) j.Value(s);
   j.EndArray();
-  j.Key("design").BeginObject();
-  j.Field("type", prov.design_type);
-  j.Field("points", static_cast<std::uint64_t>(plan.num_points()));
+  j.Key(key::kDesign).BeginObject();
+  j.Field(key::kType, prov.design_type);
+  j.Field(key::kPoints, static_cast<std::uint64_t>(plan.num_points()));
   for (const auto& [k, v] : prov.design_parameters) j.Field(k, v);
   if (!prov.design_across.empty()) {
-    j.Key("across").BeginArray(true);
+    j.Key(key::kAcross).BeginArray(true);
     for (const auto& name : prov.design_across) j.Value(name);
     j.EndArray();
   }
   j.EndObject();
-  j.Key("factors").BeginArray();
+  j.Key(key::kFactors).BeginArray();
   for (const auto& f : prov.factors) {
     j.BeginObject();
-    j.Field("name", f.name);
-    j.Field("target", f.target);
-    j.Field("mode", f.mode);
-    j.Field("domain", f.domain);
-    j.Field("nominal", f.nominal);
+    j.Field(key::kName, f.name);
+    j.Field(key::kTarget, f.target);
+    j.Field(key::kMode, f.mode);
+    j.Field(key::kDomain, f.domain);
+    j.Field(key::kNominal, f.nominal);
     j.EndObject();
   }
   j.EndArray();
-  j.Key("estimators").BeginArray(true);
+  j.Key(key::kEstimators).BeginArray(true);
   for (const auto& e : plan.estimators) j.Value(e);
   j.EndArray();
   if (!prov.references.empty()) {
-    j.Key("reference").BeginArray();
+    j.Key(key::kReference).BeginArray();
     for (const auto& r : prov.references) {
       j.BeginObject();
-      j.Field("citation", r.citation);
-      j.Field("scenario", r.scenario);
-      j.Key("factors").BeginObject();
+      j.Field(key::kCitation, r.citation);
+      j.Field(key::kScenario, r.scenario);
+      j.Key(key::kFactors).BeginObject();
       for (const auto& [name, level] : r.factors) j.Field(name, level);
       j.EndObject();
-      j.Field("estimator", r.estimator);
-      j.Field("metric", r.metric);
-      j.Field("value", r.value);
+      j.Field(key::kEstimator, r.estimator);
+      j.Field(key::kMetric, r.metric);
+      j.Field(key::kValue, r.value);
       j.EndObject();
     }
     j.EndArray();
   }
-  j.Key("metrics").BeginArray(true);
+  j.Key(key::kMetrics).BeginArray(true);
   for (const auto& m : plan.metrics) j.Value(m);
   j.EndArray();
-  j.Field("threads", st.threads);
-  j.Field("common_random_numbers", st.crn);
+  j.Field(key::kThreads, st.threads);
+  j.Field(key::kCommonRandomNumbers, st.crn);
   if (st.shard.enabled()) {
-    j.Key("shard").BeginObject();
-    j.Field("index", st.shard.index);
-    j.Field("count", st.shard.count);
-    j.Field("assignment", "round-robin over truth-flight groups");
-    j.Field("study_runs_total", plan.num_runs());
+    j.Key(key::kShard).BeginObject();
+    j.Field(key::kIndex, st.shard.index);
+    j.Field(key::kCount, st.shard.count);
+    j.Field(key::kAssignment, "round-robin over truth-flight groups");
+    j.Field(key::kStudyRunsTotal, plan.num_runs());
     j.EndObject();
   }
   if (st.ranks && !st.ranks->empty()) {
-    j.Key("mpi").BeginObject();
-    j.Field("ranks", static_cast<std::uint64_t>(st.ranks->size()));
-    j.Key("per_rank").BeginArray();
+    j.Key(key::kMpi).BeginObject();
+    j.Field(key::kRanks, static_cast<std::uint64_t>(st.ranks->size()));
+    j.Key(key::kPerRank).BeginArray();
     for (const RankRecord& r : *st.ranks) {
       j.BeginObject();
-      j.Field("rank", r.rank);
-      j.Field("host", r.host);
-      j.Field("threads", r.threads);
-      j.Field("runs", r.runs);
-      j.Field("groups", r.groups);
-      j.Field("simulations", r.simulations);
-      j.Field("lost", r.lost);
+      j.Field(key::kRank, r.rank);
+      j.Field(key::kHost, r.host);
+      j.Field(key::kThreads, r.threads);
+      j.Field(key::kRuns, r.runs);
+      j.Field(key::kGroups, r.groups);
+      j.Field(key::kSimulations, r.simulations);
+      j.Field(key::kLost, r.lost);
       j.EndObject();
     }
     j.EndArray();
     j.EndObject();
   }
-  j.Field("start_time", st.start_time);
+  j.Field(key::kStartTime, st.start_time);
   if (st.end_time.empty()) {
-    j.Key("end_time").Null();
+    j.Key(key::kEndTime).Null();
   } else {
-    j.Field("end_time", st.end_time);
+    j.Field(key::kEndTime, st.end_time);
   }
-  j.Key("counts").BeginObject();
-  j.Field("runs_total", st.runs_in_scope);
-  j.Field("runs_done", st.counts.runs);
-  j.Field("runs_failed", st.counts.runs_failed);
-  j.Field("rows_failed", st.counts.rows_failed);
+  j.Key(key::kCounts).BeginObject();
+  j.Field(key::kRunsTotal, st.runs_in_scope);
+  j.Field(key::kRunsDone, st.counts.runs);
+  j.Field(key::kRunsFailed, st.counts.runs_failed);
+  j.Field(key::kRowsFailed, st.counts.rows_failed);
   if (st.summary) {
-    j.Field("runs_resumed", st.summary->runs_resumed);
-    j.Field("runs_executed", st.summary->runs_executed);
+    j.Field(key::kRunsResumed, st.summary->runs_resumed);
+    j.Field(key::kRunsExecuted, st.summary->runs_executed);
   }
-  if (st.status != "complete") j.Field("runs_missing", st.runs_missing);
+  if (st.status != status::kComplete) j.Field(key::kRunsMissing, st.runs_missing);
   j.EndObject();
-  if (st.status != "complete") j.Field("missing_runs", st.missing_runs);
+  if (st.status != status::kComplete) j.Field(key::kMissingRuns, st.missing_runs);
   if (st.summary) {
-    j.Key("timing").BeginObject();
-    j.Field("wall_s", st.summary->wall_s);
-    j.Field("simulate_thread_s", st.summary->simulate_thread_s);
-    j.Field("evaluate_thread_s", st.summary->evaluate_thread_s);
-    j.Field("simulations", st.summary->simulations);
+    j.Key(key::kTiming).BeginObject();
+    j.Field(key::kWallS, st.summary->wall_s);
+    j.Field(key::kSimulateThreadS, st.summary->simulate_thread_s);
+    j.Field(key::kEvaluateThreadS, st.summary->evaluate_thread_s);
+    j.Field(key::kSimulations, st.summary->simulations);
     j.EndObject();
   }
   j.EndObject();
@@ -268,16 +269,16 @@ std::string CheckSameStudy(const std::map<std::string, std::string>& expected,
     throw InputError(study_json.string() + ": unreadable study.json (" + e.msg +
                      "); refusing to resume into " + dir.string());
   }
-  const YAML::Node identity = root["identity"];
+  const YAML::Node identity = root[key::kIdentity];
   if (!identity || !identity.IsMap()) {
     throw InputError(study_json.string() + ": no study identity; refusing to resume into " +
                      dir.string());
   }
   // The study's name first, then the rest of its own identity, then the config files.
   std::vector<std::pair<std::string, std::string>> ordered;
-  if (auto it = expected.find("study"); it != expected.end()) ordered.emplace_back(*it);
+  if (auto it = expected.find(key::kStudy); it != expected.end()) ordered.emplace_back(*it);
   for (const auto& [k, v] : expected) {
-    if (k != "study" && k.rfind("config ", 0) != 0) ordered.emplace_back(k, v);
+    if (k != key::kStudy && k.rfind("config ", 0) != 0) ordered.emplace_back(k, v);
   }
   for (const auto& [k, v] : expected) {
     if (k.rfind("config ", 0) == 0) ordered.emplace_back(k, v);
@@ -287,8 +288,9 @@ std::string CheckSameStudy(const std::map<std::string, std::string>& expected,
     const std::string recorded = have && have.IsScalar() ? have.Scalar() : "(absent)";
     if (recorded != value) {
       const std::string hint =
-          key == "shard" ? "; resume a shard directory with the same --shard K/N it was made with"
-                         : "; use another output directory";
+          key == key::kShard
+              ? "; resume a shard directory with the same --shard K/N it was made with"
+              : "; use another output directory";
       throw InputError(dir.string() + " holds a different study: its " + key + " is '" + recorded +
                        "' but '" + value + "' for this spec" + hint + " (nothing was changed)");
     }
@@ -296,7 +298,7 @@ std::string CheckSameStudy(const std::map<std::string, std::string>& expected,
   for (const auto& kv : identity) {
     const std::string key = kv.first.as<std::string>();
     if (!expected.count(key)) {
-      const std::string hint = key == "shard"
+      const std::string hint = key == key::kShard
                                    ? "; it is a shard directory: resume it with --shard " +
                                          kv.second.as<std::string>("K/N")
                                    : "; use another output directory";
@@ -304,7 +306,7 @@ std::string CheckSameStudy(const std::map<std::string, std::string>& expected,
                        " which this run does not use" + hint + " (nothing was changed)");
     }
   }
-  const YAML::Node start = root["start_time"];
+  const YAML::Node start = root[key::kStartTime];
   return start && start.IsScalar() ? start.Scalar() : std::string();
 }
 
@@ -544,7 +546,7 @@ SweepSession::SweepSession(const StudyPlan& plan, const StudyProvenance& provena
                      "resume; use another output directory (nothing was changed)");
   }
   st.identity = plan.identity;
-  if (options.shard.enabled()) st.identity["shard"] = options.shard.ToString();
+  if (options.shard.enabled()) st.identity[key::kShard] = options.shard.ToString();
   if (has_study) st.start_time = CheckSameStudy(st.identity, study_json, dir_);
   if (st.start_time.empty()) st.start_time = UtcNow();
 
@@ -583,7 +585,7 @@ SweepSession::SweepSession(const StudyPlan& plan, const StudyProvenance& provena
   threads_ = ResolveThreads(options.threads);
 
   WriteDesignCsv(plan, dir_ / study_files::kDesign);
-  WriteJson("running", "", nullptr);
+  WriteJson(status::kRunning, "", nullptr);
   st.store = std::make_unique<ResultStore>(results_path, header);
   st.progress =
       std::make_unique<Progress>(options.progress, options.progress_terminal,
@@ -599,7 +601,7 @@ void SweepSession::WriteJson(const std::string& status, const std::string& reaso
   js.status = status;
   js.reason = reason;
   js.start_time = st.start_time;
-  if (status == "complete") js.end_time = UtcNow();
+  if (status == status::kComplete) js.end_time = UtcNow();
   js.threads = threads_;
   js.crn = options_.common_random_numbers;
   js.identity = &st.identity;
@@ -613,7 +615,7 @@ void SweepSession::WriteJson(const std::string& status, const std::string& reaso
   } else {
     js.counts.runs = st.done_count;
   }
-  if (status != "complete") {
+  if (status != status::kComplete) {
     std::vector<std::uint64_t> missing;
     for (std::uint64_t id = 0; id < st.done.size(); ++id) {
       if (st.in_scope[id] && !st.done[id]) missing.push_back(id);
@@ -677,7 +679,7 @@ void SweepSession::MarkInterrupted(const std::string& reason) noexcept {
     summary.runs_executed = state_->executed;
     summary.wall_s = SecondsSince(state_->t_start);
     summary.threads = threads_;
-    WriteJson("interrupted", reason, &summary);
+    WriteJson(status::kInterrupted, reason, &summary);
   } catch (...) {
   }
 }
@@ -713,7 +715,7 @@ SweepSummary SweepSession::Finish(const GroupRunner::Stats& stats) {
   }
   summary.wall_s = SecondsSince(st.t_start);
   std::lock_guard<std::mutex> lock(st.mutex);
-  WriteJson("complete", "", &summary);
+  WriteJson(status::kComplete, "", &summary);
   return summary;
 }
 

@@ -24,6 +24,9 @@
 #include "sweeps/shard.h"
 
 namespace aerosens::sweeps {
+
+namespace key = study_files::key;
+namespace status = study_files::status;
 namespace {
 
 namespace fs = std::filesystem;
@@ -111,15 +114,15 @@ Shard ReadShard(const fs::path& dir) {
     throw InputError(json.string() + ": not valid JSON: " + e.msg);
   }
   if (!s.json.IsMap()) throw InputError(json.string() + ": expected a JSON object");
-  const YAML::Node shard = s.json["shard"];
+  const YAML::Node shard = s.json[key::kShard];
   if (!shard || !shard.IsMap()) {
     throw InputError(dir.string() +
                      ": not a shard directory: its study.json has no `shard` field (it was not "
                      "made with --shard K/N); only shard directories can be merged");
   }
   try {
-    s.index = shard["index"].as<int>();
-    s.count = shard["count"].as<int>();
+    s.index = shard[key::kIndex].as<int>();
+    s.count = shard[key::kCount].as<int>();
   } catch (const YAML::Exception&) {
     throw InputError(json.string() + ": shard.index and shard.count must be integers");
   }
@@ -148,28 +151,28 @@ void CheckSameStudy(const Shard& first, const Shard& other) {
     const std::string a = Scalar(first.json[key]), b = Scalar(other.json[key]);
     if (a != b) {
       std::string hint;
-      if (std::string(key) == "git_revision" || std::string(key) == "aerosens_version")
+      if (std::string(key) == key::kGitRevision || std::string(key) == key::kAerosensVersion)
         hint = " (shards must be run by the same aerosens build; rerun this shard with it)";
       throw InputError(where + key + " is '" + b + "' but '" + a + "'" + hint);
     }
   };
-  same("format_version");
-  same("study");
-  const YAML::Node ia = first.json["identity"], ib = other.json["identity"];
+  same(key::kFormatVersion);
+  same(key::kStudy);
+  const YAML::Node ia = first.json[key::kIdentity], ib = other.json[key::kIdentity];
   if (!ia.IsMap() || !ib.IsMap()) throw InputError(where + "identity is missing");
   for (const auto& kv : ia) {
     const std::string key = kv.first.Scalar();
-    if (key == "shard") continue;
+    if (key == key::kShard) continue;
     if (Scalar(ib[key]) != Scalar(kv.second)) {
       throw InputError(where + "identity." + key + " is '" + Scalar(ib[key]) + "' but '" +
                        Scalar(kv.second) + "'");
     }
   }
   for (const auto& kv : ib) {
-    if (kv.first.Scalar() != "shard" && !ia[kv.first.Scalar()])
+    if (kv.first.Scalar() != key::kShard && !ia[kv.first.Scalar()])
       throw InputError(where + "identity has " + kv.first.Scalar() + ", which the first has not");
   }
-  for (const char* key : {"identity_hash", "aerosens_version", "git_revision"}) same(key);
+  for (const char* key : {key::kIdentityHash, key::kAerosensVersion, key::kGitRevision}) same(key);
   if (other.count != first.count) {
     throw InputError(where + "shard count is " + std::to_string(other.count) + " (shard " +
                      std::to_string(other.index) + "/" + std::to_string(other.count) + ") but " +
@@ -218,77 +221,79 @@ std::string MergedStudyJson(const std::vector<Shard>& shards,
   double wall_max = 0, wall_sum = 0, sim_s = 0, eval_s = 0;
   std::uint64_t simulations = 0, resumed = 0, executed = 0;
   for (const Shard& s : shards) {
-    const std::string st = s.json["start_time"].as<std::string>("");
-    const std::string et = s.json["end_time"].IsScalar() ? s.json["end_time"].Scalar() : "";
+    const std::string st = s.json[key::kStartTime].as<std::string>("");
+    const std::string et = s.json[key::kEndTime].IsScalar() ? s.json[key::kEndTime].Scalar() : "";
     if (!st.empty() && (start_time.empty() || st < start_time)) start_time = st;
     if (et > end_time) end_time = et;
-    const YAML::Node t = s.json["timing"];
+    const YAML::Node t = s.json[key::kTiming];
     if (t && t.IsMap()) {
-      const double w = t["wall_s"].as<double>(0);
+      const double w = t[key::kWallS].as<double>(0);
       wall_max = std::max(wall_max, w);
       wall_sum += w;
-      sim_s += t["simulate_thread_s"].as<double>(0);
-      eval_s += t["evaluate_thread_s"].as<double>(0);
-      simulations += t["simulations"].as<std::uint64_t>(0);
+      sim_s += t[key::kSimulateThreadS].as<double>(0);
+      eval_s += t[key::kEvaluateThreadS].as<double>(0);
+      simulations += t[key::kSimulations].as<std::uint64_t>(0);
     }
-    resumed += Child(s.json, "counts", "runs_resumed").as<std::uint64_t>(0);
-    executed += Child(s.json, "counts", "runs_executed").as<std::uint64_t>(0);
+    resumed += Child(s.json, key::kCounts, key::kRunsResumed).as<std::uint64_t>(0);
+    executed += Child(s.json, key::kCounts, key::kRunsExecuted).as<std::uint64_t>(0);
   }
   JsonWriter j;
   j.BeginObject();
   for (const auto& kv : first.json) {
     const std::string key = kv.first.Scalar();
-    if (key == "shard" || key == "missing_runs" || key == "interruption" || key == "mpi") continue;
+    if (key == key::kShard || key == key::kMissingRuns || key == key::kInterruption ||
+        key == key::kMpi)
+      continue;
     j.Key(key);
-    if (key == "status") {
-      j.Value("complete");
-    } else if (key == "identity") {
+    if (key == key::kStatus) {
+      j.Value(status::kComplete);
+    } else if (key == key::kIdentity) {
       j.BeginObject();
       for (const auto& id : kv.second) {
-        if (id.first.Scalar() != "shard") j.Field(id.first.Scalar(), id.second.Scalar());
+        if (id.first.Scalar() != key::kShard) j.Field(id.first.Scalar(), id.second.Scalar());
       }
       j.EndObject();
-    } else if (key == "start_time") {
+    } else if (key == key::kStartTime) {
       j.Value(start_time);
-    } else if (key == "end_time") {
+    } else if (key == key::kEndTime) {
       j.Value(end_time);
-    } else if (key == "counts") {
+    } else if (key == key::kCounts) {
       j.BeginObject();
-      j.Field("runs_total", num_runs);
-      j.Field("runs_done", num_runs);
-      j.Field("runs_failed", summary.runs_failed);
-      j.Field("rows_failed", summary.rows_failed);
-      j.Field("runs_resumed", resumed);
-      j.Field("runs_executed", executed);
+      j.Field(key::kRunsTotal, num_runs);
+      j.Field(key::kRunsDone, num_runs);
+      j.Field(key::kRunsFailed, summary.runs_failed);
+      j.Field(key::kRowsFailed, summary.rows_failed);
+      j.Field(key::kRunsResumed, resumed);
+      j.Field(key::kRunsExecuted, executed);
       j.EndObject();
-    } else if (key == "timing") {
+    } else if (key == key::kTiming) {
       j.BeginObject();
-      j.Field("wall_s", wall_max);
-      j.Field("simulate_thread_s", sim_s);
-      j.Field("evaluate_thread_s", eval_s);
-      j.Field("simulations", simulations);
-      j.Field("shards_wall_s_sum", wall_sum);
+      j.Field(key::kWallS, wall_max);
+      j.Field(key::kSimulateThreadS, sim_s);
+      j.Field(key::kEvaluateThreadS, eval_s);
+      j.Field(key::kSimulations, simulations);
+      j.Field(key::kShardsWallSSum, wall_sum);
       j.EndObject();
     } else {
       EmitJson(kv.second, &j);
     }
   }
-  j.Key("merged_from").BeginObject();
-  j.Field("shards", count);
-  j.Field("assignment", "round-robin over truth-flight groups");
-  j.Key("per_shard").BeginArray();
+  j.Key(key::kMergedFrom).BeginObject();
+  j.Field(key::kShards, count);
+  j.Field(key::kAssignment, "round-robin over truth-flight groups");
+  j.Key(key::kPerShard).BeginArray();
   for (const auto& [k, si] : by_index) {
     const Shard& s = shards[si];
     j.BeginObject();
-    j.Field("shard", ShardName(k, count));
-    j.Field("dir", fs::absolute(s.dir).lexically_normal().string());
-    j.Field("runs", expected.at(k));
-    j.Field("host", s.json["host"].as<std::string>(""));
-    j.Field("threads", s.json["threads"].as<int>(0));
-    j.Field("start_time", s.json["start_time"].as<std::string>(""));
-    j.Field("end_time", s.json["end_time"].IsScalar() ? s.json["end_time"].Scalar() : "");
-    j.Field("wall_s", Child(s.json, "timing", "wall_s").as<double>(0));
-    j.Field("mpi_ranks", Child(s.json, "mpi", "ranks").as<int>(0));
+    j.Field(key::kShard, ShardName(k, count));
+    j.Field(key::kDir, fs::absolute(s.dir).lexically_normal().string());
+    j.Field(key::kRuns, expected.at(k));
+    j.Field(key::kHost, s.json[key::kHost].as<std::string>(""));
+    j.Field(key::kThreads, s.json[key::kThreads].as<int>(0));
+    j.Field(key::kStartTime, s.json[key::kStartTime].as<std::string>(""));
+    j.Field(key::kEndTime, s.json[key::kEndTime].IsScalar() ? s.json[key::kEndTime].Scalar() : "");
+    j.Field(key::kWallS, Child(s.json, key::kTiming, key::kWallS).as<double>(0));
+    j.Field(key::kMpiRanks, Child(s.json, key::kMpi, key::kRanks).as<int>(0));
     j.EndObject();
   }
   j.EndArray();
@@ -342,13 +347,13 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
   }
 
   const std::size_t replications =
-      first.json["seeds"].IsSequence() ? first.json["seeds"].size() : 0;
+      first.json[key::kSeeds].IsSequence() ? first.json[key::kSeeds].size() : 0;
   const std::vector<WorkGroup> groups = TruthFlightGroups(PointTruth(first), replications);
   std::uint64_t num_runs = 0;
   for (const WorkGroup& g : groups) num_runs += g.runs.size();
   const std::vector<int> shard_of = ShardOfRuns(groups, num_runs, count);
   const std::size_t rows_per_run =
-      first.json["estimators"].IsSequence() ? first.json["estimators"].size() : 0;
+      first.json[key::kEstimators].IsSequence() ? first.json[key::kEstimators].size() : 0;
   if (rows_per_run == 0)
     throw InputError((first.dir / study_files::kStudyJson).string() + ": no estimators");
   std::vector<std::string> header_fields;
@@ -426,7 +431,7 @@ MergeSummary MergeShards(const std::vector<fs::path>& shard_dirs, const fs::path
 
   // Results ordered by run_id, and the counts.
   MergeSummary summary;
-  summary.study = Scalar(first.json["study"]);
+  summary.study = Scalar(first.json[key::kStudy]);
   summary.shards = count;
   summary.runs_total = num_runs;
   std::string results = first.header + "\n";

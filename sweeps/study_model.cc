@@ -20,10 +20,13 @@
 #include "core/metrics/metrics.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulator.h"
+#include "core/study_files/study_files.h"
 #include "sweeps/analysis.h"
 #include "sweeps/config_tree.h"
 
 namespace aerosens::sweeps {
+
+namespace key = study_files::key;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -404,7 +407,7 @@ StudyPlan StudyModel::BuildPlan() {
   }
   AddPlanIdentity(&plan);
   for (const auto& [k, v] : m.config_hashes) plan.identity["config " + k] = v;
-  plan.identity["settling_time_s"] = FormatDouble(spec_.settling_time_s);
+  plan.identity[key::kSettlingTimeS] = FormatDouble(spec_.settling_time_s);
 
   // Parse the nominal point's configurations now: a bad path or value is an input error, not 1000
   // failed runs.
@@ -492,15 +495,15 @@ StudyProvenance StudyModel::Provenance() const {
   p.design_type = DesignTypeName(spec_.design.type);
   switch (spec_.design.type) {
     case DesignType::kLhs:
-      p.design_parameters["samples"] = spec_.design.samples;
+      p.design_parameters[key::kSamples] = spec_.design.samples;
       break;
     case DesignType::kMorris:
-      p.design_parameters["trajectories"] = spec_.design.trajectories;
-      p.design_parameters["levels"] = spec_.design.levels;
+      p.design_parameters[key::kTrajectories] = spec_.design.trajectories;
+      p.design_parameters[key::kLevels] = spec_.design.levels;
       break;
     case DesignType::kSobol:
-      p.design_parameters["base_samples"] = spec_.design.base_samples;
-      p.design_parameters["sobol_sequence_base"] =
+      p.design_parameters[key::kBaseSamples] = spec_.design.base_samples;
+      p.design_parameters[key::kSobolSequenceBase] =
           spec_.design.base == SaltelliBase::kSobolSequence ? 1 : 0;
       break;
     case DesignType::kOat:
@@ -509,15 +512,15 @@ StudyProvenance StudyModel::Provenance() const {
     case DesignType::kGrid:
       break;
     case DesignType::kTable:
-      p.design_parameters["rows"] = static_cast<double>(spec_.design.points.size());
+      p.design_parameters[key::kRows] = static_cast<double>(spec_.design.points.size());
       break;
   }
   for (const ReferenceValue& r : spec_.references)
     p.references.push_back({r.citation, r.scenario, r.estimator, r.metric, r.factors, r.value});
-  p.design_parameters["replications"] = spec_.replications;
-  p.design_parameters["confidence"] = spec_.analysis.confidence;
-  p.design_parameters["bootstrap"] = spec_.analysis.bootstrap;
-  p.design_parameters["settling_time_s"] = spec_.settling_time_s;
+  p.design_parameters[key::kReplications] = spec_.replications;
+  p.design_parameters[key::kConfidence] = spec_.analysis.confidence;
+  p.design_parameters[key::kBootstrap] = spec_.analysis.bootstrap;
+  p.design_parameters[key::kSettlingTimeS] = spec_.settling_time_s;
   for (std::size_t f = 0; f < spec_.factors.size(); ++f) {
     const FactorSpec& fs = spec_.factors[f];
     StudyProvenance::Factor pf;

@@ -27,6 +27,99 @@ inline constexpr char kRegression[] = "regression.csv";
 inline constexpr std::array kFiles = {kResults, kStudyJson, kDesign, kSummary, kOat,
                                       kTornado, kGrid,      kMorris, kSobol,   kRegression};
 
+// study.json (docs/file-formats.md): its format version, the values of its `status`, and the keys of
+// its objects (the top level, identity, design, factors, reference, shard, mpi and per_rank, counts,
+// timing; a merged directory's merged_from and per_shard), written by sweeps/engine.cc and
+// sweeps/merge.cc, read by sweeps/engine.cc (resume), sweeps/merge.cc, sweeps/analysis.cc and
+// reports/study_reader.cc. The design's parameters (samples, levels, confidence, ...) are keys of its
+// `design` object, set by sweeps/study_model.cc.
+inline constexpr int kStudyJsonFormatVersion = 1;
+namespace status {
+inline constexpr char kRunning[] = "running";
+inline constexpr char kInterrupted[] = "interrupted";
+inline constexpr char kComplete[] = "complete";
+}  // namespace status
+namespace key {
+inline constexpr char kAcross[] = "across";
+inline constexpr char kAerosensVersion[] = "aerosens_version";
+inline constexpr char kAssignment[] = "assignment";
+inline constexpr char kBaseSamples[] = "base_samples";
+inline constexpr char kBootstrap[] = "bootstrap";
+inline constexpr char kCitation[] = "citation";
+inline constexpr char kCommonRandomNumbers[] = "common_random_numbers";
+inline constexpr char kConfidence[] = "confidence";
+inline constexpr char kConfigHashes[] = "config_hashes";
+inline constexpr char kCount[] = "count";
+inline constexpr char kCounts[] = "counts";
+inline constexpr char kDesign[] = "design";
+inline constexpr char kDir[] = "dir";
+inline constexpr char kDomain[] = "domain";
+inline constexpr char kEndTime[] = "end_time";
+inline constexpr char kEstimator[] = "estimator";
+inline constexpr char kEstimators[] = "estimators";
+inline constexpr char kEvaluateThreadS[] = "evaluate_thread_s";
+inline constexpr char kFactors[] = "factors";
+inline constexpr char kFormatVersion[] = "format_version";
+inline constexpr char kGitRevision[] = "git_revision";
+inline constexpr char kGroups[] = "groups";
+inline constexpr char kHost[] = "host";
+inline constexpr char kIdentity[] = "identity";
+inline constexpr char kIdentityHash[] = "identity_hash";
+inline constexpr char kIndex[] = "index";
+inline constexpr char kInterruption[] = "interruption";
+inline constexpr char kLevels[] = "levels";
+inline constexpr char kLost[] = "lost";
+inline constexpr char kMergedFrom[] = "merged_from";
+inline constexpr char kMetric[] = "metric";
+inline constexpr char kMetrics[] = "metrics";
+inline constexpr char kMissingRuns[] = "missing_runs";
+inline constexpr char kMode[] = "mode";
+inline constexpr char kMpi[] = "mpi";
+inline constexpr char kMpiRanks[] = "mpi_ranks";
+inline constexpr char kName[] = "name";
+inline constexpr char kNominal[] = "nominal";
+inline constexpr char kPerRank[] = "per_rank";
+inline constexpr char kPerShard[] = "per_shard";
+inline constexpr char kPoints[] = "points";
+inline constexpr char kRank[] = "rank";
+inline constexpr char kRanks[] = "ranks";
+inline constexpr char kReference[] = "reference";
+inline constexpr char kReplications[] = "replications";
+inline constexpr char kRows[] = "rows";
+inline constexpr char kRowsFailed[] = "rows_failed";
+inline constexpr char kRuns[] = "runs";
+inline constexpr char kRunsDone[] = "runs_done";
+inline constexpr char kRunsExecuted[] = "runs_executed";
+inline constexpr char kRunsFailed[] = "runs_failed";
+inline constexpr char kRunsMissing[] = "runs_missing";
+inline constexpr char kRunsResumed[] = "runs_resumed";
+inline constexpr char kRunsTotal[] = "runs_total";
+inline constexpr char kSamples[] = "samples";
+inline constexpr char kScenario[] = "scenario";
+inline constexpr char kSeed[] = "seed";
+inline constexpr char kSeeds[] = "seeds";
+inline constexpr char kSettlingTimeS[] = "settling_time_s";
+inline constexpr char kShard[] = "shard";
+inline constexpr char kShards[] = "shards";
+inline constexpr char kShardsWallSSum[] = "shards_wall_s_sum";
+inline constexpr char kSimulateThreadS[] = "simulate_thread_s";
+inline constexpr char kSimulations[] = "simulations";
+inline constexpr char kSobolSequenceBase[] = "sobol_sequence_base";
+inline constexpr char kSpecFile[] = "spec_file";
+inline constexpr char kSpecText[] = "spec_text";
+inline constexpr char kStartTime[] = "start_time";
+inline constexpr char kStatus[] = "status";
+inline constexpr char kStudy[] = "study";
+inline constexpr char kStudyRunsTotal[] = "study_runs_total";
+inline constexpr char kTarget[] = "target";
+inline constexpr char kThreads[] = "threads";
+inline constexpr char kTiming[] = "timing";
+inline constexpr char kTrajectories[] = "trajectories";
+inline constexpr char kType[] = "type";
+inline constexpr char kValue[] = "value";
+inline constexpr char kWallS[] = "wall_s";
+}  // namespace key
+
 // Column names, each shared by the files that have it.
 namespace col {
 inline constexpr char kRunId[] = "run_id";
