@@ -9,6 +9,7 @@
 #include "core/aircraft/parameters.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
+#include "core/config/option_problem.h"
 
 namespace aerosens {
 namespace {
@@ -181,36 +182,29 @@ std::vector<int> ParseFreeList(const std::string& list, const std::string& conte
 
 namespace {
 
-// An out-of-range option: its config key ("validation.fraction") and what is wrong with it.
-struct FitOptionsProblem {
-  std::string key;
-  std::string what;
-};
-
 // Every range of the fit options, in one place: the first option outside its range, if any.
-std::optional<FitOptionsProblem> FirstProblem(const FitOptions& o) {
+std::optional<OptionProblem> FirstProblem(const FitOptions& o) {
   const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
   for (int p : o.free_params) {
     if (p < 0 || p >= kNumParams)
-      return FitOptionsProblem{"free", "index " + std::to_string(p) + " is out of range"};
+      return OptionProblem{"free", "index " + std::to_string(p) + " is out of range"};
   }
-  if (!positive(o.wind.segment_s)) return FitOptionsProblem{"wind.segment_s", "must be > 0"};
+  if (!positive(o.wind.segment_s)) return OptionProblem{"wind.segment_s", "must be > 0"};
   if (!(o.wind.random_walk_m_s_per_sqrt_s >= 0.0 && o.wind.random_walk_m_s_per_sqrt_s <= 1e6))
-    return FitOptionsProblem{"wind.random_walk_m_s_per_sqrt_s", "must be in [0, 1e6]"};
-  if (!o.wind.fixed_ned.allFinite())
-    return FitOptionsProblem{"wind.fixed_ned_m_s", "must be finite"};
+    return OptionProblem{"wind.random_walk_m_s_per_sqrt_s", "must be in [0, 1e6]"};
+  if (!o.wind.fixed_ned.allFinite()) return OptionProblem{"wind.fixed_ned_m_s", "must be finite"};
   if (!positive(o.residuals.angular_accel_window_s))
-    return FitOptionsProblem{"residuals.angular_accel_window_s", "must be > 0"};
+    return OptionProblem{"residuals.angular_accel_window_s", "must be > 0"};
   if (!o.residuals.specific_force && !o.residuals.airspeed &&
       o.residuals.vanes == UseChannel::kNo && !o.residuals.moments) {
-    return FitOptionsProblem{"residuals", "no residual channel is enabled"};
+    return OptionProblem{"residuals", "no residual channel is enabled"};
   }
   for (const auto& [key, v] :
        {std::pair<const char*, double>{"sigmas.accel_m_s2", o.sigmas.accel_m_s2},
         {"sigmas.airspeed_m_s", o.sigmas.airspeed_m_s},
         {"sigmas.vane_deg", o.sigmas.vane_rad},
         {"sigmas.moment_N_m", o.sigmas.moment_n_m}}) {
-    if (!positive(v)) return FitOptionsProblem{key, "must be > 0"};
+    if (!positive(v)) return OptionProblem{key, "must be > 0"};
   }
   const auto& r = o.reconstruction;
   for (const auto& [key, v] :
@@ -222,70 +216,54 @@ std::optional<FitOptionsProblem> FirstProblem(const FitOptions& o) {
         {"reconstruction.accel_sigma_m_s2", r.accel_sigma_m_s2},
         {"reconstruction.accel_bias_sigma_m_s2", r.accel_bias_sigma_m_s2},
         {"reconstruction.accel_bias_walk_m_s2", r.accel_bias_walk_m_s2}}) {
-    if (!positive(v)) return FitOptionsProblem{key, "must be > 0"};
+    if (!positive(v)) return OptionProblem{key, "must be > 0"};
   }
-  if (!positive(o.loss.scale)) return FitOptionsProblem{"loss.scale", "must be > 0"};
+  if (!positive(o.loss.scale)) return OptionProblem{"loss.scale", "must be > 0"};
   for (const auto& [p, b] : o.bounds) {
     if (p < 0 || p >= kNumParams)
-      return FitOptionsProblem{"bounds", "bound on an unknown parameter index"};
+      return OptionProblem{"bounds", "bound on an unknown parameter index"};
     if (!(b.lower < b.upper)) {
-      return FitOptionsProblem{
+      return OptionProblem{
           "bounds." + std::string(kParamNames[static_cast<std::size_t>(p)]),
           "lower bound " + Num(b.lower) + " must be below upper bound " + Num(b.upper)};
     }
   }
   if (!(o.density_kg_m3 >= 0.0) || !std::isfinite(o.density_kg_m3))
-    return FitOptionsProblem{"air.density_kg_m3", "must be > 0 (or 0 for the log's metadata)"};
+    return OptionProblem{"air.density_kg_m3", "must be > 0 (or 0 for the log's metadata)"};
   if (!(o.t_start_s < o.t_end_s))
-    return FitOptionsProblem{"window.end_s", "must be greater than window.start_s"};
+    return OptionProblem{"window.end_s", "must be greater than window.start_s"};
   if (o.sample_stride < 1 || o.sample_stride > 1000)
-    return FitOptionsProblem{"window.sample_stride", "must be in [1, 1000]"};
+    return OptionProblem{"window.sample_stride", "must be in [1, 1000]"};
   if (!(o.segments.min_airspeed_m_s >= 0.0) || !std::isfinite(o.segments.min_airspeed_m_s))
-    return FitOptionsProblem{"segments.min_airspeed_m_s",
-                             "must be > 0 (or 0 for the prior's default)"};
+    return OptionProblem{"segments.min_airspeed_m_s", "must be > 0 (or 0 for the prior's default)"};
   if (!(o.segments.min_duration_s >= 0.0 && o.segments.min_duration_s <= 1e9))
-    return FitOptionsProblem{"segments.min_duration_s", "must be in [0, 1e9]"};
-  if (!positive(o.segments.max_gap_s))
-    return FitOptionsProblem{"segments.max_gap_s", "must be > 0"};
+    return OptionProblem{"segments.min_duration_s", "must be in [0, 1e9]"};
+  if (!positive(o.segments.max_gap_s)) return OptionProblem{"segments.max_gap_s", "must be > 0"};
   if (!(o.validation_fraction >= 0.0 && o.validation_fraction <= 0.9))
-    return FitOptionsProblem{"validation.fraction", "must be in [0, 0.9]"};
+    return OptionProblem{"validation.fraction", "must be in [0, 0.9]"};
   if (!positive(o.covariance.max_lag_s))
-    return FitOptionsProblem{"covariance.max_lag_s", "must be > 0"};
+    return OptionProblem{"covariance.max_lag_s", "must be > 0"};
   if (!(o.covariance.min_reciprocal_condition >= 1e-300 &&
         o.covariance.min_reciprocal_condition <= 1e-2))
-    return FitOptionsProblem{"covariance.min_reciprocal_condition", "must be in [1e-300, 1e-2]"};
+    return OptionProblem{"covariance.min_reciprocal_condition", "must be in [1e-300, 1e-2]"};
   const auto& id = o.identifiability;
   if (!(id.correlation_threshold >= 1e-6 && id.correlation_threshold <= 1.0 - 1e-9))
-    return FitOptionsProblem{"identifiability.correlation_threshold",
-                             "must be in [1e-6, 1 - 1e-9]"};
+    return OptionProblem{"identifiability.correlation_threshold", "must be in [1e-6, 1 - 1e-9]"};
   if (!positive(id.relative_error_threshold))
-    return FitOptionsProblem{"identifiability.relative_error_threshold", "must be > 0"};
+    return OptionProblem{"identifiability.relative_error_threshold", "must be > 0"};
   if (!(id.rank_tolerance >= 1e-300 && id.rank_tolerance <= 1e-2))
-    return FitOptionsProblem{"identifiability.rank_tolerance", "must be in [1e-300, 1e-2]"};
+    return OptionProblem{"identifiability.rank_tolerance", "must be in [1e-300, 1e-2]"};
   if (o.solver.max_iterations < 1 || o.solver.max_iterations > 100000)
-    return FitOptionsProblem{"solver.max_iterations", "must be in [1, 100000]"};
+    return OptionProblem{"solver.max_iterations", "must be in [1, 100000]"};
   for (const auto& [key, v] :
        {std::pair<const char*, double>{"solver.function_tolerance", o.solver.function_tolerance},
         {"solver.gradient_tolerance", o.solver.gradient_tolerance},
         {"solver.parameter_tolerance", o.solver.parameter_tolerance}}) {
-    if (!positive(v)) return FitOptionsProblem{key, "must be > 0"};
+    if (!positive(v)) return OptionProblem{key, "must be > 0"};
   }
   if (o.solver.threads < 1 || o.solver.threads > 256)
-    return FitOptionsProblem{"solver.threads", "must be in [1, 256]"};
+    return OptionProblem{"solver.threads", "must be in [1, 256]"};
   return std::nullopt;
-}
-
-// Fails at the key of `problem` in the mapping that holds the fit options (its line), or at the
-// mapping itself when the key is not in the file.
-[[noreturn]] void FailAtKey(const ConfigNode& node, const FitOptionsProblem& problem) {
-  std::optional<ConfigNode> at = node;
-  std::string rest = problem.key;
-  for (std::size_t dot = rest.find('.'); dot != std::string::npos && at; dot = rest.find('.')) {
-    at = at->OptionalChild(rest.substr(0, dot));
-    rest = rest.substr(dot + 1);
-  }
-  if (at && at->Has(rest)) at->Fail(rest, problem.what);
-  node.Fail("", problem.key + " " + problem.what);
 }
 
 }  // namespace
@@ -352,13 +330,12 @@ FitOptions ParseFitOptions(const ConfigNode& node) {
     n->Read("progress", &o.solver.progress);
     n->CheckNoUnknownKeys();
   }
-  if (const auto problem = FirstProblem(o)) FailAtKey(node, *problem);
+  if (const auto problem = FirstProblem(o)) node.FailAtPath(problem->key, problem->what);
   return o;
 }
 
 void ValidateFitOptions(const FitOptions& o, const std::string& context) {
-  if (const auto problem = FirstProblem(o))
-    throw InputError(context + ": " + problem->key + " " + problem->what);
+  if (const auto problem = FirstProblem(o)) throw InputError(context + ": " + problem->Describe());
 }
 
 }  // namespace aerosens

@@ -147,6 +147,17 @@ void ConfigNode::Fail(const std::string& key, const std::string& message) const 
                    message);
 }
 
+void ConfigNode::FailAtPath(const std::string& dotted, const std::string& message) const {
+  std::optional<ConfigNode> at = *this;
+  std::string rest = dotted;
+  for (std::size_t dot = rest.find('.'); dot != std::string::npos && at; dot = rest.find('.')) {
+    at = at->node_.IsMap() ? at->OptionalChild(rest.substr(0, dot)) : std::nullopt;
+    rest = rest.substr(dot + 1);
+  }
+  if (at && at->node_.IsMap() && at->Has(rest)) at->Fail(rest, message);
+  Fail("", dotted + " " + message);
+}
+
 bool ConfigNode::Has(const std::string& key) const {
   allowed_->insert(key);
   return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();

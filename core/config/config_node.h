@@ -115,6 +115,10 @@ class ConfigNode {
 
   // Throws an InputError located at `key` (or at this node when key is empty).
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+  // Throws an InputError at the key path `dotted` ("validation.fraction") below this mapping: at the
+  // key's line when the file has it, else at this mapping with the whole path named. How a parser
+  // reports its validator's OptionProblem (core/config/option_problem.h).
+  [[noreturn]] void FailAtPath(const std::string& dotted, const std::string& message) const;
 
  private:
   [[noreturn]] void FailMissing(const std::string& key) const;

@@ -206,6 +206,38 @@ TEST(EstimatorOptions, BadOffsetsNameFileLineAndKey) {
   EXPECT_NE(not_map.find("offsets.coefficients.CL0"), std::string::npos) << not_map;
 }
 
+// One validator owns the ranges: the parser reports its problem at the key's line, and options
+// built in code get the same key from ValidateEstimatorOptions.
+TEST(EstimatorOptions, OneValidatorForFileAndCode) {
+  const std::string altitude = ErrorOf("ekf:\n  altitude_m: 20000\n");
+  EXPECT_NE(altitude.find("est.yaml:2"), std::string::npos) << altitude;
+  EXPECT_NE(altitude.find("key 'ekf.altitude_m'"), std::string::npos) << altitude;
+  EXPECT_NE(altitude.find("[-500, 10000]"), std::string::npos) << altitude;
+  const std::string axis = ErrorOf("ekf:\n  measurement_noise:\n    q_deg_s: 0\n");
+  EXPECT_NE(axis.find("est.yaml:3"), std::string::npos) << axis;
+  EXPECT_NE(axis.find("key 'ekf.measurement_noise.q_deg_s'"), std::string::npos) << axis;
+  const std::string weight = ErrorOf("amae:\n  weight_short: -0.1\n");
+  EXPECT_NE(weight.find("est.yaml:2"), std::string::npos) << weight;
+  EXPECT_NE(weight.find("amae.weight_short"), std::string::npos) << weight;
+
+  EstimatorOptions o;
+  o.ekf.altitude_m = 20000.0;
+  try {
+    ValidateEstimatorOptions(o, "in code");
+    ADD_FAILURE() << "altitude 20000 m accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "in code: ekf.altitude_m: must be in [-500, 10000] m");
+  }
+  o = EstimatorOptions{};
+  o.ekf.sigma_rate_rad_s(1) = 0.0;
+  try {
+    ValidateEstimatorOptions(o, "in code");
+    ADD_FAILURE() << "a zero rate noise accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "in code: ekf.measurement_noise.q_deg_s: must be > 0");
+  }
+}
+
 TEST(EstimatorOptions, ValidatorChecksOffsetsBuiltInCode) {
   // The InputError message of the validator, "" when it accepts the options.
   const auto problem = [](const EstimatorOptions& o) {
