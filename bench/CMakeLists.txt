@@ -7,9 +7,13 @@ add_executable(aerosens_bench
   sim_bench.cc
   sweep_bench.cc
   ident_bench.cc
+  large_study_bench.cc
   machine_bench.cc)
 target_link_libraries(aerosens_bench PRIVATE
   aerosens::core aerosens::sweeps aerosens::identification
   benchmark::benchmark
   aerosens_warnings)
 target_compile_definitions(aerosens_bench PRIVATE AEROSENS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The large-study benchmark runs the aerosens program as a child process (its peak memory alone).
+add_dependencies(aerosens_bench aerosens)
+target_compile_definitions(aerosens_bench PRIVATE AEROSENS_PROGRAM="$<TARGET_FILE:aerosens>")

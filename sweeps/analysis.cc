@@ -34,9 +34,20 @@ struct PointInfo {
   std::vector<double> values;  // column factors
 };
 
+// The runs of one (design point, estimator). Its ok runs' metrics are kept flat, one row of every
+// metric per ok run (NaN where the run gave no finite value), so that a study of many points with
+// few seeds costs a few doubles per run instead of a vector per metric.
 struct Cell {
   std::size_t runs = 0, failed = 0;
-  std::vector<std::vector<double>> ok_values;  // [metric][ok seed]
+  std::vector<double> ok_rows;  // [ok run][metric]
+
+  // The finite values of `metric` over the ok runs, in the order of results.csv.
+  void Values(std::size_t metric, std::size_t metrics, std::vector<double>* out) const {
+    out->clear();
+    for (std::size_t i = metric; i < ok_rows.size(); i += metrics) {
+      if (std::isfinite(ok_rows[i])) out->push_back(ok_rows[i]);
+    }
+  }
 };
 
 struct StudyData {
@@ -49,8 +60,14 @@ struct StudyData {
   std::vector<std::string> factors;      // column factors, in order
   std::vector<std::string> all_factors;  // factors varied in the design (with a "scenario" choice)
   std::vector<PointInfo> points;
-  std::map<std::pair<std::size_t, std::size_t>, Cell> cells;  // (point, estimator index)
+  std::vector<Cell> cells;  // [point * estimators + estimator]
   std::size_t runs_failed = 0;
+
+  // The cell of (point, estimator index); nullptr when results.csv has no run of it.
+  const Cell* CellAt(std::size_t point, std::size_t estimator) const {
+    const Cell& c = cells[point * estimators.size() + estimator];
+    return c.runs > 0 ? &c : nullptr;
+  }
 };
 
 std::vector<std::string> StringList(const YAML::Node& n) {
@@ -124,14 +141,14 @@ StudyData Load(const std::filesystem::path& dir) {
   std::map<std::string, std::size_t> est_index;
   for (std::size_t e = 0; e < d.estimators.size(); ++e) est_index[d.estimators[e]] = e;
   std::set<std::int64_t> failed_runs;
+  d.cells.assign(d.points.size() * d.estimators.size(), Cell{});
   while (results->Next()) {
     const std::int64_t point = results->Int64(c_point);
     if (point < 0 || static_cast<std::size_t>(point) >= d.points.size())
       results->Fail(c_point, "point_id out of range");
     auto it = est_index.find(results->Cell(c_est));
     if (it == est_index.end()) results->Fail(c_est, "estimator not in study.json");
-    Cell& cell = d.cells[{static_cast<std::size_t>(point), it->second}];
-    if (cell.ok_values.empty()) cell.ok_values.resize(d.metrics.size());
+    Cell& cell = d.cells[static_cast<std::size_t>(point) * d.estimators.size() + it->second];
     ++cell.runs;
     if (results->Cell(c_status) != "ok") {
       ++cell.failed;
@@ -140,7 +157,7 @@ StudyData Load(const std::filesystem::path& dir) {
     }
     for (std::size_t m = 0; m < c_metric.size(); ++m) {
       const double v = results->Double(c_metric[m]);
-      if (std::isfinite(v)) cell.ok_values[m].push_back(v);
+      cell.ok_rows.push_back(std::isfinite(v) ? v : kNaN);
     }
   }
   d.runs_failed = failed_runs.size();
@@ -149,20 +166,25 @@ StudyData Load(const std::filesystem::path& dir) {
 
 // Mean of a metric at (point, estimator) over ok seeds; NaN when none.
 double PointMean(const StudyData& d, std::size_t point, std::size_t est, std::size_t metric) {
-  auto it = d.cells.find({point, est});
-  if (it == d.cells.end()) return kNaN;
-  const auto& v = it->second.ok_values[metric];
-  if (v.empty()) return kNaN;
+  const Cell* cell = d.CellAt(point, est);
+  if (!cell) return kNaN;
   double s = 0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
+  std::size_t n = 0;
+  for (std::size_t i = metric; i < cell->ok_rows.size(); i += d.metrics.size()) {
+    if (!std::isfinite(cell->ok_rows[i])) continue;
+    s += cell->ok_rows[i];
+    ++n;
+  }
+  return n == 0 ? kNaN : s / static_cast<double>(n);
 }
 
 void AppendStats(const StudyData& d, const Cell* cell, std::string* line) {
+  std::vector<double> values;
   for (std::size_t m = 0; m < d.metrics.size(); ++m) {
     SampleSummary s;
     s.mean = s.sd = s.ci_low = s.ci_high = kNaN;
-    if (cell && !cell->ok_values[m].empty()) s = Summarize(cell->ok_values[m], d.confidence);
+    if (cell) cell->Values(m, d.metrics.size(), &values);
+    if (cell && !values.empty()) s = Summarize(values, d.confidence);
     for (double v : {s.mean, s.sd, s.ci_low, s.ci_high}) {
       *line += ",";
       AppendDouble(v, line);
@@ -178,14 +200,15 @@ std::string StatsHeader(const StudyData& d) {
   return h;
 }
 
-std::string SummaryCsv(const StudyData& d) {
-  std::string out = study_files::Join(study_files::kSummaryLead);
-  for (const auto& f : d.factors) out += "," + CsvQuote(f);
-  out += "," + study_files::Join(study_files::kCounts) + StatsHeader(d) + "\n";
+// summary.csv (and grid.csv), written line by line: the file grows with the design's points, and
+// is never held whole in memory.
+void WriteSummaryCsv(const StudyData& d, std::ostream& out) {
+  std::string header = study_files::Join(study_files::kSummaryLead);
+  for (const auto& f : d.factors) header += "," + CsvQuote(f);
+  out << header << "," << study_files::Join(study_files::kCounts) << StatsHeader(d) << "\n";
   for (std::size_t p = 0; p < d.points.size(); ++p) {
     for (std::size_t e = 0; e < d.estimators.size(); ++e) {
-      auto it = d.cells.find({p, e});
-      const Cell* cell = it == d.cells.end() ? nullptr : &it->second;
+      const Cell* cell = d.CellAt(p, e);
       std::string line =
           std::to_string(p) + "," + CsvQuote(d.points[p].scenario) + "," + d.estimators[e];
       for (double v : d.points[p].values) {
@@ -196,10 +219,9 @@ std::string SummaryCsv(const StudyData& d) {
       line += "," + std::to_string(runs) + "," + std::to_string(runs - failed) + "," +
               std::to_string(failed);
       AppendStats(d, cell, &line);
-      out += line + "\n";
+      out << line << "\n";
     }
   }
-  return out;
 }
 
 struct OatRow {
@@ -296,8 +318,7 @@ std::string OatCsv(const StudyData& d, const std::vector<OatRow>& rows) {
                     study_files::Join(study_files::kCounts) + StatsHeader(d) + "\n";
   for (const OatRow& r : rows) {
     for (std::size_t e = 0; e < d.estimators.size(); ++e) {
-      auto it = d.cells.find({r.point, e});
-      const Cell* cell = it == d.cells.end() ? nullptr : &it->second;
+      const Cell* cell = d.CellAt(r.point, e);
       const std::size_t runs = cell ? cell->runs : 0, failed = cell ? cell->failed : 0;
       std::string line = CsvQuote(r.context) + "," + CsvQuote(r.factor) + "," +
                          CsvQuote(r.level_text) + "," + std::to_string(r.point) + "," +
@@ -510,21 +531,27 @@ AnalysisSummary AnalyzeStudy(const std::filesystem::path& dir) {
   summary.points = d.points.size();
   summary.runs_failed = d.runs_failed;
   std::set<std::size_t> failed_points;
-  for (const auto& [key, cell] : d.cells) {
-    if (cell.failed > 0) failed_points.insert(key.first);
+  for (std::size_t i = 0; i < d.cells.size(); ++i) {
+    if (d.cells[i].failed > 0) failed_points.insert(i / d.estimators.size());
   }
   summary.points_with_failures = failed_points.size();
   auto write = [&](const std::string& name, const std::string& text) {
     WriteFileAtomically(dir / name, text);
     summary.files.push_back(name);
   };
-  write(study_files::kSummary, SummaryCsv(d));
+  auto write_summary = [&](const char* name) {
+    AtomicFile file(dir / name);
+    WriteSummaryCsv(d, file.stream());
+    file.Commit();
+    summary.files.push_back(name);
+  };
+  write_summary(study_files::kSummary);
   if (d.design_type == "oat") {
     const std::vector<OatRow> rows = OatRows(d);
     write(study_files::kOat, OatCsv(d, rows));
     write(study_files::kTornado, TornadoCsv(d, rows));
   } else if (d.design_type == "grid") {
-    write(study_files::kGrid, SummaryCsv(d));
+    write_summary(study_files::kGrid);
     if (!d.factors.empty()) write(study_files::kRegression, RegressionCsv(d));
   } else if (d.design_type == "lhs" || d.design_type == "table") {
     write(study_files::kRegression, RegressionCsv(d));
