@@ -190,6 +190,8 @@ std::shared_ptr<const EstimatorConfig> BuildEstimatorConfig(const StudyModel::Im
 }  // namespace
 
 StudyModel::StudyModel(StudySpec spec) : spec_(std::move(spec)), impl_(std::make_unique<Impl>()) {
+  // A spec built in code gets the parser's ranges too.
+  ValidateStudySpec(spec_, "study '" + spec_.name + "'");
   Impl& m = *impl_;
   m.metrics_options.settling_time_s = spec_.settling_time_s;
   const std::filesystem::path spec_dir = spec_.source.parent_path();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <set>
 
 #include "core/aircraft/parameters.h"
@@ -11,6 +12,7 @@
 #include "core/common/error.h"
 #include "core/common/suggest.h"
 #include "core/config/config_node.h"
+#include "core/config/option_problem.h"
 #include "core/estimation/estimator_table.h"
 #include "core/metrics/metric_table.h"
 #include "sweeps/run_output.h"
@@ -265,15 +267,14 @@ DesignSpec ReadDesign(const ConfigNode& root) {
   switch (d.type) {
     case DesignType::kLhs:
       if (!node.Has("samples")) node.Fail("", "the lhs design needs 'samples'");
-      node.ReadInRange("samples", &d.samples, 1, 100000000);
+      node.Read("samples", &d.samples);
       break;
     case DesignType::kMorris:
-      node.ReadInRange("trajectories", &d.trajectories, 1, 1000000);
-      node.ReadInRange("levels", &d.levels, 2, 1000);
-      if (d.levels % 2 != 0) node.Fail("levels", "the number of Morris levels p must be even");
+      node.Read("trajectories", &d.trajectories);
+      node.Read("levels", &d.levels);
       break;
     case DesignType::kSobol: {
-      node.ReadInRange("base_samples", &d.base_samples, 2, 100000000);
+      node.Read("base_samples", &d.base_samples);
       std::string base = "sobol";
       node.ReadChoice("base", &base, {"sobol", "random"});
       d.base = base == "sobol" ? SaltelliBase::kSobolSequence : SaltelliBase::kRandom;
@@ -402,6 +403,44 @@ std::string FactorTargetHelp() {
          "estimator.ekf.process_noise.wind_d_m_s2), or 'scenario' with a 'scenarios' list";
 }
 
+std::optional<OptionProblem> StudySpecProblem(const StudySpec& s) {
+  if (s.replications < 1 || s.replications > 1000000)
+    return OptionProblem{"replications", "must be in [1, 1000000]"};
+  if (!(s.settling_time_s >= 0.0 && s.settling_time_s <= 1e6))
+    return OptionProblem{"settling_time_s", "must be in [0, 1e6] s"};
+  const DesignSpec& d = s.design;
+  switch (d.type) {
+    case DesignType::kLhs:
+      if (d.samples < 1 || d.samples > 100000000)
+        return OptionProblem{"design.samples", "must be in [1, 100000000]"};
+      break;
+    case DesignType::kMorris:
+      if (d.trajectories < 1 || d.trajectories > 1000000)
+        return OptionProblem{"design.trajectories", "must be in [1, 1000000]"};
+      if (d.levels < 2 || d.levels > 1000)
+        return OptionProblem{"design.levels", "must be in [2, 1000]"};
+      if (d.levels % 2 != 0)
+        return OptionProblem{"design.levels", "the number of Morris levels p must be even"};
+      break;
+    case DesignType::kSobol:
+      if (d.base_samples < 2 || d.base_samples > 100000000)
+        return OptionProblem{"design.base_samples", "must be in [2, 100000000]"};
+      break;
+    default:
+      break;
+  }
+  if (!(s.analysis.confidence >= 0.5 && s.analysis.confidence <= 0.999))
+    return OptionProblem{"analysis.confidence", "must be in [0.5, 0.999]"};
+  if (s.analysis.bootstrap < 0 || s.analysis.bootstrap > 100000)
+    return OptionProblem{"analysis.bootstrap", "must be in [0, 100000]"};
+  return std::nullopt;
+}
+
+void ValidateStudySpec(const StudySpec& spec, const std::string& context) {
+  if (const std::optional<OptionProblem> problem = StudySpecProblem(spec))
+    throw InputError(context + ": " + problem->Describe());
+}
+
 StudySpec ParseStudySpec(const ConfigNode& root) {
   StudySpec s;
   s.source = root.file();
@@ -422,7 +461,7 @@ StudySpec ParseStudySpec(const ConfigNode& root) {
   const bool has_reps = root.Has("replications");
   const bool has_seeds = root.Has("seeds");
   if (has_reps && has_seeds) root.Fail("seeds", "give either 'replications' or 'seeds', not both");
-  root.ReadInRange("replications", &s.replications, 1, 1000000);
+  root.Read("replications", &s.replications);
   if (has_seeds) {
     const ConfigNode list = root.Child("seeds");
     std::set<std::uint64_t> seen;
@@ -443,16 +482,18 @@ StudySpec ParseStudySpec(const ConfigNode& root) {
   for (const MetricInfo& m : kMetrics) all_metrics.emplace_back(m.name);
   s.estimators = ReadSubset(root, "estimators", all_estimators);
   s.metrics = ReadSubset(root, "metrics", all_metrics);
-  root.ReadInRange("settling_time_s", &s.settling_time_s, 0.0, 1e6);
+  root.Read("settling_time_s", &s.settling_time_s);
   if (root.Has("settling_time_s")) {
     s.settling_time_line = root.yaml()["settling_time_s"].Mark().line + 1;
   }
   s.design = ReadDesign(root);
   if (auto analysis = root.OptionalChild("analysis")) {
-    analysis->ReadInRange("confidence", &s.analysis.confidence, 0.5, 0.999);
-    analysis->ReadInRange("bootstrap", &s.analysis.bootstrap, 0, 100000);
+    analysis->Read("confidence", &s.analysis.confidence);
+    analysis->Read("bootstrap", &s.analysis.bootstrap);
     analysis->CheckNoUnknownKeys();
   }
+  if (const std::optional<OptionProblem> problem = StudySpecProblem(s))
+    root.FailAtPath(problem->key, problem->what);
   std::set<std::string> names;
   if (root.Has("factors")) {
     for (const ConfigNode& item : root.Child("factors").Items()) {

@@ -24,9 +24,11 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/config/option_problem.h"
 #include "sweeps/designs.h"
 #include "sweeps/distributions.h"
 
@@ -116,6 +118,12 @@ struct StudySpec {
   AnalysisSpec analysis;
   std::vector<ReferenceValue> references;  // `reference:`, shown beside the study's means
 };
+
+// The spec's numeric ranges, in one place: the first value outside its range, named by its key
+// ("design.levels"), if any. ParseStudySpec reports it at the key's line; a spec built in code is
+// checked with ValidateStudySpec, which throws an InputError "<context>: <key>: <what>".
+std::optional<OptionProblem> StudySpecProblem(const StudySpec& spec);
+void ValidateStudySpec(const StudySpec& spec, const std::string& context);
 
 StudySpec ParseStudySpec(const ConfigNode& node);
 StudySpec LoadStudySpec(const std::filesystem::path& path);

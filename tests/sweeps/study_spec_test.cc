@@ -11,6 +11,7 @@
 #include "core/common/error.h"
 #include "core/config/config_node.h"
 #include "sweeps/config_tree.h"
+#include "sweeps/study_model.h"
 
 namespace aerosens::sweeps {
 namespace {
@@ -31,6 +32,37 @@ std::string ErrorOf(const std::string& body) {
     return e.what();
   }
   return "";
+}
+
+// The spec's ranges have one owner, StudySpecProblem: the parser reports a value outside its range
+// at the key's line, and a spec built in code gets the same key from ValidateStudySpec.
+TEST(StudySpec, OneValidatorForFileAndCode) {
+  const std::string confidence = ErrorOf(
+      "design: {type: oat}\nanalysis:\n  confidence: 0.3\nfactors:\n"
+      "  - {name: CL0, levels: [0, 1]}\n");
+  EXPECT_NE(confidence.find("study.yaml:5"), std::string::npos) << confidence;
+  EXPECT_NE(confidence.find("key 'analysis.confidence'"), std::string::npos) << confidence;
+  const std::string reps = ErrorOf("replications: 0\ndesign: {type: oat}\n");
+  EXPECT_NE(reps.find("study.yaml:3"), std::string::npos) << reps;
+  EXPECT_NE(reps.find("key 'replications'"), std::string::npos) << reps;
+  const std::string sobol = ErrorOf(
+      "design:\n  type: sobol\n  base_samples: 1\nfactors:\n  - {name: CL0, range: [0, 1]}\n");
+  EXPECT_NE(sobol.find("study.yaml:5"), std::string::npos) << sobol;
+  EXPECT_NE(sobol.find("key 'design.base_samples'"), std::string::npos) << sobol;
+
+  StudySpec spec = Parse("design: {type: morris}\nfactors:\n  - {name: CL0, range: [0, 1]}\n");
+  EXPECT_NO_THROW(ValidateStudySpec(spec, "in code"));
+  spec.design.levels = 3;
+  try {
+    ValidateStudySpec(spec, "in code");
+    ADD_FAILURE() << "odd Morris levels accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "in code: design.levels: the number of Morris levels p must be even");
+  }
+  spec.design.levels = 4;
+  spec.settling_time_s = -1.0;
+  EXPECT_THROW(StudyModel{spec}, InputError);
 }
 
 TEST(StudySpec, LevelsFromToStepAreTheWrittenDecimals) {
