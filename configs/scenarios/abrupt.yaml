@@ -1,7 +1,7 @@
 # Abruptly changing wind scenario
 # Simulated flight of docs/method.md §4: level flight at 16.8 m/s and 50 m for 90 s, held by the
 # autopilot (airspeed by throttle, altitude by elevator, heading by aileron) from a trimmed state,
-# integrated with RK4 at 1 kHz. Wind: a logistic step from (2, 2, -1) to (7, 7, -2) m/s centred at 35 s (docs/method.md §5) plus Dryden turbulence.
+# integrated with RK4 (2 ms steps through the 1 kHz wind samples; sim.integrator). Wind: a logistic step from (2, 2, -1) to (7, 7, -2) m/s centred at 35 s (docs/method.md §5) plus Dryden turbulence.
 # Keys, units and defaults: docs/simulator.md.
 format_version: 1
 name: abrupt
@@ -11,7 +11,7 @@ estimator: ../estimators/default.yaml          # EKF / AMAE / direct settings (d
 
 sim:
   duration_s: 90          # docs/method.md §5: 90 s runs
-  dt_s: 0.001             # docs/method.md §4: fixed-step RK4 at 1 kHz
+  dt_s: 0.001             # docs/method.md §4: 1 kHz wind and sensor samples (RK4 at 2 ms)
   airspeed_m_s: 16.8      # docs/method.md §4
   altitude_m: 50          # docs/method.md §4
   heading_deg: 0

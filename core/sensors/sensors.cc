@@ -1,6 +1,9 @@
 #include "core/sensors/sensors.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
 
 #include "core/common/csv.h"
@@ -302,6 +305,14 @@ void SensorSuite::Sample(std::int64_t step, const TruthSample& truth, FlightLog*
     vs.beta.push_back(o.scale_factor * truth.beta + o.beta_bias_rad +
                       o.noise_rad * vane_rng_.Gaussian());
   }
+
+  const auto next_multiple = [step](std::int64_t divisor) {
+    return (step / divisor + 1) * divisor;
+  };
+  next_due_step_ =
+      std::min({next_multiple(ins_divisor_), next_multiple(airspeed_divisor_), gnss_next_step_,
+                options_.vanes.enabled ? next_multiple(vane_divisor_)
+                                       : std::numeric_limits<std::int64_t>::max()});
 }
 
 }  // namespace aerosens

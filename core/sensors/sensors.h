@@ -114,6 +114,9 @@ class SensorSuite {
   // order. Appends to each stream of `log` whose sample is due at this step, plus truth and
   // controls (noise-free) at the INS rate.
   void Sample(std::int64_t step, const TruthSample& truth, FlightLog* log);
+  // Whether Sample would append anything at `step` (the steps after the last Sample call), so that
+  // the simulator builds a TruthSample only when a stream is due.
+  bool Due(std::int64_t step) const { return step >= next_due_step_; }
 
   // Reserves room in every stream of `log` for a run of `num_steps` simulation steps.
   void Reserve(std::int64_t num_steps, FlightLog* log) const;
@@ -141,6 +144,7 @@ class SensorSuite {
   Rng vane_rng_;
   std::int64_t gnss_epoch_ = 0;      // index of the next GNSS epoch
   std::int64_t gnss_next_step_ = 0;  // step at which that epoch is sampled
+  std::int64_t next_due_step_ = 0;   // first step after the last Sample at which a stream is due
 };
 
 }  // namespace aerosens

@@ -1,6 +1,8 @@
 #include "core/sim/scenario.h"
 
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include "core/common/csv.h"
 #include "core/common/error.h"
@@ -61,6 +63,7 @@ Scenario ParseScenario(const ConfigNode& node) {
   s.estimator_config = OptionalPath(node, "estimator");
   s.estimator_aircraft = OptionalPath(node, "estimator_aircraft");
 
+  std::optional<ConfigNode> integrator;  // sim.integrator, when given
   if (auto sim = node.OptionalChild("sim")) {
     if (!sim->IsMap()) sim->Fail("", "expected a mapping");
     sim->ReadPositive("duration_s", &s.sim.duration_s);
@@ -69,6 +72,8 @@ Scenario ParseScenario(const ConfigNode& node) {
     sim->ReadInRange("altitude_m", &s.sim.altitude_m, 1.0, 10999.0);
     sim->ReadAngleDeg("heading_deg", &s.sim.heading_rad);
     sim->ReadInRange("metrics_start_s", &s.sim.metrics_start_s, 0.0, 1e9);
+    integrator = sim->OptionalChild("integrator");
+    if (integrator) s.sim.integrator = ParseIntegratorOptions(*integrator);
     sim->CheckNoUnknownKeys();
     if (s.sim.metrics_start_s >= s.sim.duration_s)
       sim->Fail("metrics_start_s",
@@ -88,6 +93,14 @@ Scenario ParseScenario(const ConfigNode& node) {
   } catch (const InputError& e) {
     node.Fail("sensors",
               std::string(e.what()) + " (sim.dt_s = " + FormatDouble(s.sim.dt_s) + " s)");
+  }
+
+  // An explicit multirate step must fit the sample grid of this scenario's sensors: checked here
+  // too, at the key's line; the simulator plans again for options changed after parsing.
+  if (integrator && integrator->Has("step_s")) {
+    const std::string problem = IntegratorStepProblem(
+        s.sim.integrator, s.sim.dt_s, std::llround(s.sim.duration_s / s.sim.dt_s), s.sensors);
+    if (!problem.empty()) integrator->Fail("step_s", problem);
   }
 
   const ConfigNode wind = node.Child("wind");

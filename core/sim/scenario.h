@@ -14,6 +14,7 @@
 #include "core/aircraft/aircraft.h"
 #include "core/sensors/sensors.h"
 #include "core/sim/autopilot.h"
+#include "core/sim/integrator.h"
 #include "core/sim/maneuvers.h"
 #include "core/wind/wind_field.h"
 
@@ -33,6 +34,9 @@ struct SimOptions {
   // time (a calibration block at the start of a survey flight), on top of the settling time. The
   // simulator records it in the log's metadata (metrics_start_s).
   double metrics_start_s = 0.0;
+  // How the truth dynamics is integrated (config key integrator: {method, step_s}): the multirate
+  // RK4 by default, rk4_fixed for the scheme before (core/sim/integrator.h).
+  IntegratorOptions integrator;
 };
 
 struct Scenario {
@@ -54,7 +58,8 @@ struct Scenario {
 Scenario ParseScenario(const ConfigNode& node);
 Scenario LoadScenario(const std::filesystem::path& path);
 
-// Throws InputError (prefixed by `context`) if the sim options are out of range.
+// Throws InputError (prefixed by `context`) if the sim options are out of range (the integrator's
+// fit to the sample grid is IntegratorStepProblem's).
 void ValidateSimOptions(const SimOptions& options, const std::string& context);
 
 }  // namespace aerosens

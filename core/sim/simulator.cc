@@ -11,6 +11,7 @@
 #include "core/math/rotations.h"
 #include "core/sensors/sensors.h"
 #include "core/sim/autopilot.h"
+#include "core/sim/integrator.h"
 #include "core/sim/maneuvers.h"
 #include "core/sim/truth_dynamics.h"
 #include "core/wind/wind_field.h"
@@ -33,6 +34,113 @@ void ClearKeepingCapacity(FlightLog* log) {
   for (auto* v : log->flight_state.Columns()) v->clear();
 }
 
+// The still-air trim at the air-relative flight-path angle that makes the ground track level in
+// the initial profile wind's vertical component; JobError if it fails.
+TrimResult InitialTrim(const Scenario& scenario, const Vec3d& profile_ned,
+                       const std::string& context) {
+  const SimOptions& sim = scenario.sim;
+  TrimOptions trim_options;
+  trim_options.flight_path_angle_rad =
+      std::asin(std::clamp(profile_ned(2) / sim.airspeed_m_s, -0.5, 0.5));
+  TrimResult trim = TrimStraightLevel(scenario.truth_aircraft, sim.airspeed_m_s, sim.altitude_m,
+                                      sim.heading_rad, trim_options);
+  if (!trim.ok()) throw JobError(context + ": " + trim.message);
+  return trim;
+}
+
+// The trimmed state with the ground velocity that makes the air-relative velocity the trim's in
+// the wind at t = 0.
+TruthVector InitialState(const TrimResult& trim, const Vec3d& wind_ned) {
+  TruthVector x = trim.state;
+  x.segment<3>(kTruthU) = trim.v_air_body + TruthRotationNedBody(x).transpose() * wind_ned;
+  return x;
+}
+
+// Clears `log` and writes the run's metadata.
+void StartLog(const Scenario& scenario, std::uint64_t seed, std::int64_t num_steps,
+              const IntegrationPlan& plan, FlightLog* log) {
+  const SimOptions& sim = scenario.sim;
+  const Aircraft& aircraft = scenario.truth_aircraft;
+  ClearKeepingCapacity(log);
+  auto& m = log->metadata;
+  m["scenario"] = scenario.name;
+  m["seed"] = std::to_string(seed);
+  m["aerosens_version"] = Version();
+  m["git_revision"] = GitRevision();
+  m["aircraft"] = aircraft.name;
+  m["density_kg_m3"] = FormatDouble(IsaDensity(sim.altitude_m));
+  m["altitude_m"] = FormatDouble(sim.altitude_m);
+  m["airspeed_m_s"] = FormatDouble(sim.airspeed_m_s);
+  m["sim_dt_s"] = FormatDouble(sim.dt_s);
+  m["integrator"] = IntegratorMethodName(plan.method);
+  m["integrator_step_s"] = FormatDouble(plan.step_s);
+  m["duration_s"] = FormatDouble(static_cast<double>(num_steps) * sim.dt_s);
+  m["wind_profile"] = WindProfileTypeName(scenario.wind.profile.type);
+  if (sim.metrics_start_s > 0.0) m["metrics_start_s"] = FormatDouble(sim.metrics_start_s);
+  // The truth model's parameters, so that an evaluation knows the estimator model's error.
+  for (int p = 0; p < kNumParams; ++p) {
+    m["truth_" + std::string(kParamNames[static_cast<std::size_t>(p)])] =
+        FormatDouble(aircraft.params[p]);
+  }
+}
+
+// Why the flight has diverged at this state, or "" while it has not.
+std::string Divergence(const TruthVector& x, const Vec3d& wind_ned, double airspeed,
+                       double altitude, const SimOptions& sim) {
+  if (!x.allFinite() || !wind_ned.allFinite()) return "the state became non-finite";
+  if (airspeed < kMinAirspeedFraction * sim.airspeed_m_s) {
+    std::ostringstream why;
+    why << "airspeed fell to " << airspeed << " m/s";
+    return why.str();
+  }
+  if (altitude <= 0.0) return "the aircraft reached the ground";
+  return "";
+}
+
+// The summary's gust statistics (over every wind sample) and deviations from the set points (over
+// every rigid-body step).
+struct FlightStatistics {
+  double gust_sum = 0.0, gust_max = 0.0;
+  std::int64_t gust_samples = 0;
+  double alt_sq = 0.0, alt_max = 0.0, spd_sq = 0.0, spd_max = 0.0;
+  std::int64_t states = 0;
+
+  void AddWind(const Vec3d& wind_ned, const Vec3d& profile_ned) {
+    const double gust = (wind_ned - profile_ned).norm();
+    gust_sum += gust;
+    gust_max = std::max(gust_max, gust);
+    ++gust_samples;
+  }
+  void AddState(double altitude, double airspeed, const SimOptions& sim) {
+    const double dh = altitude - sim.altitude_m;
+    const double dv = airspeed - sim.airspeed_m_s;
+    alt_sq += dh * dh;
+    spd_sq += dv * dv;
+    alt_max = std::max(alt_max, std::abs(dh));
+    spd_max = std::max(spd_max, std::abs(dv));
+    ++states;
+  }
+};
+
+void WriteSummary(const FlightStatistics& st, std::int64_t num_steps, double dt,
+                  const IntegrationPlan& plan, const TrimResult& trim, SimulationSummary* summary) {
+  const double n_wind = static_cast<double>(st.gust_samples);
+  const double n_states = static_cast<double>(st.states);
+  summary->duration_s = static_cast<double>(num_steps) * dt;
+  summary->num_steps = num_steps;
+  summary->dt_s = dt;
+  summary->integrator = plan.method;
+  summary->integration_step_s = plan.step_s;
+  summary->num_integration_steps = num_steps / plan.substeps;
+  summary->trim = trim;
+  summary->mean_gust_m_s = st.gust_sum / n_wind;
+  summary->max_gust_m_s = st.gust_max;
+  summary->rms_altitude_dev_m = std::sqrt(st.alt_sq / n_states);
+  summary->max_altitude_dev_m = st.alt_max;
+  summary->rms_airspeed_dev_m_s = std::sqrt(st.spd_sq / n_states);
+  summary->max_airspeed_dev_m_s = st.spd_max;
+}
+
 }  // namespace
 
 FlightLog Simulate(const Scenario& scenario, std::uint64_t seed, SimulationSummary* summary) {
@@ -46,62 +154,36 @@ void SimulateInto(const Scenario& scenario, std::uint64_t seed, FlightLog* log_o
   const SimOptions& sim = scenario.sim;
   const std::string context = "scenario '" + scenario.name + "'";
   ValidateSimOptions(sim, context + " sim");
-  const Aircraft& aircraft = scenario.truth_aircraft;
-
   const std::int64_t num_steps = std::llround(sim.duration_s / sim.dt_s);
   const double dt = sim.dt_s;
+  const IntegrationPlan plan =
+      PlanIntegration(sim.integrator, dt, num_steps, scenario.sensors, context);
+  const std::int64_t m = plan.substeps;  // wind samples per rigid-body step
+
   WindField wind(scenario.wind, sim.airspeed_m_s, sim.altitude_m, dt, seed);
   SensorSuite sensors(scenario.sensors, seed, dt);
   Vec3d wind_ned, profile_ned;
   wind.Step(0, &wind_ned, &profile_ned);
 
-  // Trim at the air-relative flight-path angle that makes the ground track level in the initial
-  // profile wind's vertical component.
-  TrimOptions trim_options;
-  trim_options.flight_path_angle_rad =
-      std::asin(std::clamp(profile_ned(2) / sim.airspeed_m_s, -0.5, 0.5));
-  const TrimResult trim =
-      TrimStraightLevel(aircraft, sim.airspeed_m_s, sim.altitude_m, sim.heading_rad, trim_options);
-  if (!trim.ok()) throw JobError(context + ": " + trim.message);
-
-  const TruthDynamics dynamics(aircraft);
+  const TrimResult trim = InitialTrim(scenario, profile_ned, context);
+  const TruthDynamics dynamics(scenario.truth_aircraft);
   TruthDensity density(dynamics.options());
-  Autopilot autopilot(scenario.autopilot, aircraft, trim, dt);
+  Autopilot autopilot(scenario.autopilot, scenario.truth_aircraft, trim, plan.step_s);
   const ManeuverSchedule maneuvers(scenario.maneuvers);
 
-  ClearKeepingCapacity(log_out);
+  StartLog(scenario, seed, num_steps, plan, log_out);
   FlightLog& log = *log_out;
-  log.metadata["scenario"] = scenario.name;
-  log.metadata["seed"] = std::to_string(seed);
-  log.metadata["aerosens_version"] = Version();
-  log.metadata["git_revision"] = GitRevision();
-  log.metadata["aircraft"] = aircraft.name;
-  log.metadata["density_kg_m3"] = FormatDouble(IsaDensity(sim.altitude_m));
-  log.metadata["altitude_m"] = FormatDouble(sim.altitude_m);
-  log.metadata["airspeed_m_s"] = FormatDouble(sim.airspeed_m_s);
-  log.metadata["sim_dt_s"] = FormatDouble(dt);
-  log.metadata["duration_s"] = FormatDouble(static_cast<double>(num_steps) * dt);
-  log.metadata["wind_profile"] = WindProfileTypeName(scenario.wind.profile.type);
-  if (sim.metrics_start_s > 0.0)
-    log.metadata["metrics_start_s"] = FormatDouble(sim.metrics_start_s);
-  // The truth model's parameters, so that an evaluation knows the estimator model's error.
-  for (int p = 0; p < kNumParams; ++p) {
-    log.metadata["truth_" + std::string(kParamNames[static_cast<std::size_t>(p)])] =
-        FormatDouble(aircraft.params[p]);
-  }
   sensors.Reserve(num_steps + 1, &log);
 
-  TruthVector x = trim.state;
-  x.segment<3>(kTruthU) = trim.v_air_body + TruthRotationNedBody(x).transpose() * wind_ned;
-
-  double gust_sum = 0.0, gust_max = 0.0;
-  double alt_sq = 0.0, alt_max = 0.0, spd_sq = 0.0, spd_max = 0.0;
+  TruthVector x = InitialState(trim, wind_ned);
+  FlightStatistics stats;
+  stats.AddWind(wind_ned, profile_ned);
   std::string failure;
   double failure_t = 0.0;
-  std::int64_t k = 0;
   TruthOutputs out;
   TruthSample truth;
-  for (;; ++k) {
+  // One rigid-body step per pass, from sample k to k + m.
+  for (std::int64_t k = 0;; k += m) {
     const double t = static_cast<double>(k) * dt;
     const Mat3d r_ned_body = TruthRotationNedBody(x);
     const Vec3d euler = EulerFromRotation<double>(r_ned_body);
@@ -112,15 +194,7 @@ void SimulateInto(const Scenario& scenario, std::uint64_t seed, FlightLog* log_o
     const double airspeed = v_air_body.norm();
     const double altitude = -x(kTruthPd);
 
-    if (!x.allFinite() || !wind_ned.allFinite()) {
-      failure = "the state became non-finite";
-    } else if (airspeed < kMinAirspeedFraction * sim.airspeed_m_s) {
-      std::ostringstream why;
-      why << "airspeed fell to " << airspeed << " m/s";
-      failure = why.str();
-    } else if (altitude <= 0.0) {
-      failure = "the aircraft reached the ground";
-    }
+    failure = Divergence(x, wind_ned, airspeed, altitude, sim);
     if (!failure.empty()) {
       failure_t = t;
       break;
@@ -147,39 +221,39 @@ void SimulateInto(const Scenario& scenario, std::uint64_t seed, FlightLog* log_o
 
     const TruthVector k1 = dynamics.DerivativeAtDensity(x, u, wind_ned, density.At(x), &out);
 
-    truth.t = t;
-    truth.position_ned = TruthPosition(x);
-    truth.v_ground_ned = v_ground_ned;
-    truth.v_air_body = out.v_air_body;
-    truth.omega_body = omega;
-    truth.euler = euler;
-    truth.specific_force_body = out.specific_force_body;
-    truth.wind_ned = wind_ned;
-    truth.wind_profile_ned = profile_ned;
-    truth.airspeed = out.forces.air.airspeed;
-    truth.alpha = out.forces.air.alpha;
-    truth.beta = out.forces.air.beta;
-    truth.cl = out.forces.coef.CL;
-    truth.cd = out.forces.coef.CD;
-    truth.controls = u;
-    sensors.Sample(k, truth, &log);
-
-    const double gust = (wind_ned - profile_ned).norm();
-    gust_sum += gust;
-    gust_max = std::max(gust_max, gust);
-    const double dh = altitude - sim.altitude_m;
-    const double dv = airspeed - sim.airspeed_m_s;
-    alt_sq += dh * dh;
-    spd_sq += dv * dv;
-    alt_max = std::max(alt_max, std::abs(dh));
-    spd_max = std::max(spd_max, std::abs(dv));
+    if (sensors.Due(k)) {
+      truth.t = t;
+      truth.position_ned = TruthPosition(x);
+      truth.v_ground_ned = v_ground_ned;
+      truth.v_air_body = out.v_air_body;
+      truth.omega_body = omega;
+      truth.euler = euler;
+      truth.specific_force_body = out.specific_force_body;
+      truth.wind_ned = wind_ned;
+      truth.wind_profile_ned = profile_ned;
+      truth.airspeed = out.forces.air.airspeed;
+      truth.alpha = out.forces.air.alpha;
+      truth.beta = out.forces.air.beta;
+      truth.cl = out.forces.coef.CL;
+      truth.cd = out.forces.coef.CD;
+      truth.controls = u;
+      sensors.Sample(k, truth, &log);
+    }
+    stats.AddState(altitude, airspeed, sim);
 
     if (k == num_steps) break;
-    Vec3d wind_next, profile_next;
-    wind.Step(k + 1, &wind_next, &profile_next);
-    Rk4Step(dynamics, u, wind_ned, wind_next, dt, k1, &density, &x);
-    wind_ned = wind_next;
-    profile_ned = profile_next;
+    // The wind samples of the step: every one is drawn (the same field as rk4_fixed's); the stages
+    // take the one at mid-step and the last (rk4_fixed: the mean of the two ends).
+    Vec3d wind_mid, wind_end, profile_end;
+    for (std::int64_t j = 1; j <= m; ++j) {
+      wind.Step(k + j, &wind_end, &profile_end);
+      stats.AddWind(wind_end, profile_end);
+      if (2 * j == m) wind_mid = wind_end;
+    }
+    if (m == 1) wind_mid = 0.5 * (wind_ned + wind_end);
+    Rk4StepWithMidWind(dynamics, u, wind_mid, wind_end, plan.step_s, k1, &density, &x);
+    wind_ned = wind_end;
+    profile_ned = profile_end;
   }
 
   if (!failure.empty()) {
@@ -188,20 +262,7 @@ void SimulateInto(const Scenario& scenario, std::uint64_t seed, FlightLog* log_o
         << " (check the autopilot gains, turbulence intensity and maneuver amplitudes)";
     throw JobError(msg.str());
   }
-
-  if (summary != nullptr) {
-    const double n = static_cast<double>(num_steps + 1);
-    summary->duration_s = static_cast<double>(num_steps) * dt;
-    summary->num_steps = num_steps;
-    summary->dt_s = dt;
-    summary->trim = trim;
-    summary->mean_gust_m_s = gust_sum / n;
-    summary->max_gust_m_s = gust_max;
-    summary->rms_altitude_dev_m = std::sqrt(alt_sq / n);
-    summary->max_altitude_dev_m = alt_max;
-    summary->rms_airspeed_dev_m_s = std::sqrt(spd_sq / n);
-    summary->max_airspeed_dev_m_s = spd_max;
-  }
+  if (summary != nullptr) WriteSummary(stats, num_steps, dt, plan, trim, summary);
 }
 
 }  // namespace aerosens

@@ -127,7 +127,13 @@ void Rk4Step(const TruthDynamics& dynamics, const Controls<double>& u, const Vec
 void Rk4Step(const TruthDynamics& dynamics, const Controls<double>& u, const Vec3d& wind_begin_ned,
              const Vec3d& wind_end_ned, double dt_s, const TruthVector& k1, TruthDensity* density,
              TruthVector* x) {
-  const Vec3d wind_mid_ned = 0.5 * (wind_begin_ned + wind_end_ned);
+  Rk4StepWithMidWind(dynamics, u, Vec3d(0.5 * (wind_begin_ned + wind_end_ned)), wind_end_ned, dt_s,
+                     k1, density, x);
+}
+
+void Rk4StepWithMidWind(const TruthDynamics& dynamics, const Controls<double>& u,
+                        const Vec3d& wind_mid_ned, const Vec3d& wind_end_ned, double dt_s,
+                        const TruthVector& k1, TruthDensity* density, TruthVector* x) {
   const TruthVector x2 = *x + (0.5 * dt_s) * k1;
   const TruthVector k2 = dynamics.DerivativeAtDensity(x2, u, wind_mid_ned, density->At(x2));
   const TruthVector x3 = *x + (0.5 * dt_s) * k2;

@@ -1,5 +1,5 @@
 // Truth state of the simulator and its rigid-body dynamics (docs/method.md §2), integrated with a
-// fixed-step classical Runge-Kutta scheme (RK4).
+// fixed-step classical Runge-Kutta scheme (RK4; the step's schemes are in core/sim/integrator.h).
 //
 // State (13 numbers, TruthIndex):
 //   position_ned      m, NED position of the centre of gravity (altitude = -pd)
@@ -161,5 +161,12 @@ void Rk4Step(const TruthDynamics& dynamics, const Controls<double>& u, const Vec
 void Rk4Step(const TruthDynamics& dynamics, const Controls<double>& u, const Vec3d& wind_begin_ned,
              const Vec3d& wind_end_ned, double dt_s, const TruthVector& k1, TruthDensity* density,
              TruthVector* x);
+// The same step with the wind at mid-step given (`wind_mid_ned`, at t + dt / 2: the stages k2 and
+// k3) instead of the mean of the two ends: the multirate scheme's step over two or more wind samples
+// (core/sim/integrator.h). With wind_mid_ned = 0.5 * (wind_begin_ned + wind_end_ned) it is the step
+// above, bit for bit.
+void Rk4StepWithMidWind(const TruthDynamics& dynamics, const Controls<double>& u,
+                        const Vec3d& wind_mid_ned, const Vec3d& wind_end_ned, double dt_s,
+                        const TruthVector& k1, TruthDensity* density, TruthVector* x);
 
 }  // namespace aerosens

@@ -4,6 +4,8 @@
 // for bit, NaN equal to NaN; text exactly). A refactoring must leave it unchanged. A deliberate change
 // of results regenerates the file in the same commit, with the reason in the commit message:
 //   AEROSENS_UPDATE_GOLDEN=1 ctest --test-dir build/release -R GoldenStudy   (fails after rewriting)
+// The same study with the integrator before the multirate RK4 (tests/data/golden/rk4_fixed/) must
+// reproduce that scheme's golden file, which is never regenerated: the old scheme is still there.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -65,9 +67,11 @@ bool SameCell(const std::string& a, const std::string& b) {
   return a == b;
 }
 
-TEST(GoldenStudy, ResultsEqualTheCheckedInFile) {
+// Runs the study of `dir` (study.yaml) on 2 threads and compares its results with the directory's
+// results.golden.csv; `may_update`: AEROSENS_UPDATE_GOLDEN=1 rewrites that file instead.
+void ExpectStudyEqualsGolden(const fs::path& study_dir, bool may_update) {
   const fs::path dir = testing::ScratchPath("aerosens_golden_test_", "run");
-  StudyModel model(LoadStudySpec(kGoldenDir / "study.yaml"));
+  StudyModel model(LoadStudySpec(study_dir / "study.yaml"));
   const StudyPlan plan = model.BuildPlan();
   ASSERT_EQ(plan.num_points(), 6u);
   EngineOptions options;
@@ -76,10 +80,11 @@ TEST(GoldenStudy, ResultsEqualTheCheckedInFile) {
   EXPECT_EQ(summary.runs_failed, 0u);
   const Table actual = ReadWithoutWallMs(dir / "results.csv");
 
-  const fs::path golden_path = kGoldenDir / "results.golden.csv";
+  const fs::path golden_path = study_dir / "results.golden.csv";
   // Update mode rewrites the file and fails, so that a run with the variable set can never pass as
   // a comparison: review the diff, commit it with the reason, and run again without the variable.
-  if (const char* update = std::getenv("AEROSENS_UPDATE_GOLDEN"); update && *update == '1') {
+  if (const char* update = std::getenv("AEROSENS_UPDATE_GOLDEN");
+      may_update && update && *update == '1') {
     WriteTable(actual, golden_path);
     FAIL() << "rewrote " << golden_path
            << " (AEROSENS_UPDATE_GOLDEN=1): review the diff, commit it with the reason, and run "
@@ -103,6 +108,14 @@ TEST(GoldenStudy, ResultsEqualTheCheckedInFile) {
     }
   }
   EXPECT_EQ(mismatches, 0) << "cells differ from " << golden_path;
+}
+
+TEST(GoldenStudy, ResultsEqualTheCheckedInFile) { ExpectStudyEqualsGolden(kGoldenDir, true); }
+
+// The scheme before the multirate RK4, asked for by the scenarios (sim.integrator: {method:
+// rk4_fixed}), gives exactly the results it gave as the default: its golden file as checked in then.
+TEST(GoldenStudy, Rk4FixedReproducesTheGoldenFileOfThatScheme) {
+  ExpectStudyEqualsGolden(kGoldenDir / "rk4_fixed", false);
 }
 
 }  // namespace

@@ -147,6 +147,54 @@ TEST(FreeRigidBody, Rk4ConvergesAtFourthOrder) {
   EXPECT_LT(e2 / e3, 17.0);
 }
 
+// The multirate scheme's step (core/sim/integrator.h): RK4 with the wind at mid-step taken from the
+// wind itself. In a smoothly time-varying wind, with aerodynamics on, it converges at fourth order;
+// with the mean of the two ends at mid-step (rk4_fixed's linear wind) the wind's curvature makes the
+// error second order; and given that mean, it is Rk4Step bit for bit.
+TEST(TruthDynamics, Rk4WithMidWindConvergesAtFourthOrderInATimeVaryingWind) {
+  const Aircraft ac = LoadAircraft(Config("aircraft/study_flying_wing.yaml"));
+  const TruthDynamics dyn(ac);
+  const auto wind = [](double t) {
+    return Vec3d(3.0 * std::sin(2.0 * t), 2.0 * std::cos(3.0 * t), 0.5 * std::sin(t));
+  };
+  const TruthVector x0 = MakeTruthState(Vec3d(0.0, 0.0, -50.0), Vec3d(16.5, 0.3, 1.0),
+                                        QuaternionFromEuler(0.2, 0.05, 0.1), Vec3d(0.1, 0.05, 0.0));
+  const Controls<double> u{0.0, 0.1, 0.3};
+  const auto integrate = [&](double h, bool mid_sample) {
+    TruthVector x = x0;
+    TruthDensity density(dyn.options());
+    const int n = static_cast<int>(std::lround(1.0 / h));
+    for (int i = 0; i < n; ++i) {
+      const double t = i * h;
+      const TruthVector k1 = dyn.DerivativeAtDensity(x, u, wind(t), density.At(x));
+      const Vec3d mid = mid_sample ? wind(t + 0.5 * h) : Vec3d(0.5 * (wind(t) + wind(t + h)));
+      Rk4StepWithMidWind(dyn, u, mid, wind(t + h), h, k1, &density, &x);
+    }
+    return x;
+  };
+  const TruthVector ref = integrate(0.02 / 64.0, true);
+  const double e1 = (integrate(0.02, true) - ref).norm();
+  const double e2 = (integrate(0.01, true) - ref).norm();
+  const double e3 = (integrate(0.005, true) - ref).norm();
+  EXPECT_GT(e1 / e2, 14.0) << e1 << " " << e2;
+  EXPECT_LT(e1 / e2, 18.0) << e1 << " " << e2;
+  EXPECT_GT(e2 / e3, 14.0) << e2 << " " << e3;
+  EXPECT_LT(e2 / e3, 18.0) << e2 << " " << e3;
+  const double m1 = (integrate(0.02, false) - ref).norm();
+  const double m2 = (integrate(0.01, false) - ref).norm();
+  EXPECT_GT(m1 / m2, 3.5) << m1 << " " << m2;
+  EXPECT_LT(m1 / m2, 4.5) << m1 << " " << m2;
+
+  TruthVector a = x0, b = x0;
+  TruthDensity da(dyn.options()), db(dyn.options());
+  const TruthVector k1 = dyn.DerivativeAtDensity(x0, u, wind(0.0), da.At(x0));
+  db.At(x0);
+  Rk4Step(dyn, u, wind(0.0), wind(0.002), 0.002, k1, &da, &a);
+  Rk4StepWithMidWind(dyn, u, Vec3d(0.5 * (wind(0.0) + wind(0.002))), wind(0.002), 0.002, k1, &db,
+                     &b);
+  for (int i = 0; i < kTruthSize; ++i) EXPECT_EQ(a(i), b(i)) << i;
+}
+
 TEST(TruthDynamics, AirRelativeVelocityUsesTheWindInBodyAxes) {
   const Aircraft ac = LoadAircraft(Config("aircraft/study_flying_wing.yaml"));
   const TruthDynamics dyn(ac);
