@@ -1,7 +1,11 @@
 // Benchmarks of the truth simulation (core/sim/simulator.h): the steady scenario of docs/method.md §5,
-// 90 s at 1 kHz with RK4, Dryden turbulence, autopilot and the sensor suite writing the log.
-// "items" are integration steps; minor_faults_per_run counts the pages the run touches for the
-// first time.
+// 90 s of 1 kHz wind samples with Dryden turbulence, the default multirate RK4 (2 ms rigid-body and
+// autopilot steps, core/sim/integrator.h) and the sensor suite writing the log. "items" are the
+// 1 kHz samples (90,000 per run, whatever the scheme); minor_faults_per_run counts the pages the run
+// touches for the first time.
+//
+// BM_Simulate90sRk4Fixed flies the same run with the scheme before (sim.integrator: {method:
+// rk4_fixed}, RK4 at 1 kHz), so that one run of the benchmarks compares the two under the same load.
 //
 // BM_Simulate90s writes every run into the same FlightLog (SimulateInto), as a caller flying runs
 // one after the other does: it times the simulation. BM_Simulate90sFreshLog returns a new log per
@@ -40,6 +44,23 @@ void BM_Simulate90s(benchmark::State& state) {
   SetCounters(state, steps, faults_before);
 }
 BENCHMARK(BM_Simulate90s)->Unit(benchmark::kMillisecond);
+
+void BM_Simulate90sRk4Fixed(benchmark::State& state) {
+  Scenario scenario = Prepared().scenario;
+  scenario.sim.integrator = {IntegratorMethod::kRk4Fixed, 0.0};
+  FlightLog log;
+  SimulateInto(scenario, 1, &log);  // the log's memory, allocated once
+  std::int64_t steps = 0;
+  const std::int64_t faults_before = MinorPageFaults();
+  for (auto _ : state) {
+    SimulationSummary summary;
+    SimulateInto(scenario, 1, &log, &summary);
+    benchmark::DoNotOptimize(log.ins.t.data());
+    steps += summary.num_steps;
+  }
+  SetCounters(state, steps, faults_before);
+}
+BENCHMARK(BM_Simulate90sRk4Fixed)->Unit(benchmark::kMillisecond);
 
 void BM_Simulate90sFreshLog(benchmark::State& state) {
   const PreparedFlight& p = Prepared();
