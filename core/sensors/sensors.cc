@@ -4,24 +4,18 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
+#include <tuple>
 
 #include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
+#include "core/config/option_problem.h"
 #include "core/math/rotations.h"
 
 namespace aerosens {
 namespace {
-
-// Reads an optional number that must be >= 0 (a noise sigma or a jitter).
-void ReadNonNegative(const ConfigNode& node, const std::string& key, double* out) {
-  if (!node.Has(key)) return;
-  double v = *out;
-  node.Read(key, &v);
-  if (v < 0.0) node.Fail(key, "value " + FormatDouble(v) + " must be >= 0");
-  *out = v;
-}
 
 // Reads an optional angular rate given in deg/s (keys end in _deg_s) into rad/s.
 void ReadRateDegS(const ConfigNode& node, const std::string& key, double* out_rad_s) {
@@ -35,14 +29,14 @@ void ReadRateDegS(const ConfigNode& node, const std::string& key, double* out_ra
 void ReadNoiseDeg(const ConfigNode& node, const std::string& key, double* out_rad) {
   if (!node.Has(key)) return;
   double deg = 0.0;
-  ReadNonNegative(node, key, &deg);
+  node.Read(key, &deg);
   *out_rad = deg * kDegToRad;
 }
 
-void ReadRate(const ConfigNode& node, double* rate_hz) { node.ReadPositive("rate_hz", rate_hz); }
+void ReadRate(const ConfigNode& node, double* rate_hz) { node.Read("rate_hz", rate_hz); }
 
 void ReadScale(const ConfigNode& node, const std::string& key, double* scale) {
-  node.ReadPositive(key, scale);
+  node.Read(key, scale);
 }
 
 InsOptions ParseIns(const ConfigNode& node) {
@@ -58,7 +52,7 @@ InsOptions ParseIns(const ConfigNode& node) {
   node.ReadAngleDeg("attitude_bias_theta_deg", &o.attitude_bias_rad(1));
   node.ReadAngleDeg("attitude_bias_phi_deg", &o.attitude_bias_rad(2));
   ReadScale(node, "attitude_scale_factor", &o.attitude_scale_factor);
-  ReadNonNegative(node, "accel_noise_m_s2", &o.accel_noise_m_s2);
+  node.Read("accel_noise_m_s2", &o.accel_noise_m_s2);
   node.Read("accel_bias_x_m_s2", &o.accel_bias_m_s2(0));
   node.Read("accel_bias_y_m_s2", &o.accel_bias_m_s2(1));
   node.Read("accel_bias_z_m_s2", &o.accel_bias_m_s2(2));
@@ -70,20 +64,13 @@ InsOptions ParseIns(const ConfigNode& node) {
 GnssOptions ParseGnss(const ConfigNode& node) {
   GnssOptions o;
   ReadRate(node, &o.rate_hz);
-  ReadNonNegative(node, "velocity_noise_m_s", &o.velocity_noise_m_s);
+  node.Read("velocity_noise_m_s", &o.velocity_noise_m_s);
   node.Read("velocity_bias_n_m_s", &o.velocity_bias_m_s(0));
   node.Read("velocity_bias_e_m_s", &o.velocity_bias_m_s(1));
   node.Read("velocity_bias_d_m_s", &o.velocity_bias_m_s(2));
   ReadScale(node, "velocity_scale_factor", &o.velocity_scale_factor);
-  node.ReadInRange("dropout_probability", &o.dropout_probability, 0.0, 1.0);
-  if (o.dropout_probability >= 1.0)
-    node.Fail("dropout_probability", "value 1 would drop every GNSS sample; use < 1");
-  ReadNonNegative(node, "timestamp_jitter_s", &o.timestamp_jitter_s);
-  if (o.timestamp_jitter_s >= 1.0 / o.rate_hz) {
-    node.Fail("timestamp_jitter_s", "value " + FormatDouble(o.timestamp_jitter_s) +
-                                        " s must be smaller than the GNSS period 1 / rate_hz = " +
-                                        FormatDouble(1.0 / o.rate_hz) + " s");
-  }
+  node.Read("dropout_probability", &o.dropout_probability);
+  node.Read("timestamp_jitter_s", &o.timestamp_jitter_s);
   node.CheckNoUnknownKeys();
   return o;
 }
@@ -91,7 +78,7 @@ GnssOptions ParseGnss(const ConfigNode& node) {
 AirspeedOptions ParseAirspeed(const ConfigNode& node) {
   AirspeedOptions o;
   ReadRate(node, &o.rate_hz);
-  ReadNonNegative(node, "noise_m_s", &o.noise_m_s);
+  node.Read("noise_m_s", &o.noise_m_s);
   node.Read("bias_m_s", &o.bias_m_s);
   ReadScale(node, "scale_factor", &o.scale_factor);
   node.CheckNoUnknownKeys();
@@ -112,6 +99,50 @@ VaneOptions ParseVanes(const ConfigNode& node) {
 
 }  // namespace
 
+std::optional<OptionProblem> SensorOptionsProblem(const SensorOptions& o) {
+  const auto value = [](double v) { return "value " + FormatDouble(v); };
+  const auto check = [&](const char* key, double v, bool positive) -> std::optional<OptionProblem> {
+    if (positive && !(v > 0.0 && std::isfinite(v)))
+      return OptionProblem{key, value(v) + " must be > 0"};
+    if (!positive && !(v >= 0.0 && std::isfinite(v)))
+      return OptionProblem{key, value(v) + " must be >= 0"};
+    return std::nullopt;
+  };
+  const double deg = kRadToDeg;
+  for (const auto& [key, v, positive] :
+       {std::tuple<const char*, double, bool>{"ins.rate_hz", o.ins.rate_hz, true},
+        {"ins.gyro_noise_deg_s", o.ins.gyro_noise_rad_s * deg, false},
+        {"ins.gyro_scale_factor", o.ins.gyro_scale_factor, true},
+        {"ins.attitude_noise_deg", o.ins.attitude_noise_rad * deg, false},
+        {"ins.attitude_scale_factor", o.ins.attitude_scale_factor, true},
+        {"ins.accel_noise_m_s2", o.ins.accel_noise_m_s2, false},
+        {"ins.accel_scale_factor", o.ins.accel_scale_factor, true},
+        {"gnss.rate_hz", o.gnss.rate_hz, true},
+        {"gnss.velocity_noise_m_s", o.gnss.velocity_noise_m_s, false},
+        {"gnss.velocity_scale_factor", o.gnss.velocity_scale_factor, true},
+        {"gnss.timestamp_jitter_s", o.gnss.timestamp_jitter_s, false},
+        {"airspeed.rate_hz", o.airspeed.rate_hz, true},
+        {"airspeed.noise_m_s", o.airspeed.noise_m_s, false},
+        {"airspeed.scale_factor", o.airspeed.scale_factor, true},
+        {"vanes.rate_hz", o.vanes.rate_hz, true},
+        {"vanes.noise_deg", o.vanes.noise_rad * deg, false},
+        {"vanes.scale_factor", o.vanes.scale_factor, true}}) {
+    if (auto problem = check(key, v, positive)) return problem;
+  }
+  if (!(o.gnss.dropout_probability >= 0.0 && o.gnss.dropout_probability < 1.0)) {
+    return OptionProblem{
+        "gnss.dropout_probability",
+        value(o.gnss.dropout_probability) + " must be in [0, 1) (1 would drop every GNSS sample)"};
+  }
+  if (o.gnss.timestamp_jitter_s >= 1.0 / o.gnss.rate_hz) {
+    return OptionProblem{"gnss.timestamp_jitter_s",
+                         value(o.gnss.timestamp_jitter_s) +
+                             " s must be smaller than the GNSS period 1 / rate_hz = " +
+                             FormatDouble(1.0 / o.gnss.rate_hz) + " s"};
+  }
+  return std::nullopt;
+}
+
 SensorOptions ParseSensorOptions(const ConfigNode& node) {
   SensorOptions o;
   node.CheckFormatVersion(1, "sensors");
@@ -120,7 +151,14 @@ SensorOptions ParseSensorOptions(const ConfigNode& node) {
   if (auto c = node.OptionalChild("airspeed")) o.airspeed = ParseAirspeed(*c);
   if (auto c = node.OptionalChild("vanes")) o.vanes = ParseVanes(*c);
   node.CheckNoUnknownKeys();
+  if (const std::optional<OptionProblem> problem = SensorOptionsProblem(o))
+    node.FailAtPath(problem->key, problem->what);
   return o;
+}
+
+void ValidateSensorOptions(const SensorOptions& options, const std::string& context) {
+  if (const std::optional<OptionProblem> problem = SensorOptionsProblem(options))
+    throw InputError(context + ": " + problem->Describe());
 }
 
 SensorOptions LoadSensorOptions(const std::filesystem::path& path) {
@@ -163,10 +201,8 @@ SensorSuite::SensorSuite(const SensorOptions& options, std::uint64_t seed, doubl
       gnss_jitter_rng_(seed, "sensors.gnss.jitter"),
       airspeed_rng_(seed, "sensors.airspeed"),
       vane_rng_(seed, "sensors.vanes") {
-  if (!(options.gnss.dropout_probability >= 0.0 && options.gnss.dropout_probability < 1.0)) {
-    throw InputError("key 'sensors.gnss.dropout_probability': value " +
-                     FormatDouble(options.gnss.dropout_probability) + " must be in [0, 1)");
-  }
+  // Options changed after parsing (sweep factors on scenario.sensors.*) meet the parser's ranges.
+  ValidateSensorOptions(options, "sensors");
   if (gnss_jitter_steps_ < 0 || gnss_jitter_steps_ >= gnss_divisor_) {
     throw InputError("key 'sensors.gnss.timestamp_jitter_s': value " +
                      FormatDouble(options.gnss.timestamp_jitter_s) +

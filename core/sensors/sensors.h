@@ -21,8 +21,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 
 #include "core/aircraft/aero_model.h"
+#include "core/config/option_problem.h"
 #include "core/flight_log/flight_log.h"
 #include "core/math/random.h"
 #include "core/math/types.h"
@@ -79,6 +81,12 @@ struct SensorOptions {
 // Reads the schema of configs/sensors/*.yaml from a mapping (a file's root or an inline `sensors:`
 // block). Every key is optional with the docs/method.md §3 default; unknown keys, wrong types and
 // out-of-range values are InputErrors naming file:line and key path.
+// Every range of the sensor options, named by its key in the sensors file ("gnss.rate_hz"): the
+// first value outside its range, if any. ParseSensorOptions reports it at the key's line;
+// ValidateSensorOptions throws an InputError "<context>: <key>: <what>" for options set in code.
+std::optional<OptionProblem> SensorOptionsProblem(const SensorOptions& options);
+void ValidateSensorOptions(const SensorOptions& options, const std::string& context);
+
 SensorOptions ParseSensorOptions(const ConfigNode& node);
 SensorOptions LoadSensorOptions(const std::filesystem::path& path);
 

@@ -7,6 +7,7 @@
 #include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
+#include "core/config/option_problem.h"
 #include "core/sensors/sensors.h"
 
 namespace aerosens {
@@ -36,14 +37,41 @@ std::string OptionalPath(const ConfigNode& node, const std::string& key) {
 
 }  // namespace
 
+namespace {
+
+// Every range of the sim options, named by its scenario key.
+std::optional<OptionProblem> SimOptionsProblem(const SimOptions& o) {
+  const auto value = [](double v) { return "value " + FormatDouble(v); };
+  if (!(o.duration_s > 0.0) || !std::isfinite(o.duration_s))
+    return OptionProblem{"sim.duration_s", value(o.duration_s) + " must be > 0"};
+  if (!(o.dt_s >= 1e-6 && o.dt_s <= kMaxDtS))
+    return OptionProblem{"sim.dt_s", value(o.dt_s) + " must be in [1e-6, 0.02] s"};
+  if (o.duration_s / o.dt_s > 1e9) {
+    return OptionProblem{"sim.duration_s", value(o.duration_s) +
+                                               " gives more than 1e9 integration steps "
+                                               "(duration_s / dt_s)"};
+  }
+  if (!(o.airspeed_m_s > 0.0) || !std::isfinite(o.airspeed_m_s))
+    return OptionProblem{"sim.airspeed_m_s", value(o.airspeed_m_s) + " must be > 0"};
+  if (!(o.altitude_m >= 1.0 && o.altitude_m <= 10999.0))
+    return OptionProblem{"sim.altitude_m", value(o.altitude_m) + " must be in [1, 10999] m"};
+  if (!std::isfinite(o.heading_rad)) return OptionProblem{"sim.heading_deg", "must be finite"};
+  if (!(o.metrics_start_s >= 0.0 && o.metrics_start_s <= 1e9))
+    return OptionProblem{"sim.metrics_start_s",
+                         value(o.metrics_start_s) + " must be in [0, 1e9] s"};
+  if (o.metrics_start_s >= o.duration_s) {
+    return OptionProblem{"sim.metrics_start_s", value(o.metrics_start_s) +
+                                                    " must be less than duration_s (" +
+                                                    FormatDouble(o.duration_s) + " s)"};
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 void ValidateSimOptions(const SimOptions& o, const std::string& context) {
-  const auto fail = [&](const std::string& what) { throw InputError(context + ": " + what); };
-  if (!(o.duration_s > 0.0) || !std::isfinite(o.duration_s)) fail("duration_s must be > 0");
-  if (!(o.dt_s > 0.0) || o.dt_s > kMaxDtS) fail("dt_s must be in (0, 0.02] s");
-  if (o.duration_s / o.dt_s > 1e9) fail("duration_s / dt_s exceeds 1e9 steps");
-  if (!(o.airspeed_m_s > 0.0) || !std::isfinite(o.airspeed_m_s)) fail("airspeed_m_s must be > 0");
-  if (!(o.altitude_m > 0.0) || o.altitude_m >= 11000.0) fail("altitude_m must be in (0, 11000) m");
-  if (!std::isfinite(o.heading_rad)) fail("heading_deg must be finite");
+  if (const std::optional<OptionProblem> problem = SimOptionsProblem(o))
+    throw InputError(context + ": " + problem->Describe());
 }
 
 Scenario ParseScenario(const ConfigNode& node) {
@@ -66,21 +94,18 @@ Scenario ParseScenario(const ConfigNode& node) {
   std::optional<ConfigNode> integrator;  // sim.integrator, when given
   if (auto sim = node.OptionalChild("sim")) {
     if (!sim->IsMap()) sim->Fail("", "expected a mapping");
-    sim->ReadPositive("duration_s", &s.sim.duration_s);
-    sim->ReadInRange("dt_s", &s.sim.dt_s, 1e-6, kMaxDtS);
-    sim->ReadPositive("airspeed_m_s", &s.sim.airspeed_m_s);
-    sim->ReadInRange("altitude_m", &s.sim.altitude_m, 1.0, 10999.0);
+    sim->Read("duration_s", &s.sim.duration_s);
+    sim->Read("dt_s", &s.sim.dt_s);
+    sim->Read("airspeed_m_s", &s.sim.airspeed_m_s);
+    sim->Read("altitude_m", &s.sim.altitude_m);
     sim->ReadAngleDeg("heading_deg", &s.sim.heading_rad);
-    sim->ReadInRange("metrics_start_s", &s.sim.metrics_start_s, 0.0, 1e9);
+    sim->Read("metrics_start_s", &s.sim.metrics_start_s);
     integrator = sim->OptionalChild("integrator");
     if (integrator) s.sim.integrator = ParseIntegratorOptions(*integrator);
     sim->CheckNoUnknownKeys();
-    if (s.sim.metrics_start_s >= s.sim.duration_s)
-      sim->Fail("metrics_start_s",
-                "must be less than duration_s (" + FormatDouble(s.sim.duration_s) + " s)");
-    if (s.sim.duration_s / s.sim.dt_s > 1e9)
-      sim->Fail("duration_s", "more than 1e9 integration steps");
   }
+  if (const std::optional<OptionProblem> problem = SimOptionsProblem(s.sim))
+    node.FailAtPath(problem->key, problem->what);
 
   // Sensor rates must divide the simulation rate. Checked here, where the scenario's file and line
   // are known; SensorSuite checks again for configurations changed after parsing (sweep factors).

@@ -82,6 +82,26 @@ TEST_F(ConfigFilesTest, DuplicateKeyInAnEstimatorConfigNamesBothLines) {
             q.string() + ":4: key 'ekf' appears twice (first at line 1); remove one of them");
 }
 
+// The sim options' ranges have one owner (ValidateSimOptions and the parser share it): a value out
+// of range is reported at its key's line, and the same key names it for options set in code.
+TEST_F(ConfigFilesTest, SimOptionsOutOfRangeNameTheKeyInFileAndCode) {
+  const fs::path high =
+      Write("high.yaml", Scenario("").replace(Scenario("").find("  duration_s: 10\n"), 16,
+                                              "  duration_s: 10\n  altitude_m: 12000\n"));
+  EXPECT_EQ(ErrorOf([&] { LoadScenario(high); }),
+            high.string() + ":7: key 'sim.altitude_m': value 12000 must be in [1, 10999] m");
+  const fs::path late =
+      Write("late.yaml", Scenario("").replace(Scenario("").find("  duration_s: 10\n"), 16,
+                                              "  duration_s: 10\n  metrics_start_s: 10\n"));
+  EXPECT_EQ(ErrorOf([&] { LoadScenario(late); }),
+            late.string() +
+                ":7: key 'sim.metrics_start_s': value 10 must be less than duration_s (10 s)");
+  SimOptions o;
+  o.dt_s = 0.05;
+  EXPECT_EQ(ErrorOf([&] { ValidateSimOptions(o, "in code"); }),
+            "in code: sim.dt_s: value 0.05 must be in [1e-6, 0.02] s");
+}
+
 TEST_F(ConfigFilesTest, DuplicateKeyInAScenarioNamesBothLines) {
   EXPECT_NO_THROW(LoadScenario(Write("ok.yaml", Scenario(""))));
   const fs::path top = Write("top.yaml", Scenario("sim:\n  duration_s: 20\n"));  // line 11

@@ -391,7 +391,17 @@ TEST(SensorsTest, ConfigErrorsNameFileLineAndKey) {
             "GNSS period "
             "1 / rate_hz = 0.1 s");
   EXPECT_EQ(ErrorOf([] { Parse("gnss:\n  dropout_probability: 1.5\n"); }),
-            "sensors.yaml:2: key 'gnss.dropout_probability': value 1.5 is out of range [0, 1]");
+            "sensors.yaml:2: key 'gnss.dropout_probability': value 1.5 must be in [0, 1) (1 would "
+            "drop every GNSS sample)");
+  // Options set in code meet the same ranges, named by the same keys.
+  SensorOptions o;
+  o.airspeed.scale_factor = 0.0;
+  EXPECT_EQ(ErrorOf([&] { ValidateSensorOptions(o, "in code"); }),
+            "in code: airspeed.scale_factor: value 0 must be > 0");
+  o = SensorOptions{};
+  o.ins.accel_noise_m_s2 = -0.1;
+  EXPECT_EQ(ErrorOf([&] { SensorSuite(o, 1, 0.001); }),
+            "sensors: ins.accel_noise_m_s2: value -0.1 must be >= 0");
   EXPECT_EQ(ErrorOf([] { Parse("format_version: 2\n"); }),
             "sensors.yaml:1: key 'format_version': unsupported sensors format_version 2 (this "
             "aerosens reads 1)");
