@@ -4,10 +4,13 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
+#include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
+#include "core/config/option_problem.h"
 
 namespace aerosens {
 
@@ -169,6 +172,7 @@ DrydenTurbulence::DrydenTurbulence(const DrydenOptions& options, double airspeed
   }
   if (!(std::isfinite(dt_s) && dt_s > 0.0))
     throw InputError("Dryden turbulence needs dt > 0, got " + Num(dt_s) + " s");
+  ValidateDrydenOptions(options, "wind.turbulence");  // options changed after parsing
   parameters_ = ComputeDrydenParameters(options, altitude_m);
   const double transverse_factor = options.spec == DrydenSpec::kMilHdbk1797 ? 2.0 : 1.0;
   spectral_length_m_ = {parameters_.length_u_m, transverse_factor * parameters_.length_v_m,
@@ -215,6 +219,28 @@ double DrydenTurbulence::Sigma(int axis) const {
   return axis == 1 ? parameters_.sigma_v_m_s : parameters_.sigma_w_m_s;
 }
 
+std::optional<OptionProblem> DrydenOptionsProblem(const DrydenOptions& o) {
+  const auto value = [](double v) { return "value " + FormatDouble(v); };
+  if (!(o.w20_m_s >= 0.0) || !std::isfinite(o.w20_m_s))
+    return OptionProblem{"w20_m_s", value(o.w20_m_s) + " must be >= 0"};
+  for (const auto& [key, v, positive] :
+       {std::tuple<const char*, const std::optional<double>*, bool>{"sigma_u_m_s", &o.sigma_u_m_s,
+                                                                    false},
+        {"sigma_v_m_s", &o.sigma_v_m_s, false},
+        {"sigma_w_m_s", &o.sigma_w_m_s, false},
+        {"length_u_m", &o.length_u_m, true},
+        {"length_v_m", &o.length_v_m, true},
+        {"length_w_m", &o.length_w_m, true}}) {
+    if (!v->has_value()) continue;
+    const double x = **v;
+    if (positive && !(x > 0.0 && std::isfinite(x)))
+      return OptionProblem{key, value(x) + " must be > 0"};
+    if (!positive && !(x >= 0.0 && std::isfinite(x)))
+      return OptionProblem{key, value(x) + " must be >= 0"};
+  }
+  return std::nullopt;
+}
+
 DrydenOptions ParseDrydenOptions(const ConfigNode& node) {
   if (!node.IsMap()) node.Fail("", "expected a mapping");
   for (const char* key : {"enabled", "spec", "w20_m_s", "sigma_u_m_s", "sigma_v_m_s", "sigma_w_m_s",
@@ -228,16 +254,10 @@ DrydenOptions ParseDrydenOptions(const ConfigNode& node) {
   node.ReadChoice("spec", &spec, {"mil_f_8785c", "mil_hdbk_1797"});
   o.spec = spec == "mil_f_8785c" ? DrydenSpec::kMilF8785C : DrydenSpec::kMilHdbk1797;
 
-  const auto read_optional = [&node](const std::string& key, std::optional<double>* out,
-                                     bool positive) {
+  const auto read_optional = [&node](const std::string& key, std::optional<double>* out) {
     if (!node.Has(key)) return;
     double v = 0.0;
-    if (positive) {
-      v = 1.0;
-      node.ReadPositive(key, &v);
-    } else {
-      node.ReadInRange(key, &v, 0.0, std::numeric_limits<double>::max());
-    }
+    node.Read(key, &v);
     *out = v;
   };
   const auto check_all_or_none = [&node](const std::vector<std::string>& keys) {
@@ -257,15 +277,22 @@ DrydenOptions ParseDrydenOptions(const ConfigNode& node) {
   if (node.Has("sigma_u_m_s") && node.Has("w20_m_s")) {
     node.Fail("w20_m_s", "give either w20_m_s or sigma_u_m_s/sigma_v_m_s/sigma_w_m_s, not both");
   }
-  node.ReadInRange("w20_m_s", &o.w20_m_s, 0.0, std::numeric_limits<double>::max());
-  read_optional("sigma_u_m_s", &o.sigma_u_m_s, false);
-  read_optional("sigma_v_m_s", &o.sigma_v_m_s, false);
-  read_optional("sigma_w_m_s", &o.sigma_w_m_s, false);
+  node.Read("w20_m_s", &o.w20_m_s);
+  read_optional("sigma_u_m_s", &o.sigma_u_m_s);
+  read_optional("sigma_v_m_s", &o.sigma_v_m_s);
+  read_optional("sigma_w_m_s", &o.sigma_w_m_s);
   check_all_or_none({"length_u_m", "length_v_m", "length_w_m"});
-  read_optional("length_u_m", &o.length_u_m, true);
-  read_optional("length_v_m", &o.length_v_m, true);
-  read_optional("length_w_m", &o.length_w_m, true);
+  read_optional("length_u_m", &o.length_u_m);
+  read_optional("length_v_m", &o.length_v_m);
+  read_optional("length_w_m", &o.length_w_m);
+  if (const std::optional<OptionProblem> problem = DrydenOptionsProblem(o))
+    node.FailAtPath(problem->key, problem->what);
   return o;
+}
+
+void ValidateDrydenOptions(const DrydenOptions& options, const std::string& context) {
+  if (const std::optional<OptionProblem> problem = DrydenOptionsProblem(options))
+    throw InputError(context + ": " + problem->Describe());
 }
 
 }  // namespace aerosens

@@ -26,6 +26,7 @@
 #include <optional>
 #include <string>
 
+#include "core/config/option_problem.h"
 #include "core/math/random.h"
 #include "core/math/types.h"
 
@@ -137,6 +138,11 @@ class DrydenTurbulence {
 
 // Reads a `turbulence:` mapping (docs/wind-model.md). Giving some but not all of sigma_u/v/w_m_s
 // (or of length_u/v/w_m), or both w20_m_s and the sigmas, is an InputError.
+// The ranges of the Dryden options, named by their key below `turbulence` ("w20_m_s"): the first
+// value outside its range, if any. ParseDrydenOptions reports it at the key's line;
+// ValidateDrydenOptions throws "<context>: <key>: <what>" for options set in code.
+std::optional<OptionProblem> DrydenOptionsProblem(const DrydenOptions& options);
+void ValidateDrydenOptions(const DrydenOptions& options, const std::string& context);
 DrydenOptions ParseDrydenOptions(const ConfigNode& node);
 
 }  // namespace aerosens

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
+#include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
+#include "core/config/option_problem.h"
 
 namespace aerosens {
 
@@ -99,24 +102,26 @@ Vec3d EvaluateWindProfile(const WindProfileOptions& o, double t_s) {
   return Vec3d::Zero();
 }
 
-void ValidateWindProfileOptions(const WindProfileOptions& o, const std::string& context) {
-  const std::string prefix = context.empty() ? std::string() : context + ": ";
+namespace {
+
+// The profile's consistency, named by the key below wind.profile.
+std::optional<OptionProblem> WindProfileProblem(const WindProfileOptions& o) {
   switch (o.type) {
     case WindProfileType::kLinear:
-      if (!(o.linear_t_end_s > o.linear_t_start_s)) {
-        throw InputError(prefix + "linear wind profile needs t_end_s > t_start_s");
-      }
+      if (!(o.linear_t_end_s > o.linear_t_start_s))
+        return OptionProblem{"t_end_s", "the ramp needs t_end_s > t_start_s"};
       break;
     case WindProfileType::kAbrupt:
-      if (!(o.abrupt_steepness_1_s > 0.0))
-        throw InputError(prefix + "abrupt wind profile needs steepness_1_s > 0");
+      if (!(o.abrupt_steepness_1_s > 0.0) || !std::isfinite(o.abrupt_steepness_1_s))
+        return OptionProblem{"steepness_1_s",
+                             "value " + FormatDouble(o.abrupt_steepness_1_s) + " must be > 0"};
       break;
     case WindProfileType::kTable:
-      if (o.table.empty()) throw InputError(prefix + "a wind table needs at least one point");
+      if (o.table.empty()) return OptionProblem{"points", "a wind table needs at least one point"};
       for (std::size_t i = 1; i < o.table.size(); ++i) {
         if (!(o.table[i].t_s > o.table[i - 1].t_s)) {
-          throw InputError(prefix + "wind table times must be strictly increasing (point " +
-                           std::to_string(i) + ")");
+          return OptionProblem{"points", "wind table times must be strictly increasing (point " +
+                                             std::to_string(i) + ")"};
         }
       }
       break;
@@ -124,6 +129,14 @@ void ValidateWindProfileOptions(const WindProfileOptions& o, const std::string& 
     case WindProfileType::kSinusoidal:
       break;
   }
+  return std::nullopt;
+}
+
+}  // namespace
+
+void ValidateWindProfileOptions(const WindProfileOptions& o, const std::string& context) {
+  if (const std::optional<OptionProblem> problem = WindProfileProblem(o))
+    throw InputError((context.empty() ? std::string() : context + ": ") + problem->Describe());
 }
 
 WindProfileOptions ParseWindProfileOptions(const ConfigNode& node) {
@@ -144,14 +157,10 @@ WindProfileOptions ParseWindProfileOptions(const ConfigNode& node) {
     node.Read("t_end_s", &o.linear_t_end_s);
     ReadVec3(node, "start_ned_m_s", &o.linear_start_ned);
     ReadVec3(node, "rate_ned_m_s2", &o.linear_rate_ned);
-    if (!(o.linear_t_end_s > o.linear_t_start_s)) {
-      node.Fail(node.Has("t_end_s") ? "t_end_s" : "t_start_s",
-                "the ramp needs t_end_s > t_start_s");
-    }
   } else if (type == "abrupt") {
     o.type = WindProfileType::kAbrupt;
     node.Read("t_center_s", &o.abrupt_t_center_s);
-    node.ReadPositive("steepness_1_s", &o.abrupt_steepness_1_s);
+    node.Read("steepness_1_s", &o.abrupt_steepness_1_s);
     ReadVec3(node, "start_ned_m_s", &o.abrupt_start_ned);
     ReadVec3(node, "step_ned_m_s", &o.abrupt_step_ned);
   } else if (type == "sinusoidal") {
@@ -165,6 +174,8 @@ WindProfileOptions ParseWindProfileOptions(const ConfigNode& node) {
     o.table = ReadTable(node);
   }
   node.CheckNoUnknownKeys();
+  if (const std::optional<OptionProblem> problem = WindProfileProblem(o))
+    node.FailAtPath(node.Has(problem->key) ? problem->key : "t_start_s", problem->what);
   return o;
 }
 

@@ -67,8 +67,8 @@ Vec3d EvaluateWindProfile(const WindProfileOptions& options, double t_s);
 // (docs/wind-model.md). Errors are InputErrors naming file:line and the key path.
 WindProfileOptions ParseWindProfileOptions(const ConfigNode& node);
 
-// Throws InputError (prefixed by `context`) if the options are inconsistent (for options built in
-// code).
+// Throws InputError "<context>: <key>: <what>" if the options are inconsistent (for options built
+// in code); the parser reports the same problem at the key's line.
 void ValidateWindProfileOptions(const WindProfileOptions& options, const std::string& context);
 
 }  // namespace aerosens

@@ -422,6 +422,18 @@ TEST(Dryden, ConfigErrorsNameFileLineAndKey) {
   EXPECT_NE(ParseError("length_u_m: 100\n").find("length_v_m"), std::string::npos);
   EXPECT_NE(ParseError("length_u_m: 0\nlength_v_m: 1\nlength_w_m: 1\n").find("length_u_m"),
             std::string::npos);
+  // One validator for the file and for options set in code (a sweep factor on the turbulence).
+  EXPECT_EQ(ParseError("enabled: true\nlength_u_m: 100\nlength_v_m: -5\nlength_w_m: 50\n"),
+            "turbulence.yaml:3: key 'length_v_m': value -5 must be > 0");
+  DrydenOptions o;
+  o.sigma_u_m_s = o.sigma_v_m_s = o.sigma_w_m_s = 1.0;
+  o.sigma_w_m_s = -0.5;
+  try {
+    DrydenTurbulence(o, 16.8, 50.0, 0.001, 1);
+    ADD_FAILURE() << "a negative sigma accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "wind.turbulence: sigma_w_m_s: value -0.5 must be >= 0");
+  }
 }
 
 }  // namespace

@@ -150,6 +150,24 @@ TEST(WindProfile, BadTablesAreRejected) {
   EXPECT_THROW(ValidateWindProfileOptions(o, "test"), InputError);
 }
 
+// The ramp's and the gust's consistency have one owner: the parser reports it at the key's line,
+// options built in code get the same key.
+TEST(WindProfile, OneValidatorForFileAndCode) {
+  EXPECT_EQ(ParseError("type: linear\nt_start_s: 10\nt_end_s: 5\n"),
+            "profile.yaml:3: key 't_end_s': the ramp needs t_end_s > t_start_s");
+  EXPECT_EQ(ParseError("type: abrupt\nsteepness_1_s: 0\n"),
+            "profile.yaml:2: key 'steepness_1_s': value 0 must be > 0");
+  WindProfileOptions o;
+  o.type = WindProfileType::kAbrupt;
+  o.abrupt_steepness_1_s = -1.0;
+  try {
+    ValidateWindProfileOptions(o, "in code");
+    ADD_FAILURE() << "a negative steepness accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "in code: steepness_1_s: value -1 must be > 0");
+  }
+}
+
 TEST(WindProfile, ConfigErrorsNameFileLineAndKey) {
   const std::string unknown = ParseError("type: steady\nphase_deg: 10\n");
   EXPECT_NE(unknown.find("phase_deg"), std::string::npos) << unknown;
