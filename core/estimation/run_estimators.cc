@@ -172,24 +172,11 @@ void CheckEstimatorInputs(const FlightLog& log) {
 
 namespace {
 
-// The EKF with K offset states (K = 0: the plain filter, whose operations are exactly those of
-// Ekf). Options are validated by the caller. *offset_series is used only when K > 0.
+// Clears the outputs of a run and reserves n samples in every per-step series; names the offset
+// series after the estimated coefficients (used only when K > 0).
 template <int K>
-void RunEkfT(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& options,
-             const OffsetOptions& offsets, EstimateSeries* out, EkfDiagnostics* diag,
-             std::vector<OffsetSeries>* offset_series) {
-  using StateVec = StateVectorOf<K>;
-  using StateMat = StateMatrixOf<K>;
-  diag->Reset();
-  const double rho = EstimatorAirDensity(log, options, &diag->rho_source);
-  diag->rho_kg_m3 = rho;
-  const EkfModelConstants constants(aircraft, rho);
-  EkfT<K> ekf(constants, options, offsets);
-
-  const InsStream& ins = log.ins;
-  const GnssStream& gnss = log.gnss;
-  const AirspeedStream& air = log.airspeed;
-  const std::size_t n = ins.size();
+void PrepareOutputs(std::size_t n, const OffsetOptions& offsets, EstimateSeries* out,
+                    EkfDiagnostics* diag, std::vector<OffsetSeries>* offset_series) {
   out->status = "ok";
   out->reason.clear();
   out->Clear();
@@ -211,16 +198,31 @@ void RunEkfT(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& o
       o.sigma.reserve(n);
     }
   }
+}
 
-  ControlHold controls(log.controls);
-  std::size_t ig = 0, ia = 0;
-  const auto ins_finite = [&](std::size_t i) {
-    return std::isfinite(ins.p[i]) && std::isfinite(ins.q[i]) && std::isfinite(ins.r[i]) &&
-           std::isfinite(ins.psi[i]) && std::isfinite(ins.theta[i]) && std::isfinite(ins.phi[i]) &&
-           std::isfinite(ins.az[i]);
-  };
+bool InsFinite(const InsStream& ins, std::size_t i) {
+  return std::isfinite(ins.p[i]) && std::isfinite(ins.q[i]) && std::isfinite(ins.r[i]) &&
+         std::isfinite(ins.psi[i]) && std::isfinite(ins.theta[i]) && std::isfinite(ins.phi[i]) &&
+         std::isfinite(ins.az[i]);
+}
 
-  // Initialisation from the first usable measurements.
+// The INS sample the filter starts from and the measurements it starts with.
+struct EkfStart {
+  std::size_t k0 = 0;       // index into the INS stream
+  Vec3d gnss_ned_m_s;       // the latest finite GNSS velocity at or before it
+  double airspeed_m_s = 0;  // the latest finite airspeed at or before it
+};
+
+// The first INS sample with finite values and increasing time that has a finite GNSS velocity and
+// an airspeed above kMinInitAirspeed_m_s at or before it. Advances *ig and *ia past the GNSS and
+// airspeed samples at or before it and counts the skipped INS timestamps; throws InputError when
+// there is none, or when fewer than kMinInsSamples INS samples are left from it.
+EkfStart FindEkfStart(const FlightLog& log, std::size_t* ig, std::size_t* ia,
+                      EkfDiagnostics* diag) {
+  const InsStream& ins = log.ins;
+  const GnssStream& gnss = log.gnss;
+  const AirspeedStream& air = log.airspeed;
+  const std::size_t n = ins.size();
   std::size_t k0 = n;
   double t_prev = -std::numeric_limits<double>::infinity();
   Vec3d gnss_init(kNaN, kNaN, kNaN);
@@ -232,14 +234,14 @@ void RunEkfT(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& o
       continue;
     }
     t_prev = t;
-    for (; ig < gnss.size() && gnss.t[ig] <= t + kTimeTolerance_s; ++ig) {
-      const Vec3d v(gnss.vn[ig], gnss.ve[ig], gnss.vd[ig]);
+    for (; *ig < gnss.size() && gnss.t[*ig] <= t + kTimeTolerance_s; ++*ig) {
+      const Vec3d v(gnss.vn[*ig], gnss.ve[*ig], gnss.vd[*ig]);
       if (v.allFinite()) gnss_init = v;
     }
-    for (; ia < air.size() && air.t[ia] <= t + kTimeTolerance_s; ++ia) {
-      if (std::isfinite(air.v[ia])) airspeed_init = air.v[ia];
+    for (; *ia < air.size() && air.t[*ia] <= t + kTimeTolerance_s; ++*ia) {
+      if (std::isfinite(air.v[*ia])) airspeed_init = air.v[*ia];
     }
-    if (gnss_init.allFinite() && airspeed_init > kMinInitAirspeed_m_s && ins_finite(i)) {
+    if (gnss_init.allFinite() && airspeed_init > kMinInitAirspeed_m_s && InsFinite(ins, i)) {
       k0 = i;
       break;
     }
@@ -254,65 +256,137 @@ void RunEkfT(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& o
                      " INS samples after the EKF can be initialised, at least " +
                      std::to_string(kMinInsSamples) + " needed");
   }
+  return EkfStart{k0, gnss_init, airspeed_init};
+}
 
-  Controls<double> u_prev = controls.At(ins.t[k0], &diag->held_controls);
-  {
-    const double alpha0 =
-        options.initial_alpha_from_lift
-            ? AlphaFromLift(aircraft, rho, airspeed_init, ins.q[k0], ins.az[k0], u_prev)
-            : 0.0;
-    StateVec x0;
-    x0.template segment<3>(State::kU) = AirVelocityBody(airspeed_init, alpha0, 0.0);
-    x0.template segment<3>(State::kP) = Vec3d(ins.p[k0], ins.q[k0], ins.r[k0]);
-    x0.template segment<3>(State::kPsi) = Vec3d(WrapPi(ins.psi[k0]), ins.theta[k0], ins.phi[k0]);
-    const Mat3d r = RotationNedFromBody(x0(State::kPsi), x0(State::kTheta), x0(State::kPhi));
-    x0.template segment<3>(State::kWindN) = gnss_init - r * x0.template segment<3>(State::kU);
-    if constexpr (K > 0) x0.template tail<K>().setZero();  // the prior mean of every offset
-    ekf.Initialize(x0);
-  }
+// The initial state from the measurements at the start sample (controls u): the air velocity
+// along the measured airspeed at the angle of attack of the lift model (or zero) without sideslip,
+// the INS rates and attitude, the wind that closes the GNSS velocity, zero offsets.
+template <int K>
+StateVectorOf<K> InitialState(const Aircraft& aircraft, double rho, const EkfOptions& options,
+                              const InsStream& ins, const EkfStart& start,
+                              const Controls<double>& u) {
+  const std::size_t k0 = start.k0;
+  const double alpha0 =
+      options.initial_alpha_from_lift
+          ? AlphaFromLift(aircraft, rho, start.airspeed_m_s, ins.q[k0], ins.az[k0], u)
+          : 0.0;
+  StateVectorOf<K> x0;
+  x0.template segment<3>(State::kU) = AirVelocityBody(start.airspeed_m_s, alpha0, 0.0);
+  x0.template segment<3>(State::kP) = Vec3d(ins.p[k0], ins.q[k0], ins.r[k0]);
+  x0.template segment<3>(State::kPsi) = Vec3d(WrapPi(ins.psi[k0]), ins.theta[k0], ins.phi[k0]);
+  const Mat3d r = RotationNedFromBody(x0(State::kPsi), x0(State::kTheta), x0(State::kPhi));
+  x0.template segment<3>(State::kWindN) =
+      start.gnss_ned_m_s - r * x0.template segment<3>(State::kU);
+  if constexpr (K > 0) x0.template tail<K>().setZero();  // the prior mean of every offset
+  return x0;
+}
 
-  std::array<double, kNumEkfSensors> nis_sum{};
-  const auto record = [&](double t) {
-    const StateVec& x = ekf.x();
-    const StateMat& p = ekf.P();
-    out->t.push_back(t);
-    out->wn.push_back(x(State::kWindN));
-    out->we.push_back(x(State::kWindE));
-    out->wd.push_back(x(State::kWindD));
-    for (auto* v : {&out->airspeed, &out->alpha, &out->beta, &out->cl, &out->cd})
+// Appends the filter's posterior after each step to the outputs (the aerodynamics columns are
+// filled one step later, from the next prediction), and sums the NIS per sensor for the run's
+// means.
+template <int K>
+class EkfRecorder {
+ public:
+  EkfRecorder(EstimateSeries* out, EkfDiagnostics* diag, std::vector<OffsetSeries>* offset_series)
+      : out_(out), diag_(diag), offset_series_(offset_series) {}
+
+  void Record(const EkfT<K>& ekf, double t) {
+    const StateVectorOf<K>& x = ekf.x();
+    const StateMatrixOf<K>& p = ekf.P();
+    out_->t.push_back(t);
+    out_->wn.push_back(x(State::kWindN));
+    out_->we.push_back(x(State::kWindE));
+    out_->wd.push_back(x(State::kWindD));
+    for (auto* v : {&out_->airspeed, &out_->alpha, &out_->beta, &out_->cl, &out_->cd})
       v->push_back(kNaN);
-    diag->u.push_back(x(State::kU));
-    diag->v.push_back(x(State::kV));
-    diag->w.push_back(x(State::kW));
-    diag->p.push_back(x(State::kP));
-    diag->q.push_back(x(State::kQ));
-    diag->r.push_back(x(State::kR));
-    diag->psi.push_back(x(State::kPsi));
-    diag->theta.push_back(x(State::kTheta));
-    diag->phi.push_back(x(State::kPhi));
-    diag->sigma_wn.push_back(std::sqrt(p(State::kWindN, State::kWindN)));
-    diag->sigma_we.push_back(std::sqrt(p(State::kWindE, State::kWindE)));
-    diag->sigma_wd.push_back(std::sqrt(p(State::kWindD, State::kWindD)));
+    diag_->u.push_back(x(State::kU));
+    diag_->v.push_back(x(State::kV));
+    diag_->w.push_back(x(State::kW));
+    diag_->p.push_back(x(State::kP));
+    diag_->q.push_back(x(State::kQ));
+    diag_->r.push_back(x(State::kR));
+    diag_->psi.push_back(x(State::kPsi));
+    diag_->theta.push_back(x(State::kTheta));
+    diag_->phi.push_back(x(State::kPhi));
+    diag_->sigma_wn.push_back(std::sqrt(p(State::kWindN, State::kWindN)));
+    diag_->sigma_we.push_back(std::sqrt(p(State::kWindE, State::kWindE)));
+    diag_->sigma_wd.push_back(std::sqrt(p(State::kWindD, State::kWindD)));
     if constexpr (K > 0) {
       for (int i = 0; i < K; ++i) {
-        OffsetSeries& o = (*offset_series)[static_cast<std::size_t>(i)];
+        OffsetSeries& o = (*offset_series_)[static_cast<std::size_t>(i)];
         o.value.push_back(x(State::kOffset + i));
         o.sigma.push_back(std::sqrt(p(State::kOffset + i, State::kOffset + i)));
       }
     }
     for (int s = 0; s < kNumEkfSensors; ++s) {
       const double nis = ekf.step_nis(static_cast<EkfSensor>(s));
-      diag->nis[static_cast<std::size_t>(s)].push_back(nis);
+      diag_->nis[static_cast<std::size_t>(s)].push_back(nis);
       if (std::isfinite(nis)) {
-        nis_sum[static_cast<std::size_t>(s)] += nis;
-        ++diag->fusions[static_cast<std::size_t>(s)];
+        nis_sum_[static_cast<std::size_t>(s)] += nis;
+        ++diag_->fusions[static_cast<std::size_t>(s)];
       }
     }
-  };
-  record(ins.t[k0]);
+  }
 
-  t_prev = ins.t[k0];
-  for (std::size_t i = k0 + 1; i < n; ++i) {
+  // The run-level diagnostics: mean NIS per sensor and the skipped rows.
+  void Finish(const EkfT<K>& ekf) {
+    for (int s = 0; s < kNumEkfSensors; ++s) {
+      const auto i = static_cast<std::size_t>(s);
+      diag_->mean_nis[i] =
+          diag_->fusions[i] > 0 ? nis_sum_[i] / static_cast<double>(diag_->fusions[i]) : kNaN;
+      diag_->skipped_rows[i] = ekf.skipped_rows(static_cast<EkfSensor>(s));
+    }
+  }
+
+ private:
+  EstimateSeries* out_;
+  EkfDiagnostics* diag_;
+  std::vector<OffsetSeries>* offset_series_;
+  std::array<double, kNumEkfSensors> nis_sum_{};
+};
+
+// The aerodynamics of the last recorded sample (no prediction follows it): the model at the final
+// state with the controls u held over the last interval.
+template <int K>
+void FillFinalAero(const EkfT<K>& ekf, const Controls<double>& u, double rho, EstimateSeries* out) {
+  const StateVectorOf<K>& x = ekf.x();
+  const Aircraft& ac = ekf.model().constants().aircraft;
+  const Vec3d v_air = x.template segment<3>(State::kU);
+  const Vec3d omega = x.template segment<3>(State::kP);
+  ModelParameters<double> scratch;
+  FillAero(ComputeForcesMoments(ac, ekf.model().Parameters(x, &scratch), v_air, omega, u, rho),
+           out->size() - 1, out);
+}
+
+// The EKF with K offset states (K = 0: the plain filter, whose operations are exactly those of
+// Ekf). Options are validated by the caller. *offset_series is used only when K > 0. The loop
+// feeds each INS step's rows in the order of docs/method.md §6: rates, attitude, the airspeed and
+// GNSS samples at or before the step, the accelerometer.
+template <int K>
+void RunEkfT(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& options,
+             const OffsetOptions& offsets, EstimateSeries* out, EkfDiagnostics* diag,
+             std::vector<OffsetSeries>* offset_series) {
+  diag->Reset();
+  const double rho = EstimatorAirDensity(log, options, &diag->rho_source);
+  diag->rho_kg_m3 = rho;
+  EkfT<K> ekf(EkfModelConstants(aircraft, rho), options, offsets);
+  const InsStream& ins = log.ins;
+  const GnssStream& gnss = log.gnss;
+  const AirspeedStream& air = log.airspeed;
+  const std::size_t n = ins.size();
+  PrepareOutputs<K>(n, offsets, out, diag, offset_series);
+
+  ControlHold controls(log.controls);
+  std::size_t ig = 0, ia = 0;
+  const EkfStart start = FindEkfStart(log, &ig, &ia, diag);
+  Controls<double> u_prev = controls.At(ins.t[start.k0], &diag->held_controls);
+  ekf.Initialize(InitialState<K>(aircraft, rho, options, ins, start, u_prev));
+  EkfRecorder<K> recorder(out, diag, offset_series);
+  recorder.Record(ekf, ins.t[start.k0]);
+
+  double t_prev = ins.t[start.k0];
+  for (std::size_t i = start.k0 + 1; i < n; ++i) {
     const double t = ins.t[i];
     if (!std::isfinite(t) || !(t > t_prev)) {
       ++diag->skipped_ins_samples;
@@ -335,26 +409,12 @@ void RunEkfT(const FlightLog& log, const Aircraft& aircraft, const EkfOptions& o
       break;
     }
     ++diag->steps;
-    record(t);
+    recorder.Record(ekf, t);
     t_prev = t;
     u_prev = u;
   }
-  if (!ekf.diverged()) {
-    const StateVec& x = ekf.x();
-    const Aircraft& ac = ekf.model().constants().aircraft;
-    const Vec3d v_air = x.template segment<3>(State::kU);
-    const Vec3d omega = x.template segment<3>(State::kP);
-    ModelParameters<double> scratch;
-    FillAero(
-        ComputeForcesMoments(ac, ekf.model().Parameters(x, &scratch), v_air, omega, u_prev, rho),
-        out->size() - 1, out);
-  }
-  for (int s = 0; s < kNumEkfSensors; ++s) {
-    const auto i = static_cast<std::size_t>(s);
-    diag->mean_nis[i] =
-        diag->fusions[i] > 0 ? nis_sum[i] / static_cast<double>(diag->fusions[i]) : kNaN;
-    diag->skipped_rows[i] = ekf.skipped_rows(static_cast<EkfSensor>(s));
-  }
+  if (!ekf.diverged()) FillFinalAero(ekf, u_prev, rho, out);
+  recorder.Finish(ekf);
 }
 
 void CheckOptions(const EkfOptions& ekf, const OffsetOptions& offsets) {
