@@ -187,17 +187,20 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
     const DynamicMatrix t_dynamic_transposed = t.template topRows<kD>().transpose();
     Eigen::Matrix<double, kD, K> t_offsets_transposed;
     if constexpr (K > 0) t_offsets_transposed = t.template bottomRows<K>().transpose();
+    // P[D, D] is symmetric: column i is needed only down to row i. Columns are taken in pairs with
+    // the pair's fixed height (2, 4, 6, 8, 9 rows: 49 of the 81 elements), then the upper triangle
+    // is mirrored, so P stays exactly symmetric.
+    DynamicColumnHead<2>(0, f9, hb, t_dynamic_transposed, t_offsets_transposed);
+    DynamicColumnHead<2>(1, f9, hb, t_dynamic_transposed, t_offsets_transposed);
+    DynamicColumnHead<4>(2, f9, hb, t_dynamic_transposed, t_offsets_transposed);
+    DynamicColumnHead<4>(3, f9, hb, t_dynamic_transposed, t_offsets_transposed);
+    DynamicColumnHead<6>(4, f9, hb, t_dynamic_transposed, t_offsets_transposed);
+    DynamicColumnHead<6>(5, f9, hb, t_dynamic_transposed, t_offsets_transposed);
+    DynamicColumnHead<8>(6, f9, hb, t_dynamic_transposed, t_offsets_transposed);
+    DynamicColumnHead<8>(7, f9, hb, t_dynamic_transposed, t_offsets_transposed);
+    DynamicColumnHead<9>(8, f9, hb, t_dynamic_transposed, t_offsets_transposed);
     for (int i = 0; i < kD; ++i) {
-      const DynamicRowPattern& row = kDynamicPattern[i];
-      Eigen::Matrix<double, kD, 1> col = f9(i, row.cols[0]) * t_dynamic_transposed.col(row.cols[0]);
-      for (int m = 1; m < row.n; ++m)
-        col += f9(i, row.cols[m]) * t_dynamic_transposed.col(row.cols[m]);
-      if constexpr (K > 0) {
-        if (i <= State::kR) {
-          for (int o = 0; o < K; ++o) col += hb(i, o) * t_offsets_transposed.col(o);
-        }
-      }
-      p_.template block<kD, 1>(0, i) = col;
+      for (int r = i + 1; r < kD; ++r) p_(r, i) = p_(i, r);
     }
     p_.template block<kSize - kD, kD>(kD, 0) = t.template bottomRows<kSize - kD>();
     p_.template block<kD, kSize - kD>(0, kD) = t.template bottomRows<kSize - kD>().transpose();
@@ -209,7 +212,9 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
       const Mat3d r = trig.RotationNedFromBody();
       const Vec3d sigma = h * q_density2_.template segment<3>(State::kWindN);
       const Mat3d rt_sigma = r.transpose() * sigma.asDiagonal();
-      p_.template block<3, 3>(State::kU, State::kU).noalias() += rt_sigma * r;
+      const Mat3d q_uu =
+          rt_sigma * r;  // symmetric up to rounding: add its upper triangle, mirrored
+      p_.template block<3, 3>(State::kU, State::kU) += Mat3d(q_uu.selfadjointView<Eigen::Upper>());
       p_.template block<3, 3>(State::kU, State::kWindN) -= rt_sigma;
       p_.template block<3, 3>(State::kWindN, State::kU) -= rt_sigma.transpose();
     }
@@ -232,6 +237,44 @@ void EkfT<K>::AddNis(EkfSensor s, double nis) {
 }
 
 template <int K>
+template <int Rows>
+void EkfT<K>::DynamicColumnHead(
+    int i, const DynamicMatrix& f9, const typename EkfModelT<K>::OffsetColumns& hb,
+    const DynamicMatrix& t_dynamic_transposed,
+    const Eigen::Matrix<double, State::kDynamic, K>& t_offsets_transposed) {
+  const DynamicRowPattern& row = kDynamicPattern[i];
+  Eigen::Matrix<double, Rows, 1> col =
+      f9(i, row.cols[0]) * t_dynamic_transposed.col(row.cols[0]).template head<Rows>();
+  for (int m = 1; m < row.n; ++m) {
+    col += f9(i, row.cols[m]) * t_dynamic_transposed.col(row.cols[m]).template head<Rows>();
+  }
+  if constexpr (K > 0) {
+    if (i <= State::kR) {
+      for (int o = 0; o < K; ++o)
+        col += hb(i, o) * t_offsets_transposed.col(o).template head<Rows>();
+    }
+  }
+  p_.template block<Rows, 1>(0, i) = col;
+}
+
+template <int K>
+double EkfT<K>::FuseRow(const StateVec& a, double s, double y) {
+  if (!(s > 0.0) || !std::isfinite(s) || !std::isfinite(y)) {
+    Diverge("non-positive or non-finite innovation variance");
+    return kNaN;
+  }
+  // With b = a / sqrt(s) and the normalised innovation nu = y / sqrt(s): K = a / s = b / sqrt(s),
+  // x += K y = b nu, P -= K a^T = b b^T, y^2 / s = nu^2. Every P_ij is updated with b_i b_j, the
+  // same product as P_ji, so P stays exactly symmetric.
+  const double inv_sqrt_s = 1.0 / std::sqrt(s);
+  const StateVec b = a * inv_sqrt_s;
+  const double nu = y * inv_sqrt_s;
+  x_ += b * nu;
+  p_.noalias() -= b * b.transpose();
+  return nu * nu;
+}
+
+template <int K>
 template <int N>
 double EkfT<K>::ScalarUpdate(const std::array<int, N>& idx, const Eigen::Matrix<double, N, 1>& h,
                              double y, double r) {
@@ -239,20 +282,14 @@ double EkfT<K>::ScalarUpdate(const std::array<int, N>& idx, const Eigen::Matrix<
   for (int k = 1; k < N; ++k) a += p_.col(idx[k]) * h(k);
   double hph = 0.0;
   for (int k = 0; k < N; ++k) hph += h(k) * a(idx[k]);
-  const double s = hph + r;
-  if (!(s > 0.0) || !std::isfinite(s) || !std::isfinite(y)) {
-    Diverge("non-positive or non-finite innovation variance");
-    return kNaN;
-  }
-  const StateVec gain = a / s;
-  x_ += gain * y;
-  // Joseph form for one row, expanded with a = P h^T and s = h a + r:
-  //   (I - K h) P (I - K h)^T + r K K^T = P - K a^T - a K^T + s K K^T = P - K a^T - (a - s K) K^T,
-  // one pass over P (a rank-2 update; a - s K is zero in exact arithmetic and carries the rounding
-  // of K that the Joseph form is there to absorb).
-  const StateVec c = a - s * gain;
-  for (int j = 0; j < kSize; ++j) p_.col(j) -= gain * a(j) + c * gain(j);
-  return y * y / s;
+  return FuseRow(a, hph + r, y);
+}
+
+template <int K>
+double EkfT<K>::IdentityRowUpdate(int i, double y, double r) {
+  // h = e_i: P h^T is column i of P and h P h^T its diagonal element.
+  const StateVec a = p_.col(i);
+  return FuseRow(a, a(i) + r, y);
 }
 
 template <int K>
@@ -264,8 +301,7 @@ void EkfT<K>::FuseRates(const Vec3d& z) {
       continue;
     }
     const int i = State::kP + j;
-    const double nis =
-        ScalarUpdate<1>({i}, Eigen::Matrix<double, 1, 1>(1.0), z(j) - x_(i), r_rates_(j));
+    const double nis = IdentityRowUpdate(i, z(j) - x_(i), r_rates_(j));
     if (diverged_) return;
     AddNis(EkfSensor::kRates, nis);
   }
@@ -282,7 +318,7 @@ void EkfT<K>::FuseAttitude(const Vec3d& z) {
     const int i = State::kPsi + j;
     double y = z(j) - x_(i);
     if (i == State::kPsi) y = WrapPi(y);
-    const double nis = ScalarUpdate<1>({i}, Eigen::Matrix<double, 1, 1>(1.0), y, r_attitude_(j));
+    const double nis = IdentityRowUpdate(i, y, r_attitude_(j));
     if (diverged_) return;
     AddNis(EkfSensor::kAttitude, nis);
   }
@@ -368,9 +404,7 @@ template <int K>
 bool EkfT<K>::EndStep() {
   if (diverged_) return false;
   ++steps_;
-  // Symmetrise (the Joseph form keeps P symmetric up to rounding; this removes the rounding).
-  const StateMat p_transposed = p_.transpose();
-  p_ = 0.5 * (p_ + p_transposed);
+  // P needs no symmetrisation: Predict and every row update keep it exactly symmetric.
   x_(State::kPsi) = WrapPi(x_(State::kPsi));
   if (!x_.allFinite()) {
     Diverge("non-finite state");

@@ -6,23 +6,24 @@
 //
 // One filter step at INS time t_k:
 //   Predict(dt, u_{k-1}):  x^- = x + dt f(x, u),  P^- = F P F^T + Q,  F = I + dt df/dx  (forward
-//   Euler,
-//                          sub-stepped when dt exceeds max_prediction_step_s)
+//                          Euler, sub-stepped when dt exceeds max_prediction_step_s)
 //   BeginUpdate(u_k):      fixes the linearisation point x^- of this step's observations
 //                          (docs/method.md §6: h and H = dh/dx are evaluated at x^-)
 //   Fuse*(...):            the rows of each sensor that has a new sample. Rows are processed one at
-//   a
-//                          time (R is diagonal), each with the innovation z_j - h_j(x^-) - H_j (x -
-//                          x^-), which is algebraically the batch update K = P H^T (H P H^T +
+//                          a time (R is diagonal), each with the innovation z_j - h_j(x^-) - H_j (x
+//                          - x^-), which is algebraically the batch update K = P H^T (H P H^T +
 //                          R)^-1; the yaw innovation is wrapped to (-pi, pi]; non-finite
-//                          measurement values are skipped and counted. The covariance update is the
-//                          Joseph form P = (I - K h) P (I - K h)^T + r K K^T, evaluated in O(n^2)
-//                          per row using the sparsity of h.
-//   EndStep():             symmetrises P, wraps psi and checks health: a non-finite state or
-//   covariance,
-//                          a non-positive variance or innovation variance, or a failed Cholesky
+//                          measurement values are skipped and counted. The covariance update of a
+//                          row is P = (I - K h) P = P - b b^T with b = P h^T / sqrt(h P h^T + r),
+//                          which updates P_ij and P_ji with the same product and so keeps P
+//                          exactly symmetric; the rows of rates and attitude (h = e_i) take P h^T
+//                          as a column of P.
+//   EndStep():             wraps psi and checks health: a non-finite state or covariance, a
+//                          non-positive variance or innovation variance, or a failed Cholesky
 //                          factorisation (every pd_check_interval_steps) sets the status to
 //                          diverged with a reason. After divergence every call is a no-op.
+// Predict keeps P exactly symmetric too (it computes the upper triangle of the dynamic block and
+// mirrors it), so P is never symmetrised.
 // No call allocates memory (fixed-size Eigen only); the reason string is built once, on divergence.
 // The normalised innovation squared (NIS) of a sensor group is the sum of y_j^2 / s_j over its
 // rows: the group's y^T S^-1 y given the groups fused before it in the same step (for the first
@@ -58,8 +59,9 @@ class EkfT {
 
   // Sets x and P = P0 (from the options) and clears the status.
   void Initialize(const StateVec& x0);
-  // Replaces P (to restart from a saved filter; checked by the next EndStep).
-  void SetCovariance(const StateMat& p) { p_ = p; }
+  // Replaces P by (p + p^T) / 2 (to restart from a saved filter; checked by the next EndStep). The
+  // filter relies on P being exactly symmetric.
+  void SetCovariance(const StateMat& p) { p_ = 0.5 * (p + p.transpose()); }
 
   void Predict(double dt_s, const Controls<double>& u);
   void BeginUpdate(const Controls<double>& u);
@@ -99,6 +101,17 @@ class EkfT {
   template <int N>
   double ScalarUpdate(const std::array<int, N>& idx, const Eigen::Matrix<double, N, 1>& h, double y,
                       double r);
+  // The same for h = e_i (a rate or an Euler angle).
+  double IdentityRowUpdate(int i, double y, double r);
+  // The update of x and P by one row with a = P h^T, innovation variance s = h a + r and innovation
+  // y; returns y^2 / s, or NaN after declaring divergence when s is not positive or y not finite.
+  double FuseRow(const StateVec& a, double s, double y);
+  // Rows 0..Rows-1 of column i of the dynamic block of F P F^T (Predict).
+  template <int Rows>
+  void DynamicColumnHead(int i, const DynamicMatrix& f9,
+                         const typename EkfModelT<K>::OffsetColumns& hb,
+                         const DynamicMatrix& t_dynamic_transposed,
+                         const Eigen::Matrix<double, State::kDynamic, K>& t_offsets_transposed);
   void AddNis(EkfSensor s, double nis);
   void Diverge(const char* what);
 
