@@ -286,42 +286,73 @@ double EkfT<K>::ScalarUpdate(const std::array<int, N>& idx, const Eigen::Matrix<
 }
 
 template <int K>
-double EkfT<K>::IdentityRowUpdate(int i, double y, double r) {
-  // h = e_i: P h^T is column i of P and h P h^T its diagonal element.
-  const StateVec a = p_.col(i);
-  return FuseRow(a, a(i) + r, y);
+void EkfT<K>::FuseIdentityRows(EkfSensor sensor, int first, const Vec3d& z, const Vec3d& r,
+                               bool wrap_first) {
+  // Row j has h = e_i (i = first + j): P h^T is column i of P and h P h^T its diagonal element.
+  // The rows are fused one after the other, but P is written once: the column that row j sees,
+  // P e_i after the rows before it, is a_j = P e_i - sum_{k<j} b_k b_k(i), and SubtractRows applies
+  // P -= b_0 b_0^T, b_1 b_1^T, ... element by element in the same order, so the result is
+  // bit-identical to updating P after every row (one pass over P instead of three).
+  Eigen::Matrix<double, kSize, 3> b;
+  int m = 0;
+  for (int j = 0; j < 3; ++j) {
+    if (!std::isfinite(z(j))) {
+      ++skipped_rows_[static_cast<int>(sensor)];
+      continue;
+    }
+    const int i = first + j;
+    double y = z(j) - x_(i);
+    if (j == 0 && wrap_first) y = WrapPi(y);
+    StateVec a = p_.col(i);
+    for (int k = 0; k < m; ++k) a -= b.col(k) * b(i, k);
+    const double s = a(i) + r(j);
+    if (!(s > 0.0) || !std::isfinite(s) || !std::isfinite(y)) {
+      SubtractRows(b, m);
+      Diverge("non-positive or non-finite innovation variance");
+      return;
+    }
+    // As in FuseRow.
+    const double inv_sqrt_s = 1.0 / std::sqrt(s);
+    b.col(m) = a * inv_sqrt_s;
+    const double nu = y * inv_sqrt_s;
+    x_ += b.col(m) * nu;
+    AddNis(sensor, nu * nu);
+    ++m;
+  }
+  SubtractRows(b, m);
+}
+
+template <int K>
+void EkfT<K>::SubtractRows(const Eigen::Matrix<double, kSize, 3>& b, int m) {
+  switch (m) {
+    case 1:
+      for (int c = 0; c < kSize; ++c) p_.col(c) -= b.col(0) * b(c, 0);
+      break;
+    case 2:
+      for (int c = 0; c < kSize; ++c) {
+        p_.col(c) = (p_.col(c) - b.col(0) * b(c, 0)) - b.col(1) * b(c, 1);
+      }
+      break;
+    case 3:
+      for (int c = 0; c < kSize; ++c) {
+        p_.col(c) = ((p_.col(c) - b.col(0) * b(c, 0)) - b.col(1) * b(c, 1)) - b.col(2) * b(c, 2);
+      }
+      break;
+    default:
+      break;
+  }
 }
 
 template <int K>
 void EkfT<K>::FuseRates(const Vec3d& z) {
   if (diverged_) return;
-  for (int j = 0; j < 3; ++j) {
-    if (!std::isfinite(z(j))) {
-      ++skipped_rows_[static_cast<int>(EkfSensor::kRates)];
-      continue;
-    }
-    const int i = State::kP + j;
-    const double nis = IdentityRowUpdate(i, z(j) - x_(i), r_rates_(j));
-    if (diverged_) return;
-    AddNis(EkfSensor::kRates, nis);
-  }
+  FuseIdentityRows(EkfSensor::kRates, State::kP, z, r_rates_, false);
 }
 
 template <int K>
 void EkfT<K>::FuseAttitude(const Vec3d& z) {
   if (diverged_) return;
-  for (int j = 0; j < 3; ++j) {
-    if (!std::isfinite(z(j))) {
-      ++skipped_rows_[static_cast<int>(EkfSensor::kAttitude)];
-      continue;
-    }
-    const int i = State::kPsi + j;
-    double y = z(j) - x_(i);
-    if (i == State::kPsi) y = WrapPi(y);
-    const double nis = IdentityRowUpdate(i, y, r_attitude_(j));
-    if (diverged_) return;
-    AddNis(EkfSensor::kAttitude, nis);
-  }
+  FuseIdentityRows(EkfSensor::kAttitude, State::kPsi, z, r_attitude_, true);  // psi wrapped
 }
 
 template <int K>

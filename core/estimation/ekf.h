@@ -17,7 +17,8 @@
 //                          row is P = (I - K h) P = P - b b^T with b = P h^T / sqrt(h P h^T + r),
 //                          which updates P_ij and P_ji with the same product and so keeps P
 //                          exactly symmetric; the rows of rates and attitude (h = e_i) take P h^T
-//                          as a column of P.
+//                          as a column of P and write P once per sensor (bit-identical to once
+//                          per row).
 //   EndStep():             wraps psi and checks health: a non-finite state or covariance, a
 //                          non-positive variance or innovation variance, or a failed Cholesky
 //                          factorisation (every pd_check_interval_steps) sets the status to
@@ -101,8 +102,12 @@ class EkfT {
   template <int N>
   double ScalarUpdate(const std::array<int, N>& idx, const Eigen::Matrix<double, N, 1>& h, double y,
                       double r);
-  // The same for h = e_i (a rate or an Euler angle).
-  double IdentityRowUpdate(int i, double y, double r);
+  // The three rows h = e_{first + j} of the rates or the attitude (measurements z, variances r; the
+  // first innovation wrapped to (-pi, pi] when wrap_first), with their NIS and skipped rows.
+  void FuseIdentityRows(EkfSensor sensor, int first, const Vec3d& z, const Vec3d& r,
+                        bool wrap_first);
+  // P -= b_0 b_0^T, then b_1 b_1^T, ... for the first m columns of b, in one pass over P.
+  void SubtractRows(const Eigen::Matrix<double, kSize, 3>& b, int m);
   // The update of x and P by one row with a = P h^T, innovation variance s = h a + r and innovation
   // y; returns y^2 / s, or NaN after declaring divergence when s is not positive or y not finite.
   double FuseRow(const StateVec& a, double s, double y);
