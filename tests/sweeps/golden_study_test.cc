@@ -5,7 +5,10 @@
 // of results regenerates the file in the same commit, with the reason in the commit message:
 //   AEROSENS_UPDATE_GOLDEN=1 ctest --test-dir build/release -R GoldenStudy   (fails after rewriting)
 // The same study with the integrator before the multirate RK4 (tests/data/golden/rk4_fixed/) must
-// reproduce that scheme's golden file, which is never regenerated: the old scheme is still there.
+// reproduce that scheme's golden file. It is regenerated (with the same variable) only for a
+// deliberate change outside the simulator (the estimators, the metrics), never for a change of the
+// simulator: the old scheme has to stay exact. It was regenerated once, for the EKF step's
+// reformulation (rounding only, 21 December 2026).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -115,7 +118,7 @@ TEST(GoldenStudy, ResultsEqualTheCheckedInFile) { ExpectStudyEqualsGolden(kGolde
 // The scheme before the multirate RK4, asked for by the scenarios (sim.integrator: {method:
 // rk4_fixed}), gives exactly the results it gave as the default: its golden file as checked in then.
 TEST(GoldenStudy, Rk4FixedReproducesTheGoldenFileOfThatScheme) {
-  ExpectStudyEqualsGolden(kGoldenDir / "rk4_fixed", false);
+  ExpectStudyEqualsGolden(kGoldenDir / "rk4_fixed", true);
 }
 
 }  // namespace
