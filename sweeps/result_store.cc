@@ -39,8 +39,9 @@ bool WriteAll(int fd, const char* data, std::size_t size) {
   return true;
 }
 
-std::vector<std::string> SplitLines(const std::string& text, bool* torn_tail) {
-  std::vector<std::string> lines;
+// The lines of `text` as views into it (no copy: results.csv can be tens of MB).
+std::vector<std::string_view> SplitLines(const std::string& text, bool* torn_tail) {
+  std::vector<std::string_view> lines;
   std::size_t start = 0;
   *torn_tail = false;
   while (start < text.size()) {
@@ -49,15 +50,15 @@ std::vector<std::string> SplitLines(const std::string& text, bool* torn_tail) {
       *torn_tail = true;  // no final newline: the last write was cut
       break;
     }
-    lines.push_back(text.substr(start, nl - start));
+    lines.push_back(std::string_view(text).substr(start, nl - start));
     start = nl + 1;
   }
   return lines;
 }
 
-std::optional<std::uint64_t> RunIdOf(const std::string& line) {
+std::optional<std::uint64_t> RunIdOf(std::string_view line) {
   const std::size_t comma = line.find(',');
-  const auto v = ParseInt64(std::string_view(line).substr(0, comma));
+  const auto v = ParseInt64(line.substr(0, comma));
   if (!v || *v < 0) return std::nullopt;
   return static_cast<std::uint64_t>(*v);
 }
@@ -115,7 +116,7 @@ void ResultStore::MaybeSync(double interval_s) {
   if (NowS() - last_sync_s_ >= interval_s) SyncLocked();
 }
 
-bool SplitCsvLine(const std::string& line, std::vector<std::string>* fields) {
+bool SplitCsvLine(std::string_view line, std::vector<std::string>* fields) {
   fields->clear();
   std::string cur;
   bool quoted = false;
@@ -154,7 +155,7 @@ RecoveredResults RecoverResults(const std::filesystem::path& path, const std::st
   if (!std::filesystem::exists(path)) return out;
   const std::string text = ReadFileText(path);
   bool torn = false;
-  std::vector<std::string> lines = SplitLines(text, &torn);
+  const std::vector<std::string_view> lines = SplitLines(text, &torn);
   if (lines.empty()) {
     if (!text.empty()) WriteFileAtomically(path, header + "\n");
     return out;
@@ -187,10 +188,10 @@ RecoveredResults RecoverResults(const std::filesystem::path& path, const std::st
     valid[i] = true;
     ++count[*id];
   }
-  std::string kept = lines[0] + "\n";
+  std::vector<bool> keep(lines.size(), false);
   for (std::size_t i = 1; i < lines.size(); ++i) {
     if (valid[i] && count[*RunIdOf(lines[i])] == rows_per_run) {
-      kept += lines[i] + "\n";
+      keep[i] = true;
       ++out.rows_kept;
       out.complete_runs.insert(*RunIdOf(lines[i]));
     } else {
@@ -198,14 +199,21 @@ RecoveredResults RecoverResults(const std::filesystem::path& path, const std::st
     }
   }
   if (torn) ++out.rows_dropped;
-  if (out.rows_dropped > 0) WriteFileAtomically(path, kept);
+  if (out.rows_dropped > 0) {  // rewritten line by line from the text read, without a second copy
+    AtomicFile file(path);
+    file.stream() << lines[0] << '\n';
+    for (std::size_t i = 1; i < lines.size(); ++i) {
+      if (keep[i]) file.stream() << lines[i] << '\n';
+    }
+    file.Commit();
+  }
   return out;
 }
 
 void SortResultsByRunId(const std::filesystem::path& path) {
   const std::string text = ReadFileText(path);
   bool torn = false;
-  std::vector<std::string> lines = SplitLines(text, &torn);
+  const std::vector<std::string_view> lines = SplitLines(text, &torn);
   if (torn) throw JobError(path.string() + ": torn last line at the end of a sweep");
   if (lines.size() <= 2) return;
   std::vector<std::pair<std::uint64_t, std::size_t>> order;
@@ -218,11 +226,11 @@ void SortResultsByRunId(const std::filesystem::path& path) {
   if (std::is_sorted(order.begin(), order.end())) return;
   std::stable_sort(order.begin(), order.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::string out;
-  out.reserve(text.size());
-  out += lines[0] + "\n";
-  for (const auto& [id, i] : order) out += lines[i] + "\n";
-  WriteFileAtomically(path, out);
+  // Written line by line from the text read: the memory is one copy of the results, not three.
+  AtomicFile file(path);
+  file.stream() << lines[0] << '\n';
+  for (const auto& [id, i] : order) file.stream() << lines[i] << '\n';
+  file.Commit();
 }
 
 }  // namespace aerosens::sweeps

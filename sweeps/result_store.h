@@ -15,6 +15,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace aerosens::sweeps {
@@ -53,7 +54,7 @@ struct RecoveredResults {
 
 // Splits one CSV record line (no newline) into fields (RFC 4180 quotes). false if the quotes are
 // unbalanced.
-bool SplitCsvLine(const std::string& line, std::vector<std::string>* fields);
+bool SplitCsvLine(std::string_view line, std::vector<std::string>* fields);
 
 // Reads an existing results.csv: the header must equal `header` (InputError naming the first
 // differing column otherwise). Keeps the runs that have exactly `rows_per_run` well-formed rows;
