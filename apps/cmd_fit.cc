@@ -22,6 +22,22 @@
 #include "identification/fit_run.h"
 
 namespace aerosens::cli {
+
+using identification::DecideFittedOutput;
+using identification::FitFlightLog;
+using identification::FitInputs;
+using identification::FitJob;
+using identification::FitOverrides;
+using identification::FitReportContext;
+using identification::FitReportDirectory;
+using identification::FitResult;
+using identification::FormatChannelTable;
+using identification::FormatEstimateTable;
+using identification::FormatIssues;
+using identification::LoadFitInputs;
+using identification::ResolveFitJob;
+using identification::WriteFitReport;
+using identification::WriteFittedAircraft;
 namespace {
 
 struct FitArgs {

@@ -28,6 +28,21 @@
 #include "identification/residuals.h"
 
 namespace aerosens::bench {
+
+using identification::AcquireFitLog;
+using identification::ChannelSet;
+using identification::FitAerodynamicModel;
+using identification::FitData;
+using identification::FitFlightLog;
+using identification::FitJob;
+using identification::FitProblem;
+using identification::FitResult;
+using identification::LoadFitJob;
+using identification::MakeLayout;
+using identification::PrepareFitData;
+using identification::SampleResidual;
+using identification::SelectChannels;
+using identification::SplitFitData;
 namespace {
 
 struct IdentInputs {

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace aerosens {
+namespace aerosens::identification {
 
 std::vector<Eigen::MatrixXd> ResidualCrossCorrelation(const Eigen::VectorXd& r, int num_samples,
                                                       int num_channels, int max_lag) {
@@ -78,4 +78,4 @@ Eigen::MatrixXd ColouredResidualCovariance(const Eigen::MatrixXd& z, const Eigen
   return 0.5 * (cov + cov.transpose());
 }
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

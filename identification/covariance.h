@@ -15,7 +15,7 @@
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
-namespace aerosens {
+namespace aerosens::identification {
 
 using RowSparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
@@ -31,4 +31,4 @@ Eigen::MatrixXd ColouredResidualCovariance(const Eigen::MatrixXd& z, const Eigen
 std::vector<Eigen::MatrixXd> ResidualCrossCorrelation(const Eigen::VectorXd& r, int num_samples,
                                                       int num_channels, int max_lag);
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

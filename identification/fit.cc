@@ -15,7 +15,7 @@
 #include "identification/fit_problem.h"
 #include "identification/identifiability.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 
 void WindKnots::Locate(double t, std::size_t* index, double* weight) const {
   *index = 0;
@@ -558,4 +558,4 @@ FitResult FitFlightLog(const FlightLog& log, const Aircraft& prior, const FitOpt
   return res;
 }
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

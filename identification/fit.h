@@ -37,7 +37,7 @@
 #include "identification/fit_options.h"
 #include "identification/residuals.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -155,4 +155,4 @@ ResidualSeries EvaluateSeries(const FitData& data, const Aircraft& aircraft, con
 std::vector<ChannelStats> ComputeChannelStats(const ResidualSeries& series,
                                               const ChannelSet& channels);
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -15,7 +15,7 @@
 #include "core/math/rotations.h"
 #include "identification/flight_path_reconstruction.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 namespace {
 
 std::string Fmt(double v, int precision = 3) {
@@ -550,4 +550,4 @@ std::vector<std::string> DataVolumeWarnings(const FitData& data, const FitOption
   return w;
 }
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -18,7 +18,7 @@
 #include "core/math/types.h"
 #include "identification/fit_options.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 
 struct FitSample {
   double t_s = 0.0;
@@ -121,4 +121,4 @@ ExcitationSummary SummarizeExcitation(const FitData& data);
 // identification/identifiability.h), not a warning, so that it marks what it names.
 std::vector<std::string> DataVolumeWarnings(const FitData& data, const FitOptions& options);
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -6,7 +6,7 @@
 #include "core/sim/simulator.h"
 #include "core/ulog/load_flight_log.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 namespace {
 
 // A file path key (an input, or the fitted aircraft file written).
@@ -86,4 +86,4 @@ FlightLog AcquireFitLog(const FitJob& job, std::string* description,
   return Simulate(scenario, job.seed);
 }
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -26,8 +26,10 @@
 #include "identification/fit_options.h"
 
 namespace aerosens {
-
 class ConfigNode;
+}  // namespace aerosens
+
+namespace aerosens::identification {
 
 inline constexpr int kFitConfigFormatVersion = 1;
 
@@ -57,4 +59,4 @@ FlightLog AcquireFitLog(const FitJob& job, std::string* description,
                         std::optional<Aircraft>* scenario_truth,
                         std::vector<std::string>* notes = nullptr);
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

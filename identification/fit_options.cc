@@ -11,7 +11,7 @@
 #include "core/config/config_node.h"
 #include "core/config/option_problem.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 namespace {
 
 std::string Num(double v) {
@@ -338,4 +338,4 @@ void ValidateFitOptions(const FitOptions& o, const std::string& context) {
   if (const auto problem = FirstProblem(o)) throw InputError(context + ": " + problem->Describe());
 }
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

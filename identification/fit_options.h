@@ -16,8 +16,10 @@
 #include "core/math/types.h"
 
 namespace aerosens {
-
 class ConfigNode;
+}  // namespace aerosens
+
+namespace aerosens::identification {
 
 enum class WindModel {
   kFixed,            // wind known and held at WindFitOptions::fixed_ned (no wind unknowns)
@@ -155,4 +157,4 @@ void ValidateFitOptions(const FitOptions& options, const std::string& context);
 
 std::string WindModelName(WindModel model);  // "fixed", "constant", "piecewise_linear"
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -13,7 +13,7 @@
 #include "core/aircraft/parameters.h"
 #include "core/math/rotations.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 namespace {
 
 class ProgressPrinter : public ceres::IterationCallback {
@@ -289,4 +289,4 @@ void FitProblem::Build() {
   }
 }
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -21,7 +21,7 @@
 #include "identification/fit_options.h"
 #include "identification/residuals.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 
 // The unknowns a fit has under `options` (free coefficients, wind knots per sample, bias axes,
 // airspeed scale).
@@ -88,4 +88,4 @@ class FitProblem {
   std::vector<ceres::ResidualBlockId> all_residual_blocks_;
 };
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -12,7 +12,7 @@
 #include "core/common/version.h"
 #include "identification/identifiability.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 namespace {
 
 std::string F(const char* fmt, double v) {
@@ -437,4 +437,4 @@ void WriteFitReport(const FitResult& r, const FitReportContext& c, const std::fi
   if (notes != nullptr) notes->insert(notes->end(), plot_notes.begin(), plot_notes.end());
 }
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -10,7 +10,7 @@
 
 #include "identification/fit.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 
 struct FitReportContext {
   std::string
@@ -41,4 +41,4 @@ std::string FittedAircraftHeader(const FitResult& result, const FitReportContext
 void WriteFitReport(const FitResult& result, const FitReportContext& context,
                     const std::filesystem::path& dir, bool plots, std::vector<std::string>* notes);
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -6,7 +6,7 @@
 #include "core/config/config_node.h"
 #include "identification/fit_options.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 
 FitJob ResolveFitJob(const std::filesystem::path& config, const FitOverrides& o) {
   FitJob job;
@@ -89,4 +89,4 @@ std::filesystem::path FitReportDirectory(const FitJob& job) {
   return dir;
 }
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -16,7 +16,7 @@
 #include "identification/fit_job.h"
 #include "identification/fit_report.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 
 // What the caller sets over the fit config (each empty / unset: the config's).
 struct FitOverrides {
@@ -63,4 +63,4 @@ bool DecideFittedOutput(const FitResult& result, bool allow_unidentified,
 // Where fit_report.md goes: job.report_dir, else the fitted file's directory, else ".".
 std::filesystem::path FitReportDirectory(const FitJob& job);
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

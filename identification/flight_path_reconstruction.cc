@@ -6,7 +6,7 @@
 
 #include "core/math/rotations.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 namespace {
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
@@ -195,4 +195,4 @@ ReconstructedPath ReconstructFlightPath(const InsStream& ins, const GnssStream& 
   return out;
 }
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -23,7 +23,7 @@
 #include "core/math/types.h"
 #include "identification/fit_options.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 
 struct ReconstructedPath {
   std::vector<Vec3d> euler;  // rad, [psi, theta, phi] at each INS epoch; psi continuous (unwrapped)
@@ -38,4 +38,4 @@ struct ReconstructedPath {
 ReconstructedPath ReconstructFlightPath(const InsStream& ins, const GnssStream& gnss,
                                         const ReconstructionOptions& options);
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -10,7 +10,7 @@
 
 #include "core/aircraft/parameters.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 namespace {
 
 enum class Cat {
@@ -415,4 +415,4 @@ std::vector<IdentifiabilityIssue> ExcitationIssues(const FitData& data, const Fi
   return issues;
 }
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -26,7 +26,7 @@
 #include "identification/fit_data.h"
 #include "identification/fit_options.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 
 // One null direction of the information matrix, expressed on the estimated quantities: (name,
 // share) with shares summing to 1 (a wind component's share collects all of its knots).
@@ -68,4 +68,4 @@ std::vector<IdentifiabilityIssue> ExcitationIssues(const FitData& data, const Fi
 // "rank deficiency", "high correlation", "large relative error", "insufficient excitation"
 std::string IssueKindName(IssueKind kind);
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

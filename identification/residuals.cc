@@ -1,6 +1,6 @@
 #include "identification/residuals.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 
 ChannelSet SelectChannels(const FitOptions& o, const FitData& data) {
   ChannelSet c;
@@ -37,4 +37,4 @@ double MeasuredChannel(const FitSample& s, const MassProperties& mp, int channel
   }
 }
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

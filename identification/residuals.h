@@ -22,7 +22,7 @@
 #include "identification/fit_data.h"
 #include "identification/fit_options.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 
 enum FitChannel : int {
   kChAx,
@@ -210,4 +210,4 @@ struct WindSmoothnessResidual {
   }
 };
 
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -69,6 +69,25 @@
 namespace py = pybind11;
 
 namespace aerosens::python {
+
+using identification::ChannelStats;
+using identification::DecideFittedOutput;
+using identification::EstimatedQuantity;
+using identification::FitFlightLog;
+using identification::FitInputs;
+using identification::FitJob;
+using identification::FitOverrides;
+using identification::FitReportContext;
+using identification::FitReportDirectory;
+using identification::FitResult;
+using identification::IdentifiabilityIssue;
+using identification::IssueKindName;
+using identification::kFitChannelNames;
+using identification::kNumFitChannels;
+using identification::LoadFitInputs;
+using identification::ResolveFitJob;
+using identification::WriteFitReport;
+using identification::WriteFittedAircraft;
 namespace {
 
 // Runs `work` on a thread of its own with the GIL released, while this thread waits and, every

@@ -22,7 +22,7 @@
 #include "identification/fit_options.h"
 #include "identification/identifiability.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 namespace {
 
 // Straight level flight: INS, airspeed and controls at 100 Hz, GNSS at 10 Hz with a ramp in north
@@ -356,4 +356,4 @@ TEST(FitOptions, BadValuesNameFileLineAndKey) {
 }
 
 }  // namespace
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -15,7 +15,7 @@
 #include "identification/identifiability.h"
 #include "tests/identification/synthetic_data.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 namespace {
 
 using testing::MakeSyntheticData;
@@ -405,4 +405,4 @@ TEST(Identifiability, AdviceNamesTheSeparatingExcitation) {
 }
 
 }  // namespace
-}  // namespace aerosens
+}  // namespace aerosens::identification

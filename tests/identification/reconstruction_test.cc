@@ -11,7 +11,7 @@
 #include "core/math/rotations.h"
 #include "identification/flight_path_reconstruction.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 namespace {
 
 Vec3d Omega(double t) {
@@ -116,4 +116,4 @@ TEST(FlightPathReconstruction, SmoothsAttitudeAndVelocityAndFindsBiases) {
 }
 
 }  // namespace
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -21,7 +21,7 @@
 #include "identification/fit_job.h"
 #include "identification/fit_report.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 namespace {
 
 std::string Repo(const std::string& rel) { return std::string(AEROSENS_SOURCE_DIR) + "/" + rel; }
@@ -118,4 +118,4 @@ TEST(RefitStudy, WithoutManeuversReportsUnidentifiablePairs) {
 }
 
 }  // namespace
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -13,7 +13,7 @@
 #include "identification/covariance.h"
 #include "tests/identification/synthetic_data.h"
 
-namespace aerosens {
+namespace aerosens::identification {
 namespace {
 
 struct Fixture {
@@ -194,4 +194,4 @@ TEST(ColouredResidualCovariance, CrossChannelTermsAndPriorRows) {
 }
 
 }  // namespace
-}  // namespace aerosens
+}  // namespace aerosens::identification

@@ -17,6 +17,9 @@
 
 namespace aerosens::testing {
 
+using identification::FitData;
+using identification::FitSample;
+
 struct SyntheticOptions {
   int samples = 3000;
   double dt_s = 0.02;
