@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <sstream>
 
+#include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
+#include "core/config/option_problem.h"
 
 namespace aerosens {
 namespace {
@@ -34,7 +37,7 @@ double ParseAmplitude(const ConfigNode& node, ManeuverChannel channel) {
                         (node.key_path().empty() ? std::string() : node.key_path() + ".") +
                         "amplitude'");
     double a = 0.0;
-    node.ReadInRange("amplitude", &a, -kMaxThrottleAmplitude, kMaxThrottleAmplitude);
+    node.Read("amplitude", &a);
     return a;
   }
   if (node.Has("amplitude")) node.Fail("amplitude", "surface channels take 'amplitude_deg'");
@@ -44,12 +47,7 @@ double ParseAmplitude(const ConfigNode& node, ManeuverChannel channel) {
                       "amplitude_deg'");
   double a = 0.0;
   node.ReadAngleDeg("amplitude_deg", &a);
-  if (std::abs(a) > kMaxSurfaceAmplitudeRad) node.Fail("amplitude_deg", "must be within +-30 deg");
   return a;
-}
-
-void ReadPositiveKey(const ConfigNode& node, const std::string& key, double* out) {
-  node.ReadPositive(key, out);
 }
 
 double SignOf(double v) { return v < 0.0 ? -1.0 : 1.0; }
@@ -107,6 +105,83 @@ std::string ManeuverChannelName(ManeuverChannel channel) {
   return "unknown";
 }
 
+namespace {
+
+// The ranges of one maneuver, named by the key of its item ("pulse_width_s"; "channels" for a
+// multisine's channel list): the first value outside its range, if any. The parser reports it at
+// the key's line, ValidateManeuverOptions for maneuvers built in code.
+std::optional<OptionProblem> ManeuverProblem(const Maneuver& m) {
+  const auto amplitude_problem = [](ManeuverChannel c, double a) -> std::optional<OptionProblem> {
+    if (c == ManeuverChannel::kThrottle) {
+      if (!(std::isfinite(a) && std::abs(a) <= kMaxThrottleAmplitude))
+        return OptionProblem{"amplitude", "value " + FormatDouble(a) + " must be in [-1, 1]"};
+    } else if (!(std::isfinite(a) && std::abs(a) <= kMaxSurfaceAmplitudeRad)) {
+      return OptionProblem{"amplitude_deg", "must be within +-30 deg"};
+    }
+    return std::nullopt;
+  };
+  const auto positive = [](const char* key, double v) -> std::optional<OptionProblem> {
+    if (v > 0.0 && std::isfinite(v)) return std::nullopt;
+    return OptionProblem{key, "value " + FormatDouble(v) + " must be > 0"};
+  };
+  if (!(m.start_s >= 0.0) || !std::isfinite(m.start_s))
+    return OptionProblem{"start_s", "must be >= 0"};
+  switch (m.type) {
+    case ManeuverType::kDoublet:
+    case ManeuverType::k3211:
+      if (auto p = positive("pulse_width_s", m.pulse_width_s)) return p;
+      return amplitude_problem(m.channel, m.amplitude);
+    case ManeuverType::kSweep:
+      for (const auto& [key, v] : {std::pair<const char*, double>{"duration_s", m.duration_s},
+                                   {"f_start_hz", m.f_start_hz},
+                                   {"f_end_hz", m.f_end_hz}}) {
+        if (auto p = positive(key, v)) return p;
+      }
+      return amplitude_problem(m.channel, m.amplitude);
+    case ManeuverType::kMultisine: {
+      if (auto p = positive("period_s", m.period_s)) return p;
+      if (m.cycles < 1 || m.cycles > 1000) return OptionProblem{"cycles", "must be in [1, 1000]"};
+      if (!(m.f_min_hz >= 0.0 && m.f_min_hz <= 1e6))
+        return OptionProblem{"f_min_hz", "must be in [0, 1e6] Hz"};
+      if (auto p = positive("f_max_hz", m.f_max_hz)) return p;
+      if (m.channels.empty())
+        return OptionProblem{"channels", "a multisine needs at least one channel"};
+      std::set<ManeuverChannel> seen;
+      for (const MultisineChannel& c : m.channels) {
+        if (!seen.insert(c.channel).second)
+          return OptionProblem{"channels", "channel listed twice in one multisine"};
+        if (auto p = amplitude_problem(c.channel, c.amplitude))
+          return OptionProblem{"channels", p->key + " " + p->what};
+      }
+      const int n = HarmonicMax(m) - HarmonicMin(m) + 1;
+      if (n < static_cast<int>(m.channels.size())) {
+        return OptionProblem{"f_max_hz", "only " + std::to_string(std::max(n, 0)) +
+                                             " harmonics of 1/period_s lie in [f_min_hz, f_max_hz] "
+                                             "for " +
+                                             std::to_string(m.channels.size()) +
+                                             " channels; raise f_max_hz or period_s"};
+      }
+      if (n > kMaxHarmonics)
+        return OptionProblem{"f_max_hz", "more than 10000 harmonics; lower f_max_hz or period_s"};
+      return std::nullopt;
+    }
+    case ManeuverType::kTurn:
+      if (!std::isfinite(m.heading_change_rad))
+        return OptionProblem{"heading_change_deg", "must be finite"};
+      if (!(m.turn_rate_rad_s > 0.0) || !std::isfinite(m.turn_rate_rad_s))
+        return OptionProblem{"rate_deg_s", "must be > 0"};
+      return std::nullopt;
+    case ManeuverType::kOrbit:
+      if (auto p = positive("duration_s", m.duration_s)) return p;
+      if (m.turn_rate_rad_s == 0.0 || !std::isfinite(m.turn_rate_rad_s))
+        return OptionProblem{"rate_deg_s", "must be non-zero (+ turns right, - left)"};
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 ManeuverOptions ParseManeuverOptions(const ConfigNode& list_node) {
   ManeuverOptions options;
   for (const ConfigNode& item : list_node.Items()) {
@@ -115,28 +190,27 @@ ManeuverOptions ParseManeuverOptions(const ConfigNode& list_node) {
     std::string type = item.RequireString("type");
     item.ReadChoice("type", &type, {"doublet", "3211", "sweep", "multisine", "turn", "orbit"});
     item.Read("start_s", &m.start_s);
-    if (m.start_s < 0.0) item.Fail("start_s", "must be >= 0");
     if (type == "doublet" || type == "3211") {
       m.type = type == "doublet" ? ManeuverType::kDoublet : ManeuverType::k3211;
       m.channel = ParseChannel(item);
       m.amplitude = ParseAmplitude(item, m.channel);
-      ReadPositiveKey(item, "pulse_width_s", &m.pulse_width_s);
+      item.Read("pulse_width_s", &m.pulse_width_s);
     } else if (type == "sweep") {
       m.type = ManeuverType::kSweep;
       m.channel = ParseChannel(item);
       m.amplitude = ParseAmplitude(item, m.channel);
-      ReadPositiveKey(item, "duration_s", &m.duration_s);
-      ReadPositiveKey(item, "f_start_hz", &m.f_start_hz);
-      ReadPositiveKey(item, "f_end_hz", &m.f_end_hz);
+      item.Read("duration_s", &m.duration_s);
+      item.Read("f_start_hz", &m.f_start_hz);
+      item.Read("f_end_hz", &m.f_end_hz);
       std::string spacing = "linear";
       item.ReadChoice("spacing", &spacing, {"linear", "log"});
       m.spacing = spacing == "log" ? SweepSpacing::kLogarithmic : SweepSpacing::kLinear;
     } else if (type == "multisine") {
       m.type = ManeuverType::kMultisine;
-      ReadPositiveKey(item, "period_s", &m.period_s);
-      item.ReadInRange("cycles", &m.cycles, 1, 1000);
-      item.ReadInRange("f_min_hz", &m.f_min_hz, 0.0, 1e6);
-      ReadPositiveKey(item, "f_max_hz", &m.f_max_hz);
+      item.Read("period_s", &m.period_s);
+      item.Read("cycles", &m.cycles);
+      item.Read("f_min_hz", &m.f_min_hz);
+      item.Read("f_max_hz", &m.f_max_hz);
       const ConfigNode channels = item.Child("channels");
       std::set<ManeuverChannel> seen;
       for (const ConfigNode& c : channels.Items()) {
@@ -144,42 +218,27 @@ ManeuverOptions ParseManeuverOptions(const ConfigNode& list_node) {
         MultisineChannel mc;
         if (!c.Has("channel")) c.Fail("", "missing required key '" + c.key_path() + ".channel'");
         mc.channel = ParseChannel(c);
-        if (!seen.insert(mc.channel).second)
+        if (!seen.insert(mc.channel).second)  // at the repeated item's own line
           c.Fail("channel", "channel listed twice in one multisine");
         mc.amplitude = ParseAmplitude(c, mc.channel);
         c.CheckNoUnknownKeys();
         m.channels.push_back(mc);
       }
       if (m.channels.empty()) channels.Fail("", "a multisine needs at least one channel");
-      const int k_min = HarmonicMin(m), k_max = HarmonicMax(m);
-      const int n = k_max - k_min + 1;
-      if (n < static_cast<int>(m.channels.size())) {
-        item.Fail("f_max_hz", "only " + std::to_string(std::max(n, 0)) +
-                                  " harmonics of 1/period_s lie in [f_min_hz, f_max_hz] for " +
-                                  std::to_string(m.channels.size()) +
-                                  " channels; raise f_max_hz or period_s");
-      }
-      if (n > kMaxHarmonics)
-        item.Fail("f_max_hz", "more than 10000 harmonics; lower f_max_hz or period_s");
     } else if (type == "turn") {
       m.type = ManeuverType::kTurn;
       if (!item.Has("heading_change_deg"))
         item.Fail("", "missing required key '" + item.key_path() + ".heading_change_deg'");
       item.ReadAngleDeg("heading_change_deg", &m.heading_change_rad);
-      if (item.Has("rate_deg_s")) {
-        double rate_deg_s = item.RequirePositive("rate_deg_s");
-        m.turn_rate_rad_s = rate_deg_s * kDegToRad;
-      }
+      if (item.Has("rate_deg_s")) m.turn_rate_rad_s = item.RequireDouble("rate_deg_s") * kDegToRad;
     } else {
       m.type = ManeuverType::kOrbit;
-      ReadPositiveKey(item, "duration_s", &m.duration_s);
-      if (item.Has("rate_deg_s")) {
-        const double rate_deg_s = item.RequireDouble("rate_deg_s");
-        if (rate_deg_s == 0.0) item.Fail("rate_deg_s", "must be non-zero (+ turns right, - left)");
-        m.turn_rate_rad_s = rate_deg_s * kDegToRad;
-      }
+      item.Read("duration_s", &m.duration_s);
+      if (item.Has("rate_deg_s")) m.turn_rate_rad_s = item.RequireDouble("rate_deg_s") * kDegToRad;
     }
     item.CheckNoUnknownKeys();
+    if (const std::optional<OptionProblem> problem = ManeuverProblem(m))
+      item.FailAtPath(problem->key, problem->what);
     options.items.push_back(m);
   }
   return options;
@@ -188,55 +247,9 @@ ManeuverOptions ParseManeuverOptions(const ConfigNode& list_node) {
 void ValidateManeuverOptions(const ManeuverOptions& options, const std::string& context) {
   for (std::size_t i = 0; i < options.items.size(); ++i) {
     const Maneuver& m = options.items[i];
-    std::ostringstream err;
-    const auto amplitude_ok = [](ManeuverChannel c, double a) {
-      return std::isfinite(a) &&
-             std::abs(a) <= (c == ManeuverChannel::kThrottle ? kMaxThrottleAmplitude
-                                                             : kMaxSurfaceAmplitudeRad);
-    };
-    if (!(m.start_s >= 0.0)) err << "start_s must be >= 0";
-    switch (m.type) {
-      case ManeuverType::kDoublet:
-      case ManeuverType::k3211:
-        if (!(m.pulse_width_s > 0.0)) err << "pulse_width_s must be > 0";
-        if (!amplitude_ok(m.channel, m.amplitude)) err << "amplitude out of range";
-        break;
-      case ManeuverType::kSweep:
-        if (!(m.duration_s > 0.0) || !(m.f_start_hz > 0.0) || !(m.f_end_hz > 0.0)) {
-          err << "sweep needs duration_s, f_start_hz, f_end_hz > 0";
-        }
-        if (!amplitude_ok(m.channel, m.amplitude)) err << "amplitude out of range";
-        break;
-      case ManeuverType::kMultisine: {
-        if (!(m.period_s > 0.0) || m.cycles < 1 || !(m.f_max_hz > 0.0) || !(m.f_min_hz >= 0.0)) {
-          err << "multisine needs period_s > 0, cycles >= 1, f_max_hz > 0, f_min_hz >= 0";
-          break;
-        }
-        if (m.channels.empty()) err << "multisine needs at least one channel";
-        std::set<ManeuverChannel> seen;
-        for (const auto& c : m.channels) {
-          if (!seen.insert(c.channel).second) err << "channel listed twice; ";
-          if (!amplitude_ok(c.channel, c.amplitude)) err << "amplitude out of range; ";
-        }
-        const int n = HarmonicMax(m) - HarmonicMin(m) + 1;
-        if (n < static_cast<int>(m.channels.size()) || n > kMaxHarmonics)
-          err << "bad number of harmonics " << n;
-        break;
-      }
-      case ManeuverType::kTurn:
-        if (!(m.turn_rate_rad_s > 0.0) || !std::isfinite(m.heading_change_rad))
-          err << "turn needs rate > 0";
-        break;
-      case ManeuverType::kOrbit:
-        if (!(m.duration_s > 0.0) || m.turn_rate_rad_s == 0.0 ||
-            !std::isfinite(m.turn_rate_rad_s)) {
-          err << "orbit needs duration_s > 0 and a non-zero rate";
-        }
-        break;
-    }
-    if (!err.str().empty()) {
+    if (const std::optional<OptionProblem> problem = ManeuverProblem(m)) {
       throw InputError(context + ": maneuver " + std::to_string(i) + " (" +
-                       ManeuverTypeName(m.type) + "): " + err.str());
+                       ManeuverTypeName(m.type) + "): " + problem->Describe());
     }
   }
 }

@@ -476,6 +476,38 @@ TEST(Maneuvers, TurnsAndOrbitsShiftTheHeadingCommand) {
   EXPECT_EQ(s.Excitation(50.0).delta_e, 0.0);
 }
 
+// One owner of the maneuvers' ranges: the parser reports a value out of range at its key's line,
+// a maneuver built in code gets the same key from ValidateManeuverOptions (and ManeuverSchedule).
+TEST(Maneuvers, OneValidatorForFileAndCode) {
+  const auto error_of = [](const std::string& yaml) {
+    try {
+      ParseManeuvers(yaml);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error_of("maneuvers:\n  - type: doublet\n    channel: elevator\n    amplitude_deg: 2\n"
+                     "    pulse_width_s: -1\n"),
+            "test.yaml:5: key 'maneuvers[0].pulse_width_s': value -1 must be > 0");
+  EXPECT_EQ(error_of("maneuvers:\n  - {type: doublet, channel: throttle, amplitude: 1.5}\n"),
+            "test.yaml:2: key 'maneuvers[0].amplitude': value 1.5 must be in [-1, 1]");
+  ManeuverOptions o;
+  Maneuver m;
+  m.type = ManeuverType::kOrbit;
+  m.duration_s = 10.0;
+  m.turn_rate_rad_s = 0.0;
+  o.items.push_back(m);
+  try {
+    ManeuverSchedule schedule(o);
+    ADD_FAILURE() << "an orbit at zero rate accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(
+        std::string(e.what()),
+        "maneuvers: maneuver 0 (orbit): rate_deg_s: must be non-zero (+ turns right, - left)");
+  }
+}
+
 TEST(Maneuvers, RejectsBadItems) {
   const auto bad = [](const std::string& item) {
     EXPECT_THROW(ParseManeuvers("maneuvers:\n  - " + item + "\n"), InputError) << item;
