@@ -1,12 +1,15 @@
 #include "core/aircraft/aircraft.h"
 
 #include <charconv>
+#include <cmath>
 #include <numbers>
 #include <sstream>
 
 #include "core/common/atomic_file.h"
+#include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/config/config_node.h"
+#include "core/config/option_problem.h"
 
 namespace aerosens {
 
@@ -22,6 +25,40 @@ void Aircraft::Set(std::string_view name, double value) {
   params[ParamFromNameOrThrow(name, "")] = value;
 }
 
+std::optional<OptionProblem> AircraftProblem(const Aircraft& ac) {
+  const auto value = [](double v) { return "value " + FormatDouble(v); };
+  const bool aerosonde = ac.propulsion == PropulsionModel::kAerosonde;
+  for (const auto& [key, v] : {std::pair<const char*, double>{"mass_kg", ac.mass_kg},
+                               {"inertia.Jx_kgm2", ac.jx_kgm2},
+                               {"inertia.Jy_kgm2", ac.jy_kgm2},
+                               {"inertia.Jz_kgm2", ac.jz_kgm2},
+                               {"geometry.S_m2", ac.wing_area_m2},
+                               {"geometry.b_m", ac.span_m},
+                               {"geometry.cbar_m", ac.chord_m},
+                               {"propulsion.T_p_N", aerosonde ? 1.0 : ac.params[kTp]},
+                               {"propulsion.S_prop_m2", aerosonde ? ac.prop_area_m2 : 1.0},
+                               {"propulsion.k_motor_m_s", aerosonde ? ac.k_motor_m_s : 1.0},
+                               {"propulsion.C_prop", aerosonde ? ac.c_prop : 1.0},
+                               {"limits.elevon_max_deg", ac.elevon_max_rad}}) {
+    if (!(v > 0.0 && std::isfinite(v))) return OptionProblem{key, value(v) + " must be > 0"};
+  }
+  // The aerosonde model does not use T_p; a value given for estimators that do must still be > 0.
+  if (aerosonde && !(ac.params[kTp] >= 0.0 && std::isfinite(ac.params[kTp])))
+    return OptionProblem{"propulsion.T_p_N", value(ac.params[kTp]) + " must be > 0"};
+  if (!std::isfinite(ac.jxz_kgm2) || ac.jx_kgm2 * ac.jz_kgm2 - ac.jxz_kgm2 * ac.jxz_kgm2 <= 0.0) {
+    return OptionProblem{"inertia.Jxz_kgm2",
+                         "inertia matrix is not positive definite (Jx Jz - Jxz^2 <= 0)"};
+  }
+  for (int i = 0; i < kNumAeroCoefficients; ++i) {
+    if (ParamUsedInForm(i, ac.form) && !std::isfinite(ac.params[i])) {
+      return OptionProblem{
+          "aero.coefficients." + std::string(kParamNames[static_cast<std::size_t>(i)]),
+          "must be finite"};
+    }
+  }
+  return std::nullopt;
+}
+
 Aircraft ParseAircraft(const ConfigNode& node) {
   Aircraft ac;
   // Unknown keys first, so that a misspelt required key is reported as unknown with its near match.
@@ -29,24 +66,21 @@ Aircraft ParseAircraft(const ConfigNode& node) {
       {"format_version", "name", "mass_kg", "inertia", "geometry", "propulsion", "limits", "aero"});
   node.CheckFormatVersion(1, "aircraft");
   node.Read("name", &ac.name);
-  ac.mass_kg = node.RequirePositive("mass_kg");
+  ac.mass_kg = node.RequireDouble("mass_kg");
 
   const ConfigNode inertia = node.Child("inertia");
   inertia.CheckOnlyKeys({"Jx_kgm2", "Jy_kgm2", "Jz_kgm2", "Jxz_kgm2"});
-  ac.jx_kgm2 = inertia.RequirePositive("Jx_kgm2");
-  ac.jy_kgm2 = inertia.RequirePositive("Jy_kgm2");
-  ac.jz_kgm2 = inertia.RequirePositive("Jz_kgm2");
+  ac.jx_kgm2 = inertia.RequireDouble("Jx_kgm2");
+  ac.jy_kgm2 = inertia.RequireDouble("Jy_kgm2");
+  ac.jz_kgm2 = inertia.RequireDouble("Jz_kgm2");
   ac.jxz_kgm2 = inertia.RequireDouble("Jxz_kgm2");
   inertia.CheckNoUnknownKeys();
-  if (ac.jx_kgm2 * ac.jz_kgm2 - ac.jxz_kgm2 * ac.jxz_kgm2 <= 0.0) {
-    inertia.Fail("Jxz_kgm2", "inertia matrix is not positive definite (Jx Jz - Jxz^2 <= 0)");
-  }
 
   const ConfigNode geometry = node.Child("geometry");
   geometry.CheckOnlyKeys({"S_m2", "b_m", "cbar_m"});
-  ac.wing_area_m2 = geometry.RequirePositive("S_m2");
-  ac.span_m = geometry.RequirePositive("b_m");
-  ac.chord_m = geometry.RequirePositive("cbar_m");
+  ac.wing_area_m2 = geometry.RequireDouble("S_m2");
+  ac.span_m = geometry.RequireDouble("b_m");
+  ac.chord_m = geometry.RequireDouble("cbar_m");
   geometry.CheckNoUnknownKeys();
 
   const ConfigNode prop = node.Child("propulsion");
@@ -54,18 +88,17 @@ Aircraft ParseAircraft(const ConfigNode& node) {
   prop.ReadChoice("model", &model, {"linear", "aerosonde"});
   ac.propulsion = model == "linear" ? PropulsionModel::kLinear : PropulsionModel::kAerosonde;
   if (ac.propulsion == PropulsionModel::kLinear) {
-    ac.params[kTp] = prop.RequirePositive("T_p_N");
+    ac.params[kTp] = prop.RequireDouble("T_p_N");
   } else {
-    prop.ReadPositive("T_p_N", &ac.params[kTp]);
-    ac.prop_area_m2 = prop.RequirePositive("S_prop_m2");
-    ac.k_motor_m_s = prop.RequirePositive("k_motor_m_s");
-    ac.c_prop = prop.RequirePositive("C_prop");
+    prop.Read("T_p_N", &ac.params[kTp]);
+    ac.prop_area_m2 = prop.RequireDouble("S_prop_m2");
+    ac.k_motor_m_s = prop.RequireDouble("k_motor_m_s");
+    ac.c_prop = prop.RequireDouble("C_prop");
   }
   prop.CheckNoUnknownKeys();
 
   if (auto limits = node.OptionalChild("limits")) {
     limits->ReadAngleDeg("elevon_max_deg", &ac.elevon_max_rad);
-    if (!(ac.elevon_max_rad > 0.0)) limits->Fail("elevon_max_deg", "must be > 0");
     limits->CheckNoUnknownKeys();
   }
 
@@ -94,7 +127,14 @@ Aircraft ParseAircraft(const ConfigNode& node) {
   coef.CheckNoUnknownKeys();
   aero.CheckNoUnknownKeys();
   node.CheckNoUnknownKeys();
+  if (const std::optional<OptionProblem> problem = AircraftProblem(ac))
+    node.FailAtPath(problem->key, problem->what);
   return ac;
+}
+
+void ValidateAircraft(const Aircraft& aircraft, const std::string& context) {
+  if (const std::optional<OptionProblem> problem = AircraftProblem(aircraft))
+    throw InputError(context + ": " + problem->Describe());
 }
 
 Aircraft LoadAircraft(const std::filesystem::path& path) {

@@ -7,9 +7,11 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "core/aircraft/parameters.h"
+#include "core/config/option_problem.h"
 #include "core/math/types.h"
 
 namespace aerosens {
@@ -56,5 +58,13 @@ void SaveAircraft(const Aircraft& aircraft, const std::filesystem::path& path,
 class ConfigNode;
 // Reads an aircraft from an already-open mapping (used by LoadAircraft and by inline configs).
 Aircraft ParseAircraft(const ConfigNode& node);
+
+// The aircraft's ranges, named by their key in the aircraft file ("inertia.Jx_kgm2"): mass,
+// inertia (positive definite), geometry, propulsion and the elevon limit > 0, the coefficients of
+// its model form finite. ParseAircraft reports the first problem at the key's line; ValidateAircraft
+// throws "<context>: <key>: <what>" for an aircraft changed in code (the simulator and the
+// estimators check the aircraft they are given, e.g. after a sweep's mass or inertia factor).
+std::optional<OptionProblem> AircraftProblem(const Aircraft& aircraft);
+void ValidateAircraft(const Aircraft& aircraft, const std::string& context);
 
 }  // namespace aerosens

@@ -519,6 +519,7 @@ Estimates RunEstimators(const FlightLog& log, const Aircraft& estimator_aircraft
 void RunEstimatorsInto(const FlightLog& log, const Aircraft& estimator_aircraft,
                        const EstimatorOptions& options, Estimates* out) {
   ValidateEstimatorOptions(options, "estimator options");
+  ValidateAircraft(estimator_aircraft, "estimator aircraft");
   RunEkf(log, estimator_aircraft, options.ekf, &out->ekf, &out->ekf_diagnostics);
   RunAmaeInto(out->ekf, options.amae, &out->ekf_amae);
   RunDirectInto(log, estimator_aircraft, options.direct, &out->direct);

@@ -154,6 +154,7 @@ void SimulateInto(const Scenario& scenario, std::uint64_t seed, FlightLog* log_o
   const SimOptions& sim = scenario.sim;
   const std::string context = "scenario '" + scenario.name + "'";
   ValidateSimOptions(sim, context + " sim");
+  ValidateAircraft(scenario.truth_aircraft, context + " aircraft");
   const std::int64_t num_steps = std::llround(sim.duration_s / sim.dt_s);
   const double dt = sim.dt_s;
   const IntegrationPlan plan =

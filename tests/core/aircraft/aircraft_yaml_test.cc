@@ -2,14 +2,48 @@
 // and an angle limit given in whole degrees is written back as the same whole number.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "core/aircraft/aircraft.h"
+#include "core/common/error.h"
 #include "core/config/config_node.h"
 
 namespace aerosens {
 namespace {
+
+// One owner of the aircraft's ranges: the parser reports a value out of range at its key's line,
+// an aircraft changed in code (a sweep's mass or inertia factor) gets the same key from
+// ValidateAircraft.
+TEST(AircraftYaml, OneValidatorForFileAndCode) {
+  const Aircraft ac =
+      LoadAircraft(std::string(AEROSENS_SOURCE_DIR) + "/configs/aircraft/study_flying_wing.yaml");
+  EXPECT_NO_THROW(ValidateAircraft(ac, "study wing"));
+  std::string text = AircraftToYaml(ac, "");
+  const std::size_t at = text.find("  Jy_kgm2: ");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, text.find('\n', at) - at, "  Jy_kgm2: -0.1");
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+  try {
+    ParseAircraft(ConfigNode::LoadString(text, "a.yaml"));
+    ADD_FAILURE() << "a negative inertia accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "a.yaml:" + std::to_string(line) + ": key 'inertia.Jy_kgm2': value -0.1 must be > 0");
+  }
+  Aircraft heavy = ac;
+  heavy.mass_kg = -1.0;
+  try {
+    ValidateAircraft(heavy, "in code");
+    ADD_FAILURE() << "a negative mass accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "in code: mass_kg: value -1 must be > 0");
+  }
+  Aircraft skew = ac;
+  skew.jxz_kgm2 = 10.0;
+  EXPECT_THROW(ValidateAircraft(skew, "in code"), InputError);
+}
 
 TEST(AircraftYaml, RoundTripIsExactAndKeepsWholeDegrees) {
   const Aircraft ac =
