@@ -26,7 +26,6 @@ void Aircraft::Set(std::string_view name, double value) {
 }
 
 std::optional<OptionProblem> AircraftProblem(const Aircraft& ac) {
-  const auto value = [](double v) { return "value " + FormatDouble(v); };
   const bool aerosonde = ac.propulsion == PropulsionModel::kAerosonde;
   for (const auto& [key, v] : {std::pair<const char*, double>{"mass_kg", ac.mass_kg},
                                {"inertia.Jx_kgm2", ac.jx_kgm2},
@@ -40,11 +39,11 @@ std::optional<OptionProblem> AircraftProblem(const Aircraft& ac) {
                                {"propulsion.k_motor_m_s", aerosonde ? ac.k_motor_m_s : 1.0},
                                {"propulsion.C_prop", aerosonde ? ac.c_prop : 1.0},
                                {"limits.elevon_max_deg", ac.elevon_max_rad}}) {
-    if (!(v > 0.0 && std::isfinite(v))) return OptionProblem{key, value(v) + " must be > 0"};
+    if (auto problem = PositiveProblem(key, v)) return problem;
   }
   // The aerosonde model does not use T_p; a value given for estimators that do must still be > 0.
   if (aerosonde && !(ac.params[kTp] >= 0.0 && std::isfinite(ac.params[kTp])))
-    return OptionProblem{"propulsion.T_p_N", value(ac.params[kTp]) + " must be > 0"};
+    return OptionProblem{"propulsion.T_p_N", ValueText(ac.params[kTp]) + " must be > 0"};
   if (!std::isfinite(ac.jxz_kgm2) || ac.jx_kgm2 * ac.jz_kgm2 - ac.jxz_kgm2 * ac.jxz_kgm2 <= 0.0) {
     return OptionProblem{"inertia.Jxz_kgm2",
                          "inertia matrix is not positive definite (Jx Jz - Jxz^2 <= 0)"};

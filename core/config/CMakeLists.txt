@@ -1,1 +1,1 @@
-target_sources(aerosens_core PRIVATE config_node.cc)
+target_sources(aerosens_core PRIVATE config_node.cc option_problem.cc)

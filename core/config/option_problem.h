@@ -4,7 +4,9 @@
 // options in code gets the same key and text from the struct's Validate function.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace aerosens {
 
@@ -17,5 +19,13 @@ struct OptionProblem {
   // "key: what", the text a validator's InputError gives after its context.
   std::string Describe() const { return key + ": " + what; }
 };
+
+// The checks every validator makes, with one wording: "value V must be > 0" (positive and finite)
+// and "value V must be >= 0" (non-negative and finite) at `key`; nothing when the value is fine, and
+// then nothing is allocated (validators run once per simulation or estimator run).
+std::optional<OptionProblem> PositiveProblem(std::string_view key, double v);
+std::optional<OptionProblem> NonNegativeProblem(std::string_view key, double v);
+// "value V", V written as the config would write it (FormatDouble), for other range messages.
+std::string ValueText(double v);
 
 }  // namespace aerosens

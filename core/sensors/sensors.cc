@@ -100,14 +100,6 @@ VaneOptions ParseVanes(const ConfigNode& node) {
 }  // namespace
 
 std::optional<OptionProblem> SensorOptionsProblem(const SensorOptions& o) {
-  const auto value = [](double v) { return "value " + FormatDouble(v); };
-  const auto check = [&](const char* key, double v, bool positive) -> std::optional<OptionProblem> {
-    if (positive && !(v > 0.0 && std::isfinite(v)))
-      return OptionProblem{key, value(v) + " must be > 0"};
-    if (!positive && !(v >= 0.0 && std::isfinite(v)))
-      return OptionProblem{key, value(v) + " must be >= 0"};
-    return std::nullopt;
-  };
   const double deg = kRadToDeg;
   for (const auto& [key, v, positive] :
        {std::tuple<const char*, double, bool>{"ins.rate_hz", o.ins.rate_hz, true},
@@ -127,16 +119,17 @@ std::optional<OptionProblem> SensorOptionsProblem(const SensorOptions& o) {
         {"vanes.rate_hz", o.vanes.rate_hz, true},
         {"vanes.noise_deg", o.vanes.noise_rad * deg, false},
         {"vanes.scale_factor", o.vanes.scale_factor, true}}) {
-    if (auto problem = check(key, v, positive)) return problem;
+    if (auto problem = positive ? PositiveProblem(key, v) : NonNegativeProblem(key, v))
+      return problem;
   }
   if (!(o.gnss.dropout_probability >= 0.0 && o.gnss.dropout_probability < 1.0)) {
-    return OptionProblem{
-        "gnss.dropout_probability",
-        value(o.gnss.dropout_probability) + " must be in [0, 1) (1 would drop every GNSS sample)"};
+    return OptionProblem{"gnss.dropout_probability",
+                         ValueText(o.gnss.dropout_probability) +
+                             " must be in [0, 1) (1 would drop every GNSS sample)"};
   }
   if (o.gnss.timestamp_jitter_s >= 1.0 / o.gnss.rate_hz) {
     return OptionProblem{"gnss.timestamp_jitter_s",
-                         value(o.gnss.timestamp_jitter_s) +
+                         ValueText(o.gnss.timestamp_jitter_s) +
                              " s must be smaller than the GNSS period 1 / rate_hz = " +
                              FormatDouble(1.0 / o.gnss.rate_hz) + " s"};
   }

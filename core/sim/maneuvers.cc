@@ -114,36 +114,32 @@ std::optional<OptionProblem> ManeuverProblem(const Maneuver& m) {
   const auto amplitude_problem = [](ManeuverChannel c, double a) -> std::optional<OptionProblem> {
     if (c == ManeuverChannel::kThrottle) {
       if (!(std::isfinite(a) && std::abs(a) <= kMaxThrottleAmplitude))
-        return OptionProblem{"amplitude", "value " + FormatDouble(a) + " must be in [-1, 1]"};
+        return OptionProblem{"amplitude", ValueText(a) + " must be in [-1, 1]"};
     } else if (!(std::isfinite(a) && std::abs(a) <= kMaxSurfaceAmplitudeRad)) {
       return OptionProblem{"amplitude_deg", "must be within +-30 deg"};
     }
     return std::nullopt;
-  };
-  const auto positive = [](const char* key, double v) -> std::optional<OptionProblem> {
-    if (v > 0.0 && std::isfinite(v)) return std::nullopt;
-    return OptionProblem{key, "value " + FormatDouble(v) + " must be > 0"};
   };
   if (!(m.start_s >= 0.0) || !std::isfinite(m.start_s))
     return OptionProblem{"start_s", "must be >= 0"};
   switch (m.type) {
     case ManeuverType::kDoublet:
     case ManeuverType::k3211:
-      if (auto p = positive("pulse_width_s", m.pulse_width_s)) return p;
+      if (auto p = PositiveProblem("pulse_width_s", m.pulse_width_s)) return p;
       return amplitude_problem(m.channel, m.amplitude);
     case ManeuverType::kSweep:
       for (const auto& [key, v] : {std::pair<const char*, double>{"duration_s", m.duration_s},
                                    {"f_start_hz", m.f_start_hz},
                                    {"f_end_hz", m.f_end_hz}}) {
-        if (auto p = positive(key, v)) return p;
+        if (auto p = PositiveProblem(key, v)) return p;
       }
       return amplitude_problem(m.channel, m.amplitude);
     case ManeuverType::kMultisine: {
-      if (auto p = positive("period_s", m.period_s)) return p;
+      if (auto p = PositiveProblem("period_s", m.period_s)) return p;
       if (m.cycles < 1 || m.cycles > 1000) return OptionProblem{"cycles", "must be in [1, 1000]"};
       if (!(m.f_min_hz >= 0.0 && m.f_min_hz <= 1e6))
         return OptionProblem{"f_min_hz", "must be in [0, 1e6] Hz"};
-      if (auto p = positive("f_max_hz", m.f_max_hz)) return p;
+      if (auto p = PositiveProblem("f_max_hz", m.f_max_hz)) return p;
       if (m.channels.empty())
         return OptionProblem{"channels", "a multisine needs at least one channel"};
       std::set<ManeuverChannel> seen;
@@ -172,7 +168,7 @@ std::optional<OptionProblem> ManeuverProblem(const Maneuver& m) {
         return OptionProblem{"rate_deg_s", "must be > 0"};
       return std::nullopt;
     case ManeuverType::kOrbit:
-      if (auto p = positive("duration_s", m.duration_s)) return p;
+      if (auto p = PositiveProblem("duration_s", m.duration_s)) return p;
       if (m.turn_rate_rad_s == 0.0 || !std::isfinite(m.turn_rate_rad_s))
         return OptionProblem{"rate_deg_s", "must be non-zero (+ turns right, - left)"};
       return std::nullopt;

@@ -41,26 +41,23 @@ namespace {
 
 // Every range of the sim options, named by its scenario key.
 std::optional<OptionProblem> SimOptionsProblem(const SimOptions& o) {
-  const auto value = [](double v) { return "value " + FormatDouble(v); };
-  if (!(o.duration_s > 0.0) || !std::isfinite(o.duration_s))
-    return OptionProblem{"sim.duration_s", value(o.duration_s) + " must be > 0"};
+  if (auto problem = PositiveProblem("sim.duration_s", o.duration_s)) return problem;
   if (!(o.dt_s >= 1e-6 && o.dt_s <= kMaxDtS))
-    return OptionProblem{"sim.dt_s", value(o.dt_s) + " must be in [1e-6, 0.02] s"};
+    return OptionProblem{"sim.dt_s", ValueText(o.dt_s) + " must be in [1e-6, 0.02] s"};
   if (o.duration_s / o.dt_s > 1e9) {
-    return OptionProblem{"sim.duration_s", value(o.duration_s) +
+    return OptionProblem{"sim.duration_s", ValueText(o.duration_s) +
                                                " gives more than 1e9 integration steps "
                                                "(duration_s / dt_s)"};
   }
-  if (!(o.airspeed_m_s > 0.0) || !std::isfinite(o.airspeed_m_s))
-    return OptionProblem{"sim.airspeed_m_s", value(o.airspeed_m_s) + " must be > 0"};
+  if (auto problem = PositiveProblem("sim.airspeed_m_s", o.airspeed_m_s)) return problem;
   if (!(o.altitude_m >= 1.0 && o.altitude_m <= 10999.0))
-    return OptionProblem{"sim.altitude_m", value(o.altitude_m) + " must be in [1, 10999] m"};
+    return OptionProblem{"sim.altitude_m", ValueText(o.altitude_m) + " must be in [1, 10999] m"};
   if (!std::isfinite(o.heading_rad)) return OptionProblem{"sim.heading_deg", "must be finite"};
   if (!(o.metrics_start_s >= 0.0 && o.metrics_start_s <= 1e9))
     return OptionProblem{"sim.metrics_start_s",
-                         value(o.metrics_start_s) + " must be in [0, 1e9] s"};
+                         ValueText(o.metrics_start_s) + " must be in [0, 1e9] s"};
   if (o.metrics_start_s >= o.duration_s) {
-    return OptionProblem{"sim.metrics_start_s", value(o.metrics_start_s) +
+    return OptionProblem{"sim.metrics_start_s", ValueText(o.metrics_start_s) +
                                                     " must be less than duration_s (" +
                                                     FormatDouble(o.duration_s) + " s)"};
   }

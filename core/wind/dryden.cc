@@ -220,9 +220,7 @@ double DrydenTurbulence::Sigma(int axis) const {
 }
 
 std::optional<OptionProblem> DrydenOptionsProblem(const DrydenOptions& o) {
-  const auto value = [](double v) { return "value " + FormatDouble(v); };
-  if (!(o.w20_m_s >= 0.0) || !std::isfinite(o.w20_m_s))
-    return OptionProblem{"w20_m_s", value(o.w20_m_s) + " must be >= 0"};
+  if (auto problem = NonNegativeProblem("w20_m_s", o.w20_m_s)) return problem;
   for (const auto& [key, v, positive] :
        {std::tuple<const char*, const std::optional<double>*, bool>{"sigma_u_m_s", &o.sigma_u_m_s,
                                                                     false},
@@ -232,11 +230,8 @@ std::optional<OptionProblem> DrydenOptionsProblem(const DrydenOptions& o) {
         {"length_v_m", &o.length_v_m, true},
         {"length_w_m", &o.length_w_m, true}}) {
     if (!v->has_value()) continue;
-    const double x = **v;
-    if (positive && !(x > 0.0 && std::isfinite(x)))
-      return OptionProblem{key, value(x) + " must be > 0"};
-    if (!positive && !(x >= 0.0 && std::isfinite(x)))
-      return OptionProblem{key, value(x) + " must be >= 0"};
+    if (auto problem = positive ? PositiveProblem(key, **v) : NonNegativeProblem(key, **v))
+      return problem;
   }
   return std::nullopt;
 }

@@ -112,10 +112,7 @@ std::optional<OptionProblem> WindProfileProblem(const WindProfileOptions& o) {
         return OptionProblem{"t_end_s", "the ramp needs t_end_s > t_start_s"};
       break;
     case WindProfileType::kAbrupt:
-      if (!(o.abrupt_steepness_1_s > 0.0) || !std::isfinite(o.abrupt_steepness_1_s))
-        return OptionProblem{"steepness_1_s",
-                             "value " + FormatDouble(o.abrupt_steepness_1_s) + " must be > 0"};
-      break;
+      return PositiveProblem("steepness_1_s", o.abrupt_steepness_1_s);
     case WindProfileType::kTable:
       if (o.table.empty()) return OptionProblem{"points", "a wind table needs at least one point"};
       for (std::size_t i = 1; i < o.table.size(); ++i) {
