@@ -8,12 +8,15 @@
 #include <string>
 
 #include "core/common/allocator_tuning.h"
+#include "core/estimation/covariance_kernels.h"
 
 int main(int argc, char** argv) {
   const char* keep_default = std::getenv("AEROSENS_BENCH_DEFAULT_MALLOC");
   const bool tune = keep_default == nullptr || std::string(keep_default) != "1";
   if (tune) aerosens::TuneAllocatorForRepeatedRuns();
   benchmark::AddCustomContext("allocator_tuning", tune ? "on" : "off (glibc defaults)");
+  benchmark::AddCustomContext("covariance_isa",
+                              aerosens::covariance::IsaName(aerosens::covariance::ActiveIsa()));
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   benchmark::RunSpecifiedBenchmarks();

@@ -9,6 +9,7 @@
 
 #include "bench/bench_data.h"
 #include "core/estimation/amae.h"
+#include "core/estimation/covariance_kernels.h"
 #include "core/estimation/direct.h"
 #include "core/estimation/ekf.h"
 #include "core/estimation/run_estimators.h"
@@ -25,7 +26,11 @@ constexpr std::size_t kRestoreInterval = 100;
 template <int K = 0>
 class StepCursor {
  public:
-  explicit StepCursor(const PreparedFlight& p) : p_(p), ekf_(Warm(p)) {}
+  // `isa`: the covariance kernels' build (default: the process's, covariance::ActiveIsa()).
+  explicit StepCursor(const PreparedFlight& p, covariance::Isa isa = covariance::ActiveIsa())
+      : p_(p), isa_(isa), ekf_(Warm(p)) {
+    ekf_.UseIsa(isa_);
+  }
   EkfT<K>* ekf() { return &ekf_; }
   const EkfStepInput& input() const { return p_.steps[k_]; }
   // Next step; at the end of the log (or after `restore_every` steps when given) restart.
@@ -36,6 +41,7 @@ class StepCursor {
   }
   void Restart() {
     ekf_ = Warm(p_);
+    ekf_.UseIsa(isa_);
     k_ = kWarmupSteps + 1;
     since_restore_ = 0;
   }
@@ -50,6 +56,7 @@ class StepCursor {
     }
   }
   const PreparedFlight& p_;
+  covariance::Isa isa_;
   EkfT<K> ekf_;
   std::size_t k_ = kWarmupSteps + 1;
   std::size_t since_restore_ = 0;
@@ -86,8 +93,9 @@ void BM_EkfUpdateGnss(benchmark::State& state) { TimeUpdates(state, true); }
 BENCHMARK(BM_EkfUpdateGnss);
 
 // Predict + update in the log's own sequence: GNSS rows on every tenth step (10 Hz of 100 Hz).
-void BM_EkfFullStep(benchmark::State& state) {
-  StepCursor<> c(Prepared());
+void TimeFullSteps(benchmark::State& state, covariance::Isa isa) {
+  StepCursor<> c(Prepared(), isa);
+  state.SetLabel(covariance::IsaName(isa));
   for (auto _ : state) {
     if (!EkfFullStep(c.input(), c.ekf())) {
       state.SkipWithError("the filter diverged");
@@ -97,7 +105,16 @@ void BM_EkfFullStep(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
+
+// With the process's build of the covariance kernels (avx2 where the processor has it).
+void BM_EkfFullStep(benchmark::State& state) { TimeFullSteps(state, covariance::ActiveIsa()); }
 BENCHMARK(BM_EkfFullStep);
+
+// With the generic build, in the same run: what the avx2 build buys.
+void BM_EkfFullStepGeneric(benchmark::State& state) {
+  TimeFullSteps(state, covariance::Isa::kGeneric);
+}
+BENCHMARK(BM_EkfFullStepGeneric);
 
 // The same with the offsets filter's two offset states (CL0, CD0): 14 states instead of 12.
 void BM_EkfOffsetsFullStep(benchmark::State& state) {

@@ -2,6 +2,7 @@
 target_sources(aerosens_core PRIVATE
   estimator_options.cc
   ekf_model.cc
+  covariance_kernels.cc
   ekf.cc
   amae.cc
   direct.cc

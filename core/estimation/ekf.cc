@@ -117,8 +117,20 @@ EkfT<K>::EkfT(const EkfModelConstants& constants, const EkfOptions& options,
       r_rates_(options.sigma_rate_rad_s.cwiseProduct(options.sigma_rate_rad_s)),
       r_attitude_(options.sigma_attitude_rad.cwiseProduct(options.sigma_attitude_rad)),
       r_accel_(options.sigma_accel_m_s2.cwiseProduct(options.sigma_accel_m_s2)),
-      r_airspeed_(options.sigma_airspeed_m_s * options.sigma_airspeed_m_s) {
+      r_airspeed_(options.sigma_airspeed_m_s * options.sigma_airspeed_m_s),
+      isa_(covariance::ActiveIsa()),
+      kernels_(&covariance::KernelsOf<kSize>(isa_)) {
   step_nis_.fill(kNaN);
+}
+
+template <int K>
+void EkfT<K>::UseIsa(covariance::Isa isa) {
+  if (!covariance::IsaSupported(isa)) {
+    throw std::invalid_argument(std::string("EkfT::UseIsa: this processor cannot run the ") +
+                                covariance::IsaName(isa) + " build");
+  }
+  isa_ = isa;
+  kernels_ = &covariance::KernelsOf<kSize>(isa);
 }
 
 template <int K>
@@ -171,18 +183,28 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
     //   are unchanged.
     DynamicMatrix f9 = h * a;
     f9.diagonal().array() += 1.0;
+    typename EkfModelT<K>::OffsetColumns hb;
+    if constexpr (K > 0) hb = h * b;
     Eigen::Matrix<double, kSize, kD> t;
     for (int i = 0; i < kD; ++i) {
+      // Column i of T: the pattern's columns of P, then (force and moment rows) the offsets'.
       const DynamicRowPattern& row = kDynamicPattern[i];
-      t.col(i) = f9(i, row.cols[0]) * p_.col(row.cols[0]);
-      for (int m = 1; m < row.n; ++m) t.col(i) += f9(i, row.cols[m]) * p_.col(row.cols[m]);
-    }
-    typename EkfModelT<K>::OffsetColumns hb;
-    if constexpr (K > 0) {
-      hb = h * b;
-      for (int i = State::kU; i <= State::kR; ++i) {
-        for (int o = 0; o < K; ++o) t.col(i) += hb(i, o) * p_.col(State::kOffset + o);
+      std::array<int, kD + K> cols;
+      std::array<double, kD + K> weights;
+      int n = 0;
+      for (int m = 0; m < row.n; ++m, ++n) {
+        cols[n] = row.cols[m];
+        weights[n] = f9(i, row.cols[m]);
       }
+      if constexpr (K > 0) {
+        if (i <= State::kR) {
+          for (int o = 0; o < K; ++o, ++n) {
+            cols[n] = State::kOffset + o;
+            weights[n] = hb(i, o);
+          }
+        }
+      }
+      kernels_->combine_columns(t.col(i).data(), p_.data(), cols.data(), weights.data(), n);
     }
     const DynamicMatrix t_dynamic_transposed = t.template topRows<kD>().transpose();
     Eigen::Matrix<double, kD, K> t_offsets_transposed;
@@ -270,7 +292,7 @@ double EkfT<K>::FuseRow(const StateVec& a, double s, double y) {
   const StateVec b = a * inv_sqrt_s;
   const double nu = y * inv_sqrt_s;
   x_ += b * nu;
-  p_.noalias() -= b * b.transpose();
+  kernels_->subtract_outer(p_.data(), b.data());
   return nu * nu;
 }
 
@@ -278,8 +300,8 @@ template <int K>
 template <int N>
 double EkfT<K>::ScalarUpdate(const std::array<int, N>& idx, const Eigen::Matrix<double, N, 1>& h,
                              double y, double r) {
-  StateVec a = p_.col(idx[0]) * h(0);
-  for (int k = 1; k < N; ++k) a += p_.col(idx[k]) * h(k);
+  StateVec a;
+  kernels_->combine_columns(a.data(), p_.data(), idx.data(), h.data(), N);
   double hph = 0.0;
   for (int k = 0; k < N; ++k) hph += h(k) * a(idx[k]);
   return FuseRow(a, hph + r, y);
@@ -290,7 +312,7 @@ void EkfT<K>::FuseIdentityRows(EkfSensor sensor, int first, const Vec3d& z, cons
                                bool wrap_first) {
   // Row j has h = e_i (i = first + j): P h^T is column i of P and h P h^T its diagonal element.
   // The rows are fused one after the other, but P is written once: the column that row j sees,
-  // P e_i after the rows before it, is a_j = P e_i - sum_{k<j} b_k b_k(i), and SubtractRows applies
+  // P e_i after the rows before it, is a_j = P e_i - sum_{k<j} b_k b_k(i), and the subtract_outers kernel applies
   // P -= b_0 b_0^T, b_1 b_1^T, ... element by element in the same order, so the result is
   // bit-identical to updating P after every row (one pass over P instead of three).
   Eigen::Matrix<double, kSize, 3> b;
@@ -307,7 +329,7 @@ void EkfT<K>::FuseIdentityRows(EkfSensor sensor, int first, const Vec3d& z, cons
     for (int k = 0; k < m; ++k) a -= b.col(k) * b(i, k);
     const double s = a(i) + r(j);
     if (!(s > 0.0) || !std::isfinite(s) || !std::isfinite(y)) {
-      SubtractRows(b, m);
+      kernels_->subtract_outers(p_.data(), b.data(), m);
       Diverge("non-positive or non-finite innovation variance");
       return;
     }
@@ -319,28 +341,7 @@ void EkfT<K>::FuseIdentityRows(EkfSensor sensor, int first, const Vec3d& z, cons
     AddNis(sensor, nu * nu);
     ++m;
   }
-  SubtractRows(b, m);
-}
-
-template <int K>
-void EkfT<K>::SubtractRows(const Eigen::Matrix<double, kSize, 3>& b, int m) {
-  switch (m) {
-    case 1:
-      for (int c = 0; c < kSize; ++c) p_.col(c) -= b.col(0) * b(c, 0);
-      break;
-    case 2:
-      for (int c = 0; c < kSize; ++c) {
-        p_.col(c) = (p_.col(c) - b.col(0) * b(c, 0)) - b.col(1) * b(c, 1);
-      }
-      break;
-    case 3:
-      for (int c = 0; c < kSize; ++c) {
-        p_.col(c) = ((p_.col(c) - b.col(0) * b(c, 0)) - b.col(1) * b(c, 1)) - b.col(2) * b(c, 2);
-      }
-      break;
-    default:
-      break;
-  }
+  kernels_->subtract_outers(p_.data(), b.data(), m);
 }
 
 template <int K>

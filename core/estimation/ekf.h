@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/estimation/covariance_kernels.h"
 #include "core/estimation/ekf_model.h"
 #include "core/estimation/estimator_options.h"
 
@@ -63,6 +64,11 @@ class EkfT {
   // Replaces P by (p + p^T) / 2 (to restart from a saved filter; checked by the next EndStep). The
   // filter relies on P being exactly symmetric.
   void SetCovariance(const StateMat& p) { p_ = 0.5 * (p + p.transpose()); }
+
+  // Runs the covariance kernels of `isa` from now on (constructed with covariance::ActiveIsa());
+  // std::invalid_argument when the processor cannot run it. Either build gives the same numbers.
+  void UseIsa(covariance::Isa isa);
+  covariance::Isa isa() const { return isa_; }
 
   void Predict(double dt_s, const Controls<double>& u);
   void BeginUpdate(const Controls<double>& u);
@@ -106,8 +112,6 @@ class EkfT {
   // first innovation wrapped to (-pi, pi] when wrap_first), with their NIS and skipped rows.
   void FuseIdentityRows(EkfSensor sensor, int first, const Vec3d& z, const Vec3d& r,
                         bool wrap_first);
-  // P -= b_0 b_0^T, then b_1 b_1^T, ... for the first m columns of b, in one pass over P.
-  void SubtractRows(const Eigen::Matrix<double, kSize, 3>& b, int m);
   // The update of x and P by one row with a = P h^T, innovation variance s = h a + r and innovation
   // y; returns y^2 / s, or NaN after declaring divergence when s is not positive or y not finite.
   double FuseRow(const StateVec& a, double s, double y);
@@ -126,6 +130,9 @@ class EkfT {
   StateVec p0_sigma_;                              // initial 1-sigma per state
   Vec3d r_gnss_, r_rates_, r_attitude_, r_accel_;  // sigma^2
   double r_airspeed_ = 1.0;
+  // The covariance kernels of build isa_ (covariance::ActiveIsa() at construction, or UseIsa).
+  covariance::Isa isa_;
+  const covariance::Kernels<kSize>* kernels_;
 
   StateVec x_ = StateVec::Zero();
   StateMat p_ = StateMat::Identity();

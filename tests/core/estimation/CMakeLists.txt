@@ -3,6 +3,7 @@ aerosens_add_test(test_core_estimation SOURCES
   ekf_model_test.cc
   ekf_test.cc
   ekf_reformulation_test.cc
+  covariance_kernels_test.cc
   amae_test.cc
   direct_test.cc
   run_estimators_test.cc

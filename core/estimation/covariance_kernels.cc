@@ -1,0 +1,221 @@
+#include "core/estimation/covariance_kernels.h"
+
+#include <atomic>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace aerosens::covariance {
+namespace {
+
+// GCC vector extensions: a packet of 2 (SSE2) or 4 (AVX2) doubles. Arithmetic on them is the same
+// IEEE operation on every lane, so a kernel's result does not depend on the packet width.
+typedef double Packet2 __attribute__((vector_size(16)));
+typedef double Packet4 __attribute__((vector_size(32)));
+
+// The bodies are written once for a packet type V and inlined into the build's entry points below
+// (an inline default-target function may be inlined into an avx2 one). Packets never cross a call,
+// so no vector value is passed under either ABI. Loads and stores go through memcpy: the matrices
+// are only 8-byte aligned. Every loop inside a column has a compile-time trip count and is unrolled
+// (-O2 would keep the loop counter and branch, a third of a packet's instructions).
+template <typename V>
+constexpr int kLanes = static_cast<int>(sizeof(V) / sizeof(double));
+
+template <typename V, int N>
+[[gnu::always_inline]] inline void SubtractOuterBody(double* p, const double* b) {
+  for (int c = 0; c < N; ++c) {
+    const double bc = b[c];
+    double* col = p + c * N;
+    int r = 0;
+#pragma GCC unroll 16
+    for (; r + kLanes<V> <= N; r += kLanes<V>) {
+      V pv, bv;
+      std::memcpy(&pv, col + r, sizeof pv);
+      std::memcpy(&bv, b + r, sizeof bv);
+      pv -= bv * bc;
+      std::memcpy(col + r, &pv, sizeof pv);
+    }
+#pragma GCC unroll 16
+    for (; r < N; ++r) col[r] -= b[r] * bc;
+  }
+}
+
+template <typename V, int N, int M>
+[[gnu::always_inline]] inline void SubtractOutersBody(double* p, const double* b) {
+  for (int c = 0; c < N; ++c) {
+    double bc[M];
+#pragma GCC unroll 16
+    for (int k = 0; k < M; ++k) bc[k] = b[k * N + c];
+    double* col = p + c * N;
+    int r = 0;
+#pragma GCC unroll 16
+    for (; r + kLanes<V> <= N; r += kLanes<V>) {
+      V pv;
+      std::memcpy(&pv, col + r, sizeof pv);
+#pragma GCC unroll 16
+      for (int k = 0; k < M; ++k) {
+        V bv;
+        std::memcpy(&bv, b + k * N + r, sizeof bv);
+        pv -= bv * bc[k];
+      }
+      std::memcpy(col + r, &pv, sizeof pv);
+    }
+#pragma GCC unroll 16
+    for (; r < N; ++r) {
+      double e = col[r];
+#pragma GCC unroll 16
+      for (int k = 0; k < M; ++k) e -= b[k * N + r] * bc[k];
+      col[r] = e;
+    }
+  }
+}
+
+template <typename V, int N>
+[[gnu::always_inline]] inline void SubtractOutersDispatch(double* p, const double* b, int m) {
+  switch (m) {
+    case 1:
+      SubtractOutersBody<V, N, 1>(p, b);
+      break;
+    case 2:
+      SubtractOutersBody<V, N, 2>(p, b);
+      break;
+    case 3:
+      SubtractOutersBody<V, N, 3>(p, b);
+      break;
+    default:
+      break;
+  }
+}
+
+template <typename V, int N>
+[[gnu::always_inline]] inline void CombineColumnsBody(double* out, const double* p, const int* idx,
+                                                      const double* w, int count) {
+  constexpr int kPackets = N / kLanes<V>;
+  constexpr int kTail = kPackets * kLanes<V>;
+  V acc[kPackets > 0 ? kPackets : 1];
+  double tail[N - kTail > 0 ? N - kTail : 1];
+  {
+    const double* col = p + idx[0] * N;
+#pragma GCC unroll 16
+    for (int j = 0; j < kPackets; ++j) {
+      std::memcpy(&acc[j], col + j * kLanes<V>, sizeof(V));
+      acc[j] *= w[0];
+    }
+#pragma GCC unroll 16
+    for (int r = kTail; r < N; ++r) tail[r - kTail] = col[r] * w[0];
+  }
+  for (int k = 1; k < count; ++k) {
+    const double* col = p + idx[k] * N;
+    const double wk = w[k];
+#pragma GCC unroll 16
+    for (int j = 0; j < kPackets; ++j) {
+      V v;
+      std::memcpy(&v, col + j * kLanes<V>, sizeof v);
+      acc[j] += v * wk;
+    }
+#pragma GCC unroll 16
+    for (int r = kTail; r < N; ++r) tail[r - kTail] += col[r] * wk;
+  }
+#pragma GCC unroll 16
+  for (int j = 0; j < kPackets; ++j) std::memcpy(out + j * kLanes<V>, &acc[j], sizeof(V));
+#pragma GCC unroll 16
+  for (int r = kTail; r < N; ++r) out[r] = tail[r - kTail];
+}
+
+template <int N>
+void SubtractOuterGeneric(double* p, const double* b) {
+  SubtractOuterBody<Packet2, N>(p, b);
+}
+template <int N>
+void SubtractOutersGeneric(double* p, const double* b, int m) {
+  SubtractOutersDispatch<Packet2, N>(p, b, m);
+}
+template <int N>
+void CombineColumnsGeneric(double* out, const double* p, const int* idx, const double* w,
+                           int count) {
+  CombineColumnsBody<Packet2, N>(out, p, idx, w, count);
+}
+
+// target("avx2") enables AVX and AVX2 but not FMA, so no multiply and subtract is fused.
+template <int N>
+__attribute__((target("avx2"))) void SubtractOuterAvx2(double* p, const double* b) {
+  SubtractOuterBody<Packet4, N>(p, b);
+}
+template <int N>
+__attribute__((target("avx2"))) void SubtractOutersAvx2(double* p, const double* b, int m) {
+  SubtractOutersDispatch<Packet4, N>(p, b, m);
+}
+template <int N>
+__attribute__((target("avx2"))) void CombineColumnsAvx2(double* out, const double* p,
+                                                        const int* idx, const double* w,
+                                                        int count) {
+  CombineColumnsBody<Packet4, N>(out, p, idx, w, count);
+}
+
+constexpr int kUnset = -1;
+std::atomic<int> active_isa{kUnset};
+
+Isa IsaFromEnvironment() {
+  const char* value = std::getenv("AEROSENS_ISA");
+  if (value == nullptr || *value == '\0' || std::strcmp(value, "auto") == 0) {
+    return IsaSupported(Isa::kAvx2) ? Isa::kAvx2 : Isa::kGeneric;
+  }
+  if (std::strcmp(value, "generic") == 0) return Isa::kGeneric;
+  if (std::strcmp(value, "avx2") == 0) {
+    if (!IsaSupported(Isa::kAvx2)) {
+      throw std::runtime_error("AEROSENS_ISA=avx2, but this processor has no AVX2");
+    }
+    return Isa::kAvx2;
+  }
+  throw std::runtime_error(std::string("AEROSENS_ISA: unknown value '") + value +
+                           "' (expected auto, generic or avx2)");
+}
+
+}  // namespace
+
+const char* IsaName(Isa isa) { return isa == Isa::kAvx2 ? "avx2" : "generic"; }
+
+bool IsaSupported(Isa isa) {
+  if (isa == Isa::kGeneric) return true;
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+
+Isa ActiveIsa() {
+  int isa = active_isa.load(std::memory_order_acquire);
+  if (isa == kUnset) {
+    isa = static_cast<int>(IsaFromEnvironment());
+    int expected = kUnset;
+    if (!active_isa.compare_exchange_strong(expected, isa, std::memory_order_acq_rel)) {
+      isa = expected;
+    }
+  }
+  return static_cast<Isa>(isa);
+}
+
+void SetIsa(Isa isa) {
+  if (!IsaSupported(isa)) {
+    throw std::invalid_argument(std::string("covariance::SetIsa: this processor cannot run the ") +
+                                IsaName(isa) + " build");
+  }
+  active_isa.store(static_cast<int>(isa), std::memory_order_release);
+}
+
+template <int N>
+const Kernels<N>& KernelsOf(Isa isa) {
+  static const Kernels<N> kGeneric{&SubtractOuterGeneric<N>, &SubtractOutersGeneric<N>,
+                                   &CombineColumnsGeneric<N>};
+  static const Kernels<N> kAvx2{&SubtractOuterAvx2<N>, &SubtractOutersAvx2<N>,
+                                &CombineColumnsAvx2<N>};
+  return isa == Isa::kAvx2 ? kAvx2 : kGeneric;
+}
+
+template const Kernels<12>& KernelsOf<12>(Isa);
+template const Kernels<13>& KernelsOf<13>(Isa);
+template const Kernels<14>& KernelsOf<14>(Isa);
+template const Kernels<15>& KernelsOf<15>(Isa);
+template const Kernels<16>& KernelsOf<16>(Isa);
+template const Kernels<17>& KernelsOf<17>(Isa);
+
+}  // namespace aerosens::covariance
