@@ -123,6 +123,82 @@ template <typename V, int N>
   for (int r = kTail; r < N; ++r) out[r] = tail[r - kTail];
 }
 
+// out[r] for r < Packets * lanes + Tail of the heads of the kHeadStride-row columns of src.
+template <typename V, int Packets, int Tail>
+[[gnu::always_inline]] inline void CombineHeadsBody(double* out, const double* src, const int* idx,
+                                                    const double* w, int count) {
+  constexpr int kTail = Packets * kLanes<V>;
+  static_assert(kTail + Tail <= kHeadStride, "the head is longer than the column");
+  V acc[Packets];
+  double tail[Tail > 0 ? Tail : 1];
+  {
+    const double* col = src + idx[0] * kHeadStride;
+#pragma GCC unroll 16
+    for (int j = 0; j < Packets; ++j) {
+      std::memcpy(&acc[j], col + j * kLanes<V>, sizeof(V));
+      acc[j] *= w[0];
+    }
+#pragma GCC unroll 16
+    for (int r = 0; r < Tail; ++r) tail[r] = col[kTail + r] * w[0];
+  }
+  for (int k = 1; k < count; ++k) {
+    const double* col = src + idx[k] * kHeadStride;
+    const double wk = w[k];
+#pragma GCC unroll 16
+    for (int j = 0; j < Packets; ++j) {
+      V v;
+      std::memcpy(&v, col + j * kLanes<V>, sizeof v);
+      acc[j] += v * wk;
+    }
+#pragma GCC unroll 16
+    for (int r = 0; r < Tail; ++r) tail[r] += col[kTail + r] * wk;
+  }
+#pragma GCC unroll 16
+  for (int j = 0; j < Packets; ++j) std::memcpy(out + j * kLanes<V>, &acc[j], sizeof(V));
+#pragma GCC unroll 16
+  for (int r = 0; r < Tail; ++r) out[kTail + r] = tail[r];
+}
+
+// `rows` rounded up to whole packets while they fit in the column, the rest as a scalar tail.
+template <typename V>
+[[gnu::always_inline]] inline void CombineHeadsDispatch(double* out, const double* src, int rows,
+                                                        const int* idx, const double* w,
+                                                        int count) {
+  constexpr int kL = kLanes<V>;
+  constexpr int kWhole = kHeadStride / kL;  // packets that fit in a column
+  const int packets = (rows + kL - 1) / kL;
+  if (packets > kWhole) {
+    CombineHeadsBody<V, kWhole, kHeadStride - kWhole * kL>(out, src, idx, w, count);
+    return;
+  }
+  switch (packets) {
+    case 1:
+      CombineHeadsBody<V, 1, 0>(out, src, idx, w, count);
+      break;
+    case 2:
+      CombineHeadsBody<V, 2, 0>(out, src, idx, w, count);
+      break;
+    case 3:
+      if constexpr (kWhole >= 3) CombineHeadsBody<V, 3, 0>(out, src, idx, w, count);
+      break;
+    case 4:
+      if constexpr (kWhole >= 4) CombineHeadsBody<V, 4, 0>(out, src, idx, w, count);
+      break;
+    default:
+      break;
+  }
+}
+
+void CombineHeadsGeneric(double* out, const double* src, int rows, const int* idx, const double* w,
+                         int count) {
+  CombineHeadsDispatch<Packet2>(out, src, rows, idx, w, count);
+}
+
+__attribute__((target("avx2"))) void CombineHeadsAvx2(double* out, const double* src, int rows,
+                                                      const int* idx, const double* w, int count) {
+  CombineHeadsDispatch<Packet4>(out, src, rows, idx, w, count);
+}
+
 template <int N>
 void SubtractOuterGeneric(double* p, const double* b) {
   SubtractOuterBody<Packet2, N>(p, b);
@@ -205,9 +281,9 @@ void SetIsa(Isa isa) {
 template <int N>
 const Kernels<N>& KernelsOf(Isa isa) {
   static const Kernels<N> kGeneric{&SubtractOuterGeneric<N>, &SubtractOutersGeneric<N>,
-                                   &CombineColumnsGeneric<N>};
+                                   &CombineColumnsGeneric<N>, &CombineHeadsGeneric};
   static const Kernels<N> kAvx2{&SubtractOuterAvx2<N>, &SubtractOutersAvx2<N>,
-                                &CombineColumnsAvx2<N>};
+                                &CombineColumnsAvx2<N>, &CombineHeadsAvx2};
   return isa == Isa::kAvx2 ? kAvx2 : kGeneric;
 }
 

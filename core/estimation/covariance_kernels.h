@@ -42,7 +42,15 @@ struct Kernels {
   void (*subtract_outers)(double* p, const double* b, int m);
   // out = w_0 P[:, idx_0], then out += w_k P[:, idx_k] for k = 1 .. count - 1 (count >= 1).
   void (*combine_columns)(double* out, const double* p, const int* idx, const double* w, int count);
+  // The same for the heads of the columns of a matrix with kHeadStride rows (Predict's T[D, :]^T,
+  // D the 9 dynamic states): out[r] = w_0 src[idx_0 * 9 + r] + ... for r < R, where R is `rows`
+  // (1..9) rounded up to the build's packet width (at most 9). The rows beyond `rows` differ
+  // between builds only in how many are written; the caller must not rely on them.
+  void (*combine_heads)(double* out, const double* src, int rows, const int* idx, const double* w,
+                        int count);
 };
+
+inline constexpr int kHeadStride = 9;
 
 // The kernels of `isa` (which must be supported) for N = 12 .. 17.
 template <int N>

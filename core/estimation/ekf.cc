@@ -1,6 +1,7 @@
 #include "core/estimation/ekf.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -84,6 +85,29 @@ constexpr std::array<int, 6 + K> AccelColumns() {
   for (int i = 0; i < 6; ++i) idx[static_cast<std::size_t>(i)] = State::kU + i;
   for (int i = 0; i < K; ++i) idx[static_cast<std::size_t>(6 + i)] = State::kOffset + i;
   return idx;
+}
+
+// Whether the symmetric N x N matrix p (column-major) is positive definite: the unblocked
+// Cholesky factorisation of its lower triangle in a copy, which fails at the first pivot that is not
+// positive (or not a number). Written out because Eigen's LLT, run every pd_check_interval_steps,
+// cost several times the factorisation's 650 FLOPs.
+template <int N>
+bool CholeskySucceeds(const double* p) {
+  double l[N * N];  // L(i, k) at l[k * N + i]
+  std::memcpy(l, p, sizeof l);
+  for (int j = 0; j < N; ++j) {
+    double d = l[j * N + j];
+    for (int k = 0; k < j; ++k) d -= l[k * N + j] * l[k * N + j];
+    if (!(d > 0.0)) return false;
+    const double l_jj = std::sqrt(d);
+    l[j * N + j] = l_jj;
+    for (int i = j + 1; i < N; ++i) {
+      double e = l[j * N + i];
+      for (int k = 0; k < j; ++k) e -= l[k * N + i] * l[k * N + j];
+      l[j * N + i] = e / l_jj;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -185,42 +209,49 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
     f9.diagonal().array() += 1.0;
     typename EkfModelT<K>::OffsetColumns hb;
     if constexpr (K > 0) hb = h * b;
-    Eigen::Matrix<double, kSize, kD> t;
+    // Row i of F[D, :] as (column, weight) pairs: the pattern's columns of F9, then (force and
+    // moment rows) the offsets' columns of hB. Column i of T combines these columns of P; column i
+    // of P[D, D] the same columns of T[D, :]^T (the wind columns are never among them).
+    std::array<std::array<int, kD + K>, kD> cols;
+    std::array<std::array<double, kD + K>, kD> weights;
+    std::array<int, kD> terms;
     for (int i = 0; i < kD; ++i) {
-      // Column i of T: the pattern's columns of P, then (force and moment rows) the offsets'.
       const DynamicRowPattern& row = kDynamicPattern[i];
-      std::array<int, kD + K> cols;
-      std::array<double, kD + K> weights;
       int n = 0;
       for (int m = 0; m < row.n; ++m, ++n) {
-        cols[n] = row.cols[m];
-        weights[n] = f9(i, row.cols[m]);
+        cols[i][n] = row.cols[m];
+        weights[i][n] = f9(i, row.cols[m]);
       }
       if constexpr (K > 0) {
         if (i <= State::kR) {
           for (int o = 0; o < K; ++o, ++n) {
-            cols[n] = State::kOffset + o;
-            weights[n] = hb(i, o);
+            cols[i][n] = State::kOffset + o;
+            weights[i][n] = hb(i, o);
           }
         }
       }
-      kernels_->combine_columns(t.col(i).data(), p_.data(), cols.data(), weights.data(), n);
+      terms[i] = n;
     }
-    const DynamicMatrix t_dynamic_transposed = t.template topRows<kD>().transpose();
-    Eigen::Matrix<double, kD, K> t_offsets_transposed;
-    if constexpr (K > 0) t_offsets_transposed = t.template bottomRows<K>().transpose();
-    // P[D, D] is symmetric: column i is needed only down to row i. Columns are taken in pairs with
-    // the pair's fixed height (2, 4, 6, 8, 9 rows: 49 of the 81 elements), then the upper triangle
-    // is mirrored, so P stays exactly symmetric.
-    DynamicColumnHead<2>(0, f9, hb, t_dynamic_transposed, t_offsets_transposed);
-    DynamicColumnHead<2>(1, f9, hb, t_dynamic_transposed, t_offsets_transposed);
-    DynamicColumnHead<4>(2, f9, hb, t_dynamic_transposed, t_offsets_transposed);
-    DynamicColumnHead<4>(3, f9, hb, t_dynamic_transposed, t_offsets_transposed);
-    DynamicColumnHead<6>(4, f9, hb, t_dynamic_transposed, t_offsets_transposed);
-    DynamicColumnHead<6>(5, f9, hb, t_dynamic_transposed, t_offsets_transposed);
-    DynamicColumnHead<8>(6, f9, hb, t_dynamic_transposed, t_offsets_transposed);
-    DynamicColumnHead<8>(7, f9, hb, t_dynamic_transposed, t_offsets_transposed);
-    DynamicColumnHead<9>(8, f9, hb, t_dynamic_transposed, t_offsets_transposed);
+    Eigen::Matrix<double, kSize, kD> t;
+    for (int i = 0; i < kD; ++i) {
+      kernels_->combine_columns(t.col(i).data(), p_.data(), cols[i].data(), weights[i].data(),
+                                terms[i]);
+    }
+    // T^T laid out with P's column numbers: columns D from T[D, :], columns O from T[O, :] (the
+    // wind columns unused).
+    static_assert(covariance::kHeadStride == kD);
+    Eigen::Matrix<double, kD, kSize> t_transposed;
+    t_transposed.template leftCols<kD>() = t.template topRows<kD>().transpose();
+    if constexpr (K > 0) {
+      t_transposed.template rightCols<K>() = t.template bottomRows<K>().transpose();
+    }
+    // P[D, D] is symmetric: column i is needed only down to row i (45 of the 81 elements, and the
+    // few more that the kernel's packets round up to), then the upper triangle is mirrored, so P
+    // stays exactly symmetric.
+    for (int i = 0; i < kD; ++i) {
+      kernels_->combine_heads(p_.col(i).data(), t_transposed.data(), i + 1, cols[i].data(),
+                              weights[i].data(), terms[i]);
+    }
     for (int i = 0; i < kD; ++i) {
       for (int r = i + 1; r < kD; ++r) p_(r, i) = p_(i, r);
     }
@@ -231,14 +262,31 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
     if (options_.wind_couples_air_velocity) {
       // Wind noise n enters as dW = n, dV_b = -R^T n: Q += G Sigma G^T, G = [-R^T; 0; 0; I]
       // (the W-W block Sigma is already on the diagonal above).
+      // Written out: G Sigma G^T has the blocks R^T Sigma R (u-u), -R^T Sigma (u-W) and its
+      // transpose.
       const Mat3d r = trig.RotationNedFromBody();
-      const Vec3d sigma = h * q_density2_.template segment<3>(State::kWindN);
-      const Mat3d rt_sigma = r.transpose() * sigma.asDiagonal();
-      const Mat3d q_uu =
-          rt_sigma * r;  // symmetric up to rounding: add its upper triangle, mirrored
-      p_.template block<3, 3>(State::kU, State::kU) += Mat3d(q_uu.selfadjointView<Eigen::Upper>());
-      p_.template block<3, 3>(State::kU, State::kWindN) -= rt_sigma;
-      p_.template block<3, 3>(State::kWindN, State::kU) -= rt_sigma.transpose();
+      double rt_sigma[3][3];  // R^T Sigma
+#pragma GCC unroll 3
+      for (int i = 0; i < 3; ++i) {
+#pragma GCC unroll 3
+        for (int k = 0; k < 3; ++k) {
+          rt_sigma[i][k] = r(k, i) * (h * q_density2_(State::kWindN + k));
+          p_(State::kU + i, State::kWindN + k) -= rt_sigma[i][k];
+          p_(State::kWindN + k, State::kU + i) -= rt_sigma[i][k];
+        }
+      }
+      // R^T Sigma R is symmetric up to rounding: its upper triangle is added to both halves, so P
+      // stays exactly symmetric.
+#pragma GCC unroll 3
+      for (int i = 0; i < 3; ++i) {
+#pragma GCC unroll 3
+        for (int j = i; j < 3; ++j) {
+          const double q =
+              rt_sigma[i][0] * r(0, j) + rt_sigma[i][1] * r(1, j) + rt_sigma[i][2] * r(2, j);
+          p_(State::kU + i, State::kU + j) += q;
+          if (j != i) p_(State::kU + j, State::kU + i) += q;
+        }
+      }
     }
   }
 }
@@ -256,27 +304,6 @@ void EkfT<K>::AddNis(EkfSensor s, double nis) {
   const int i = static_cast<int>(s);
   step_nis_[i] = (step_rows_[i] == 0 ? 0.0 : step_nis_[i]) + nis;
   ++step_rows_[i];
-}
-
-template <int K>
-template <int Rows>
-void EkfT<K>::DynamicColumnHead(
-    int i, const DynamicMatrix& f9, const typename EkfModelT<K>::OffsetColumns& hb,
-    const DynamicMatrix& t_dynamic_transposed,
-    const Eigen::Matrix<double, State::kDynamic, K>& t_offsets_transposed) {
-  const DynamicRowPattern& row = kDynamicPattern[i];
-  Eigen::Matrix<double, Rows, 1> col =
-      f9(i, row.cols[0]) * t_dynamic_transposed.col(row.cols[0]).template head<Rows>();
-  for (int m = 1; m < row.n; ++m) {
-    col += f9(i, row.cols[m]) * t_dynamic_transposed.col(row.cols[m]).template head<Rows>();
-  }
-  if constexpr (K > 0) {
-    if (i <= State::kR) {
-      for (int o = 0; o < K; ++o)
-        col += hb(i, o) * t_offsets_transposed.col(o).template head<Rows>();
-    }
-  }
-  p_.template block<Rows, 1>(0, i) = col;
 }
 
 template <int K>
@@ -453,8 +480,7 @@ bool EkfT<K>::EndStep() {
       Diverge("non-finite covariance");
       return false;
     }
-    const Eigen::LLT<StateMat> llt(p_);
-    if (llt.info() != Eigen::Success) {
+    if (!CholeskySucceeds<kSize>(p_.data())) {
       Diverge("covariance lost positive definiteness (Cholesky failed)");
       return false;
     }

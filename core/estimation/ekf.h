@@ -115,12 +115,6 @@ class EkfT {
   // The update of x and P by one row with a = P h^T, innovation variance s = h a + r and innovation
   // y; returns y^2 / s, or NaN after declaring divergence when s is not positive or y not finite.
   double FuseRow(const StateVec& a, double s, double y);
-  // Rows 0..Rows-1 of column i of the dynamic block of F P F^T (Predict).
-  template <int Rows>
-  void DynamicColumnHead(int i, const DynamicMatrix& f9,
-                         const typename EkfModelT<K>::OffsetColumns& hb,
-                         const DynamicMatrix& t_dynamic_transposed,
-                         const Eigen::Matrix<double, State::kDynamic, K>& t_offsets_transposed);
   void AddNis(EkfSensor s, double nis);
   void Diverge(const char* what);
 

@@ -7,59 +7,6 @@
 #include <string>
 
 namespace aerosens {
-namespace {
-
-// [a]x, the cross-product matrix: [a]x b = a x b.
-Mat3d Skew(const Vec3d& a) {
-  Mat3d s;
-  s << 0.0, -a(2), a(1), a(2), 0.0, -a(0), -a(1), a(0), 0.0;
-  return s;
-}
-
-// Partial derivatives of the six coefficients of EvaluateCoefficients (aero_model.h) with respect
-// to y = [alpha, beta, V, p, q, r] (columns), rows [CL, CD, CC, Cl, Cm, Cn]. The controls enter the
-// coefficients additively, so they do not appear.
-Eigen::Matrix<double, 6, 6> CoefficientPartials(const Aircraft& ac,
-                                                const ModelParameters<double>& c,
-                                                const AirData<double>& air, const Vec3d& omega) {
-  enum { kA = 0, kB, kVel, kP, kQ, kR };
-  const double v = air.airspeed;
-  const double bv = ac.span_m / (2.0 * v);
-  const double cv = ac.chord_m / (2.0 * v);
-  const double p_hat = omega(0) * bv;
-  const double q_hat = omega(1) * cv;
-  const double r_hat = omega(2) * bv;
-  Eigen::Matrix<double, 6, 6> d = Eigen::Matrix<double, 6, 6>::Zero();
-  // CL = CL0 + CLalpha alpha + CLq q_hat + CLde delta_e
-  d(0, kA) = c[kCLalpha];
-  d(0, kQ) = c[kCLq] * cv;
-  d(0, kVel) = -c[kCLq] * q_hat / v;
-  // CD = CD0 + CDalpha alpha + CDalpha2 alpha^2 + CDde delta_e [+ CDbeta beta + CDbeta2 beta^2 +
-  // ...]
-  d(1, kA) = c[kCDalpha] + 2.0 * c[kCDalpha2] * air.alpha;
-  if (ac.form == ModelForm::kQuadratic) d(1, kB) = c[kCDbeta] + 2.0 * c[kCDbeta2] * air.beta;
-  // Lateral coefficients: X0 + Xbeta beta + Xp p_hat + Xr r_hat + Xda delta_a
-  const int lateral_rows[3] = {2, 3, 5};
-  const int lateral_params[3][3] = {
-      {kCYbeta, kCYp, kCYr}, {kClbeta, kClp, kClr}, {kCnbeta, kCnp, kCnr}};
-  for (int i = 0; i < 3; ++i) {
-    const int row = lateral_rows[i];
-    const double xp = c[lateral_params[i][1]];
-    const double xr = c[lateral_params[i][2]];
-    d(row, kB) = c[lateral_params[i][0]];
-    d(row, kP) = xp * bv;
-    d(row, kR) = xr * bv;
-    d(row, kVel) = -(xp * p_hat + xr * r_hat) / v;
-  }
-  // Cm = Cm0 + Cmalpha alpha + Cmq q_hat + Cmde delta_e
-  d(4, kA) = c[kCmalpha];
-  d(4, kQ) = c[kCmq] * cv;
-  d(4, kVel) = -c[kCmq] * q_hat / v;
-  return d;
-}
-
-}  // namespace
-
 EulerTrig EulerTrig::Of(double psi, double theta, double phi) {
   EulerTrig t;
   t.s_psi = std::sin(psi);
@@ -122,57 +69,119 @@ void EkfModelT<K>::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega,
   const double rho = k_.rho_kg_m3;
   out->fm = ComputeForcesMoments(ac, c, v_air_body, omega, u, rho);
   const ForcesMoments<double>& fm = out->fm;
+  const AeroCoefficientsAt<double>& coef = fm.coef;
+  // Written out in scalars (no small Eigen temporaries), every loop unrolled so that the arrays stay
+  // in registers: this runs twice per filter step. Columns j of the derivatives are z = [u, v, w,
+  // p, q, r].
 
   // Air data and its derivatives with respect to V_b, without trigonometric calls:
-  // cos(alpha) = u / |(u, w)|, sin(alpha) = w / |(u, w)|, cos(beta) = |(u, w)| / V, sin(beta) = v /
-  // V.
+  // cos(alpha) = u / |(u, w)|, sin(alpha) = w / |(u, w)|, cos(beta) = |(u, w)| / V,
+  // sin(beta) = v / V.
   const double uu = v_air_body(0), vv = v_air_body(1), ww = v_air_body(2);
   const double v = fm.air.airspeed;
   const double uw2 = uu * uu + ww * ww;
   const double uw = std::sqrt(uw2);
   const double ca = uu / uw, sa = ww / uw, cb = uw / v, sb = vv / v;
-  const Eigen::RowVector3d d_airspeed = v_air_body.transpose() / v;
-  const Eigen::RowVector3d d_alpha(-ww / uw2, 0.0, uu / uw2);
-  const Eigen::RowVector3d d_beta = Eigen::RowVector3d(-uu * vv, uw2, -vv * ww) / (v * v * uw);
+  const double d_airspeed[3] = {uu / v, vv / v, ww / v};
+  const double d_alpha[3] = {-ww / uw2, 0.0, uu / uw2};
+  const double beta_den = v * v * uw;
+  const double d_beta[3] = {-uu * vv / beta_den, uw2 / beta_den, -vv * ww / beta_den};
 
-  // Chain: coefficient partials in (alpha, beta, V, p, q, r), then to (u, v, w, p, q, r).
-  const Eigen::Matrix<double, 6, 6> dc_dy = CoefficientPartials(ac, c, fm.air, omega);
-  Eigen::Matrix<double, 6, 6> dc_dz;  // rows CL, CD, CC, Cl, Cm, Cn
-  dc_dz.leftCols<3>().noalias() =
-      dc_dy.col(0) * d_alpha + dc_dy.col(1) * d_beta + dc_dy.col(2) * d_airspeed;
-  dc_dz.rightCols<3>() = dc_dy.rightCols<3>();
+  // Partials of the coefficients of EvaluateCoefficients (aero_model.h), rows [CL, CD, CC, Cl, Cm,
+  // Cn], by alpha, beta, V and by p, q, r (the controls enter additively and drop out).
+  enum { kRowCL = 0, kRowCD, kRowCC, kRowCl, kRowCm, kRowCn };
+  const double bv = ac.span_m / (2.0 * v);
+  const double cv = ac.chord_m / (2.0 * v);
+  const double p_hat = omega(0) * bv, q_hat = omega(1) * cv, r_hat = omega(2) * bv;
+  double by_alpha[6] = {}, by_beta[6] = {}, by_v[6] = {}, by_p[6] = {}, by_q[6] = {}, by_r[6] = {};
+  by_alpha[kRowCL] = c[kCLalpha];  // CL = CL0 + CLalpha alpha + CLq q_hat + CLde delta_e
+  by_q[kRowCL] = c[kCLq] * cv;
+  by_v[kRowCL] = -c[kCLq] * q_hat / v;
+  // CD = CD0 + CDalpha alpha + CDalpha2 alpha^2 + CDde delta_e [+ CDbeta beta + CDbeta2 beta^2 ...]
+  by_alpha[kRowCD] = c[kCDalpha] + 2.0 * c[kCDalpha2] * fm.air.alpha;
+  if (ac.form == ModelForm::kQuadratic)
+    by_beta[kRowCD] = c[kCDbeta] + 2.0 * c[kCDbeta2] * fm.air.beta;
+  // Lateral coefficients: X0 + Xbeta beta + Xp p_hat + Xr r_hat + Xda delta_a.
+  const int lateral_rows[3] = {kRowCC, kRowCl, kRowCn};
+  const int lateral_params[3][3] = {
+      {kCYbeta, kCYp, kCYr}, {kClbeta, kClp, kClr}, {kCnbeta, kCnp, kCnr}};
+#pragma GCC unroll 6
+  for (int i = 0; i < 3; ++i) {
+    const int row = lateral_rows[i];
+    const double xp = c[lateral_params[i][1]];
+    const double xr = c[lateral_params[i][2]];
+    by_beta[row] = c[lateral_params[i][0]];
+    by_p[row] = xp * bv;
+    by_r[row] = xr * bv;
+    by_v[row] = -(xp * p_hat + xr * r_hat) / v;
+  }
+  by_alpha[kRowCm] = c[kCmalpha];  // Cm = Cm0 + Cmalpha alpha + Cmq q_hat + Cmde delta_e
+  by_q[kRowCm] = c[kCmq] * cv;
+  by_v[kRowCm] = -c[kCmq] * q_hat / v;
 
+  // The chain to z: dC/dz = dC/dalpha dalpha/dz + dC/dbeta dbeta/dz + dC/dV dV/dz (+ the rates).
+  double dc[6][6];
+#pragma GCC unroll 6
+  for (int i = 0; i < 6; ++i) {
+#pragma GCC unroll 6
+    for (int j = 0; j < 3; ++j) {
+      dc[i][j] = by_alpha[i] * d_alpha[j] + by_beta[i] * d_beta[j] + by_v[i] * d_airspeed[j];
+    }
+    dc[i][3] = by_p[i];
+    dc[i][4] = by_q[i];
+    dc[i][5] = by_r[i];
+  }
+
+  // Wind-frame force qbar S [-CD, CC, -CL] and its derivative; d(qbar S)/dz = rho S [u, v, w, 0..].
   const double qbar_s = 0.5 * rho * v * v * ac.wing_area_m2;
-  Eigen::Matrix<double, 1, 6> d_qbar_s = Eigen::Matrix<double, 1, 6>::Zero();
-  d_qbar_s.head<3>() = rho * ac.wing_area_m2 * v_air_body.transpose();
+  const double rho_s = rho * ac.wing_area_m2;
+  const double d_qbar_s[6] = {rho_s * uu, rho_s * vv, rho_s * ww, 0.0, 0.0, 0.0};
+  const double f_wind[3] = {-qbar_s * coef.CD, qbar_s * coef.CC, -qbar_s * coef.CL};
+  double d_f_wind[3][6];
+#pragma GCC unroll 6
+  for (int j = 0; j < 6; ++j) {
+    d_f_wind[0][j] = -(d_qbar_s[j] * coef.CD + qbar_s * dc[kRowCD][j]);
+    d_f_wind[1][j] = d_qbar_s[j] * coef.CC + qbar_s * dc[kRowCC][j];
+    d_f_wind[2][j] = -(d_qbar_s[j] * coef.CL + qbar_s * dc[kRowCL][j]);
+  }
 
-  const Vec3d f_wind(-qbar_s * fm.coef.CD, qbar_s * fm.coef.CC, -qbar_s * fm.coef.CL);
-  Mat36 d_f_wind;
-  d_f_wind.row(0) = -(d_qbar_s * fm.coef.CD + qbar_s * dc_dz.row(1));
-  d_f_wind.row(1) = d_qbar_s * fm.coef.CC + qbar_s * dc_dz.row(2);
-  d_f_wind.row(2) = -(d_qbar_s * fm.coef.CL + qbar_s * dc_dz.row(0));
-
-  const Mat3d r_bw = RotationBodyFromWindCosSin(ca, sa, cb, sb);
-  Mat3d dr_da, dr_db;
-  dr_da << -sa * cb, sa * sb, -ca, 0.0, 0.0, 0.0, ca * cb, -ca * sb, -sa;
-  dr_db << -ca * sb, -ca * cb, 0.0, cb, -sb, 0.0, -sa * sb, -sa * cb, 0.0;
-
-  out->d_force = r_bw * d_f_wind;
-  out->d_force.leftCols<3>() += (dr_da * f_wind) * d_alpha + (dr_db * f_wind) * d_beta;
-
-  // Thrust depends on the airspeed (aerosonde model) and the throttle.
+  // Body force R_bw f_wind (+ thrust): R_bw d f_wind + (dR/dalpha f_wind) dalpha/dz + (dR/dbeta
+  // f_wind) dbeta/dz.
+  const double r_bw[3][3] = {{ca * cb, -ca * sb, -sa}, {sb, cb, 0.0}, {sa * cb, -sa * sb, ca}};
+  const double dr_da_f[3] = {-sa * cb * f_wind[0] + sa * sb * f_wind[1] - ca * f_wind[2], 0.0,
+                             ca * cb * f_wind[0] - ca * sb * f_wind[1] - sa * f_wind[2]};
+  const double dr_db_f[3] = {-ca * sb * f_wind[0] - ca * cb * f_wind[1],
+                             cb * f_wind[0] - sb * f_wind[1],
+                             -sa * sb * f_wind[0] - sa * cb * f_wind[1]};
+  // Thrust depends on the airspeed (aerosonde model) and the throttle: dT/dV from a dual number.
   using Jet1 = ceres::Jet<double, 1>;
   ModelParameters<Jet1> thrust_params;
   thrust_params[kTp] = Jet1(c[kTp]);
-  const Jet1 thrust = Thrust(ac, thrust_params, Jet1(v, 0), Jet1(u.delta_p), Jet1(rho));
-  out->d_force.block<1, 3>(0, 0) += thrust.v(0) * d_airspeed;
+  const double d_thrust_dv = Thrust(ac, thrust_params, Jet1(v, 0), Jet1(u.delta_p), Jet1(rho)).v(0);
+#pragma GCC unroll 6
+  for (int i = 0; i < 3; ++i) {
+#pragma GCC unroll 6
+    for (int j = 0; j < 6; ++j) {
+      double d =
+          r_bw[i][0] * d_f_wind[0][j] + r_bw[i][1] * d_f_wind[1][j] + r_bw[i][2] * d_f_wind[2][j];
+      if (j < 3) d += dr_da_f[i] * d_alpha[j] + dr_db_f[i] * d_beta[j];
+      if (i == 0 && j < 3) d += d_thrust_dv * d_airspeed[j];
+      out->d_force(i, j) = d;
+    }
+  }
 
-  const Vec3d lever(ac.span_m, ac.chord_m, ac.span_m);
-  const Vec3d c_moment(fm.coef.Cl, fm.coef.Cm, fm.coef.Cn);
-  out->d_moment = lever.cwiseProduct(c_moment) * d_qbar_s;
-  out->d_moment.row(0) += qbar_s * ac.span_m * dc_dz.row(3);
-  out->d_moment.row(1) += qbar_s * ac.chord_m * dc_dz.row(4);
-  out->d_moment.row(2) += qbar_s * ac.span_m * dc_dz.row(5);
+  // Moments qbar S [b Cl, cbar Cm, b Cn].
+  const double lever[3] = {ac.span_m, ac.chord_m, ac.span_m};
+  const double moment_coef[3] = {coef.Cl, coef.Cm, coef.Cn};
+  const int moment_rows[3] = {kRowCl, kRowCm, kRowCn};
+#pragma GCC unroll 6
+  for (int i = 0; i < 3; ++i) {
+#pragma GCC unroll 6
+    for (int j = 0; j < 6; ++j) {
+      out->d_moment(i, j) =
+          lever[i] * moment_coef[i] * d_qbar_s[j] + qbar_s * lever[i] * dc[moment_rows[i]][j];
+    }
+  }
 }
 
 template <int K>
@@ -259,19 +268,71 @@ void EkfModelT<K>::Process(const StateVec& x, const Controls<double>& u, const E
   (*f)(State::kPhi) = p + a_term * tth;
 
   a->setZero();
-  // Translational rows.
-  a->block<3, 3>(State::kU, State::kU) = aero->d_force.leftCols<3>() / m - Skew(omega);
-  a->block<3, 3>(State::kU, State::kP) = aero->d_force.rightCols<3>() / m + Skew(v_air);
+  // Translational rows: dF/dz / m + the Coriolis term -omega x v (written out: this runs every
+  // prediction step).
+  const double inv_m = 1.0 / m;
+  const Mat36& df = aero->d_force;
+  const Mat36& dm = aero->d_moment;
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) {
+#pragma GCC unroll 6
+    for (int j = 0; j < 6; ++j) (*a)(State::kU + i, State::kU + j) = df(i, j) * inv_m;
+  }
+  // d(-omega x v)/dv = -[omega]x, d(-omega x v)/domega = [v]x.
+  (*a)(State::kU, State::kV) += r;
+  (*a)(State::kU, State::kW) -= q;
+  (*a)(State::kV, State::kU) -= r;
+  (*a)(State::kV, State::kW) += p;
+  (*a)(State::kW, State::kU) += q;
+  (*a)(State::kW, State::kV) -= p;
+  const double vu = v_air(0), vv = v_air(1), vw = v_air(2);
+  (*a)(State::kU, State::kQ) -= vw;
+  (*a)(State::kU, State::kR) += vv;
+  (*a)(State::kV, State::kP) += vw;
+  (*a)(State::kV, State::kR) -= vu;
+  (*a)(State::kW, State::kP) -= vv;
+  (*a)(State::kW, State::kQ) += vu;
   (*a)(State::kU, State::kTheta) = -g * cth;
   (*a)(State::kV, State::kTheta) = -g * sth * sph;
   (*a)(State::kW, State::kTheta) = -g * sth * cph;
   (*a)(State::kV, State::kPhi) = g * cth * cph;
   (*a)(State::kW, State::kPhi) = -g * cth * sph;
-  // Rotational rows: J^-1 (dM - ([omega]x J - [J omega]x)).
-  a->block<3, 3>(State::kP, State::kU) = inertia_inv_ * aero->d_moment.leftCols<3>();
-  a->block<3, 3>(State::kP, State::kP) =
-      inertia_inv_ *
-      (aero->d_moment.rightCols<3>() - Skew(omega) * inertia_ + Skew(inertia_ * omega));
+  // Rotational rows: J^-1 (dM/dz - d(omega x J omega)/dz); d(omega x J omega)/domega =
+  // [omega]x J - [J omega]x, zero for the air velocity.
+  const Mat3d& j = inertia_;
+  const Vec3d j_omega(j(0, 0) * p + j(0, 1) * q + j(0, 2) * r,
+                      j(1, 0) * p + j(1, 1) * q + j(1, 2) * r,
+                      j(2, 0) * p + j(2, 1) * q + j(2, 2) * r);
+  double gyro[3][3];  // [omega]x J - [J omega]x
+#pragma GCC unroll 3
+  for (int col = 0; col < 3; ++col) {
+    gyro[0][col] = q * j(2, col) - r * j(1, col);
+    gyro[1][col] = r * j(0, col) - p * j(2, col);
+    gyro[2][col] = p * j(1, col) - q * j(0, col);
+  }
+  gyro[0][1] += j_omega(2);
+  gyro[0][2] -= j_omega(1);
+  gyro[1][0] -= j_omega(2);
+  gyro[1][2] += j_omega(0);
+  gyro[2][0] += j_omega(1);
+  gyro[2][1] -= j_omega(0);
+  double dm_net[3][6];
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) {
+#pragma GCC unroll 6
+    for (int col = 0; col < 6; ++col) {
+      dm_net[i][col] = col < 3 ? dm(i, col) : dm(i, col) - gyro[i][col - 3];
+    }
+  }
+  const Mat3d& ji = inertia_inv_;
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) {
+#pragma GCC unroll 6
+    for (int col = 0; col < 6; ++col) {
+      (*a)(State::kP + i, State::kU + col) =
+          ji(i, 0) * dm_net[0][col] + ji(i, 1) * dm_net[1][col] + ji(i, 2) * dm_net[2][col];
+    }
+  }
   // Euler-rate rows.
   const double inv_c = 1.0 / cth;
   (*a)(State::kPsi, State::kQ) = sph * inv_c;

@@ -7,8 +7,9 @@
 // The same study with the integrator before the multirate RK4 (tests/data/golden/rk4_fixed/) must
 // reproduce that scheme's golden file. It is regenerated (with the same variable) only for a
 // deliberate change outside the simulator (the estimators, the metrics), never for a change of the
-// simulator: the old scheme has to stay exact. It was regenerated once, for the EKF step's
-// reformulation (rounding only, 21 December 2026).
+// simulator: the old scheme has to stay exact. It was regenerated for the EKF step's
+// reformulation and for the EKF model's Jacobians written in scalars (rounding only, 21 December
+// 2026 both).
 #include <gtest/gtest.h>
 
 #include <cmath>
