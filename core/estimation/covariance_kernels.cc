@@ -36,6 +36,14 @@ template <typename V, int N>
       pv -= bv * bc;
       std::memcpy(col + r, &pv, sizeof pv);
     }
+    if constexpr (kLanes<V> == 4 && N % 4 >= 2) {  // a 2-lane packet for the tail's first two
+      Packet2 pv, bv;
+      std::memcpy(&pv, col + r, sizeof pv);
+      std::memcpy(&bv, b + r, sizeof bv);
+      pv -= bv * bc;
+      std::memcpy(col + r, &pv, sizeof pv);
+      r += 2;
+    }
 #pragma GCC unroll 16
     for (; r < N; ++r) col[r] -= b[r] * bc;
   }
@@ -60,6 +68,18 @@ template <typename V, int N, int M>
         pv -= bv * bc[k];
       }
       std::memcpy(col + r, &pv, sizeof pv);
+    }
+    if constexpr (kLanes<V> == 4 && N % 4 >= 2) {
+      Packet2 pv;
+      std::memcpy(&pv, col + r, sizeof pv);
+#pragma GCC unroll 16
+      for (int k = 0; k < M; ++k) {
+        Packet2 bv;
+        std::memcpy(&bv, b + k * N + r, sizeof bv);
+        pv -= bv * bc[k];
+      }
+      std::memcpy(col + r, &pv, sizeof pv);
+      r += 2;
     }
 #pragma GCC unroll 16
     for (; r < N; ++r) {
@@ -92,8 +112,11 @@ template <typename V, int N>
 [[gnu::always_inline]] inline void CombineColumnsBody(double* out, const double* p, const int* idx,
                                                       const double* w, int count) {
   constexpr int kPackets = N / kLanes<V>;
-  constexpr int kTail = kPackets * kLanes<V>;
-  V acc[kPackets > 0 ? kPackets : 1];
+  // In the avx2 build a tail of 2 or 3 starts with a 2-lane packet.
+  constexpr bool kHalf = kLanes<V> == 4 && N % 4 >= 2;
+  constexpr int kTail = kPackets * kLanes<V> + (kHalf ? 2 : 0);
+  V acc[kPackets];
+  Packet2 half{};
   double tail[N - kTail > 0 ? N - kTail : 1];
   {
     const double* col = p + idx[0] * N;
@@ -101,6 +124,10 @@ template <typename V, int N>
     for (int j = 0; j < kPackets; ++j) {
       std::memcpy(&acc[j], col + j * kLanes<V>, sizeof(V));
       acc[j] *= w[0];
+    }
+    if constexpr (kHalf) {
+      std::memcpy(&half, col + kPackets * kLanes<V>, sizeof half);
+      half *= w[0];
     }
 #pragma GCC unroll 16
     for (int r = kTail; r < N; ++r) tail[r - kTail] = col[r] * w[0];
@@ -114,11 +141,17 @@ template <typename V, int N>
       std::memcpy(&v, col + j * kLanes<V>, sizeof v);
       acc[j] += v * wk;
     }
+    if constexpr (kHalf) {
+      Packet2 v;
+      std::memcpy(&v, col + kPackets * kLanes<V>, sizeof v);
+      half += v * wk;
+    }
 #pragma GCC unroll 16
     for (int r = kTail; r < N; ++r) tail[r - kTail] += col[r] * wk;
   }
 #pragma GCC unroll 16
   for (int j = 0; j < kPackets; ++j) std::memcpy(out + j * kLanes<V>, &acc[j], sizeof(V));
+  if constexpr (kHalf) std::memcpy(out + kPackets * kLanes<V>, &half, sizeof half);
 #pragma GCC unroll 16
   for (int r = kTail; r < N; ++r) out[r] = tail[r - kTail];
 }

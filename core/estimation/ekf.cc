@@ -78,6 +78,28 @@ EkfModelConstants WithOffsetLayout(const EkfModelConstants& constants,
   return k;
 }
 
+// The columns that can be non-zero in row i of F[D, :] = [F9, 0, hB]: row i of kDynamicPattern,
+// then for the force and moment rows the K offset columns (the only rows of B that are non-zero).
+template <int K>
+struct PredictColumns {
+  std::array<int, State::kDynamic> n{};
+  std::array<std::array<int, State::kDynamic + K>, State::kDynamic> cols{};
+};
+template <int K>
+constexpr PredictColumns<K> MakePredictColumns() {
+  PredictColumns<K> out;
+  for (int i = 0; i < State::kDynamic; ++i) {
+    const DynamicRowPattern& row = kDynamicPattern[i];
+    int n = 0;
+    for (int m = 0; m < row.n; ++m) out.cols[i][n++] = row.cols[m];
+    if (i <= State::kR) {
+      for (int o = 0; o < K; ++o) out.cols[i][n++] = State::kOffset + o;
+    }
+    out.n[i] = n;
+  }
+  return out;
+}
+
 // Columns of the accelerometer rows: [u, v, w, p, q, r] and the offsets.
 template <int K>
 constexpr std::array<int, 6 + K> AccelColumns() {
@@ -205,37 +227,26 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
     //   T[O, :]; P[D, D] = F[D, :] T = F9 T[D, :] + hB T[O, :], column i = sum_k F9(i, k) T[D, :]^T
     //   column k + sum_o hB(i, o) T[O, :]^T column o (P is symmetric). P[W, W], P[W, O], P[O, O]
     //   are unchanged.
-    DynamicMatrix f9 = h * a;
-    f9.diagonal().array() += 1.0;
-    typename EkfModelT<K>::OffsetColumns hb;
-    if constexpr (K > 0) hb = h * b;
-    // Row i of F[D, :] as (column, weight) pairs: the pattern's columns of F9, then (force and
-    // moment rows) the offsets' columns of hB. Column i of T combines these columns of P; column i
-    // of P[D, D] the same columns of T[D, :]^T (the wind columns are never among them).
-    std::array<std::array<int, kD + K>, kD> cols;
+    // Row i of F[D, :] as (column, weight) pairs (PredictColumns): F9 = I + h A on the pattern,
+    // h B on the offsets. Column i of T combines these columns of P; column i of P[D, D] the same
+    // columns of T[D, :]^T (the wind columns are never among them).
+    static constexpr PredictColumns<K> kColumns = MakePredictColumns<K>();
     std::array<std::array<double, kD + K>, kD> weights;
-    std::array<int, kD> terms;
+#pragma GCC unroll 9
     for (int i = 0; i < kD; ++i) {
-      const DynamicRowPattern& row = kDynamicPattern[i];
-      int n = 0;
-      for (int m = 0; m < row.n; ++m, ++n) {
-        cols[i][n] = row.cols[m];
-        weights[i][n] = f9(i, row.cols[m]);
-      }
-      if constexpr (K > 0) {
-        if (i <= State::kR) {
-          for (int o = 0; o < K; ++o, ++n) {
-            cols[i][n] = State::kOffset + o;
-            weights[i][n] = hb(i, o);
-          }
+      for (int m = 0; m < kColumns.n[i]; ++m) {
+        const int c = kColumns.cols[i][m];
+        if (c < kD) {
+          weights[i][m] = c == i ? h * a(i, c) + 1.0 : h * a(i, c);
+        } else {
+          weights[i][m] = h * b(i, c - State::kOffset);
         }
       }
-      terms[i] = n;
     }
     Eigen::Matrix<double, kSize, kD> t;
     for (int i = 0; i < kD; ++i) {
-      kernels_->combine_columns(t.col(i).data(), p_.data(), cols[i].data(), weights[i].data(),
-                                terms[i]);
+      kernels_->combine_columns(t.col(i).data(), p_.data(), kColumns.cols[i].data(),
+                                weights[i].data(), kColumns.n[i]);
     }
     // T^T laid out with P's column numbers: columns D from T[D, :], columns O from T[O, :] (the
     // wind columns unused).
@@ -249,10 +260,12 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
     // few more that the kernel's packets round up to), then the upper triangle is mirrored, so P
     // stays exactly symmetric.
     for (int i = 0; i < kD; ++i) {
-      kernels_->combine_heads(p_.col(i).data(), t_transposed.data(), i + 1, cols[i].data(),
-                              weights[i].data(), terms[i]);
+      kernels_->combine_heads(p_.col(i).data(), t_transposed.data(), i + 1, kColumns.cols[i].data(),
+                              weights[i].data(), kColumns.n[i]);
     }
+#pragma GCC unroll 9
     for (int i = 0; i < kD; ++i) {
+#pragma GCC unroll 9
       for (int r = i + 1; r < kD; ++r) p_(r, i) = p_(i, r);
     }
     p_.template block<kSize - kD, kD>(kD, 0) = t.template bottomRows<kSize - kD>();

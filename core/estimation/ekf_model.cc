@@ -119,34 +119,46 @@ void EkfModelT<K>::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega,
   by_q[kRowCm] = c[kCmq] * cv;
   by_v[kRowCm] = -c[kCmq] * q_hat / v;
 
-  // The chain to z: dC/dz = dC/dalpha dalpha/dz + dC/dbeta dbeta/dz + dC/dV dV/dz (+ the rates).
+  // The chain to z: dC/dz = dC/dalpha dalpha/dz + dC/dbeta dbeta/dz + dC/dV dV/dz for the velocity
+  // columns (only the partials that the model has: CL and Cm have no beta term, CD no V term, the
+  // lateral coefficients no alpha term), the rate partials for the rate columns.
   double dc[6][6];
+#pragma GCC unroll 3
+  for (int j = 0; j < 3; ++j) {
+    dc[kRowCL][j] = by_alpha[kRowCL] * d_alpha[j] + by_v[kRowCL] * d_airspeed[j];
+    dc[kRowCD][j] = by_alpha[kRowCD] * d_alpha[j] + by_beta[kRowCD] * d_beta[j];
+    dc[kRowCm][j] = by_alpha[kRowCm] * d_alpha[j] + by_v[kRowCm] * d_airspeed[j];
+#pragma GCC unroll 3
+    for (int row : lateral_rows) dc[row][j] = by_beta[row] * d_beta[j] + by_v[row] * d_airspeed[j];
+  }
 #pragma GCC unroll 6
   for (int i = 0; i < 6; ++i) {
-#pragma GCC unroll 6
-    for (int j = 0; j < 3; ++j) {
-      dc[i][j] = by_alpha[i] * d_alpha[j] + by_beta[i] * d_beta[j] + by_v[i] * d_airspeed[j];
-    }
     dc[i][3] = by_p[i];
     dc[i][4] = by_q[i];
     dc[i][5] = by_r[i];
   }
 
-  // Wind-frame force qbar S [-CD, CC, -CL] and its derivative; d(qbar S)/dz = rho S [u, v, w, 0..].
+  // Wind-frame force qbar S [-CD, CC, -CL] and its derivative; d(qbar S)/dz = rho S [u, v, w, 0..]
+  // (zero for the rates, and CD has no rate term: the drag row of the rate columns is zero).
   const double qbar_s = 0.5 * rho * v * v * ac.wing_area_m2;
   const double rho_s = rho * ac.wing_area_m2;
-  const double d_qbar_s[6] = {rho_s * uu, rho_s * vv, rho_s * ww, 0.0, 0.0, 0.0};
+  const double d_qbar_s[3] = {rho_s * uu, rho_s * vv, rho_s * ww};
   const double f_wind[3] = {-qbar_s * coef.CD, qbar_s * coef.CC, -qbar_s * coef.CL};
   double d_f_wind[3][6];
-#pragma GCC unroll 6
-  for (int j = 0; j < 6; ++j) {
+#pragma GCC unroll 3
+  for (int j = 0; j < 3; ++j) {
     d_f_wind[0][j] = -(d_qbar_s[j] * coef.CD + qbar_s * dc[kRowCD][j]);
     d_f_wind[1][j] = d_qbar_s[j] * coef.CC + qbar_s * dc[kRowCC][j];
     d_f_wind[2][j] = -(d_qbar_s[j] * coef.CL + qbar_s * dc[kRowCL][j]);
   }
+#pragma GCC unroll 3
+  for (int j = 3; j < 6; ++j) {
+    d_f_wind[1][j] = qbar_s * dc[kRowCC][j];
+    d_f_wind[2][j] = -(qbar_s * dc[kRowCL][j]);
+  }
 
   // Body force R_bw f_wind (+ thrust): R_bw d f_wind + (dR/dalpha f_wind) dalpha/dz + (dR/dbeta
-  // f_wind) dbeta/dz.
+  // f_wind) dbeta/dz for the velocity columns, R_bw d f_wind for the rates.
   const double r_bw[3][3] = {{ca * cb, -ca * sb, -sa}, {sb, cb, 0.0}, {sa * cb, -sa * sb, ca}};
   const double dr_da_f[3] = {-sa * cb * f_wind[0] + sa * sb * f_wind[1] - ca * f_wind[2], 0.0,
                              ca * cb * f_wind[0] - ca * sb * f_wind[1] - sa * f_wind[2]};
@@ -158,15 +170,18 @@ void EkfModelT<K>::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega,
   ModelParameters<Jet1> thrust_params;
   thrust_params[kTp] = Jet1(c[kTp]);
   const double d_thrust_dv = Thrust(ac, thrust_params, Jet1(v, 0), Jet1(u.delta_p), Jet1(rho)).v(0);
-#pragma GCC unroll 6
+#pragma GCC unroll 3
   for (int i = 0; i < 3; ++i) {
-#pragma GCC unroll 6
-    for (int j = 0; j < 6; ++j) {
-      double d =
-          r_bw[i][0] * d_f_wind[0][j] + r_bw[i][1] * d_f_wind[1][j] + r_bw[i][2] * d_f_wind[2][j];
-      if (j < 3) d += dr_da_f[i] * d_alpha[j] + dr_db_f[i] * d_beta[j];
-      if (i == 0 && j < 3) d += d_thrust_dv * d_airspeed[j];
+#pragma GCC unroll 3
+    for (int j = 0; j < 3; ++j) {
+      double d = r_bw[i][0] * d_f_wind[0][j] + r_bw[i][1] * d_f_wind[1][j] +
+                 r_bw[i][2] * d_f_wind[2][j] + dr_da_f[i] * d_alpha[j] + dr_db_f[i] * d_beta[j];
+      if (i == 0) d += d_thrust_dv * d_airspeed[j];
       out->d_force(i, j) = d;
+    }
+#pragma GCC unroll 3
+    for (int j = 3; j < 6; ++j) {
+      out->d_force(i, j) = r_bw[i][1] * d_f_wind[1][j] + r_bw[i][2] * d_f_wind[2][j];
     }
   }
 
@@ -174,13 +189,16 @@ void EkfModelT<K>::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega,
   const double lever[3] = {ac.span_m, ac.chord_m, ac.span_m};
   const double moment_coef[3] = {coef.Cl, coef.Cm, coef.Cn};
   const int moment_rows[3] = {kRowCl, kRowCm, kRowCn};
-#pragma GCC unroll 6
+#pragma GCC unroll 3
   for (int i = 0; i < 3; ++i) {
-#pragma GCC unroll 6
-    for (int j = 0; j < 6; ++j) {
+    const double lever_qbar_s = qbar_s * lever[i];
+#pragma GCC unroll 3
+    for (int j = 0; j < 3; ++j) {
       out->d_moment(i, j) =
-          lever[i] * moment_coef[i] * d_qbar_s[j] + qbar_s * lever[i] * dc[moment_rows[i]][j];
+          lever[i] * moment_coef[i] * d_qbar_s[j] + lever_qbar_s * dc[moment_rows[i]][j];
     }
+#pragma GCC unroll 3
+    for (int j = 3; j < 6; ++j) out->d_moment(i, j) = lever_qbar_s * dc[moment_rows[i]][j];
   }
 }
 
