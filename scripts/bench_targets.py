@@ -96,7 +96,8 @@ def main():
             json.dump(report, f, indent=1)
         os.replace(tmp, a.json)
     runs = repetitions_of(report)
-    missing = [n for n in BENCHMARKS.values() if n not in runs]
+    # BM_EkfFullStepGeneric is optional (builds before the dispatched kernels do not have it).
+    missing = [n for k, n in BENCHMARKS.items() if n not in runs and k != "ekf_generic"]
     if missing:
         print("bench_targets: no result for " + ", ".join(missing), file=sys.stderr)
         return 1
@@ -118,7 +119,7 @@ def main():
     for label, best in (("median", False), ("best", True)):
         g = gflops(best)
         ekf = time_ns("ekf", best)
-        generic = time_ns("ekf_generic", best)
+        generic = time_ns("ekf_generic", best) if BENCHMARKS["ekf_generic"] in runs else float("nan")
         offsets = time_ns("offsets", best)
         sim = time_ns("sim", best)
         rows.append((label, g, ekf, 1e9 / ekf / g, generic, 1e9 / generic / g, offsets / ekf,
