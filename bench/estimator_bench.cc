@@ -116,7 +116,8 @@ void BM_EkfFullStepGeneric(benchmark::State& state) {
 }
 BENCHMARK(BM_EkfFullStepGeneric);
 
-// The same with the offsets filter's two offset states (CL0, CD0): 14 states instead of 12.
+// The same with the offsets filter's two offset states (CL0, CD0): 14 states instead of 12, and its
+// prediction in 5 ms sub-steps (two per 10 ms INS step) as RunEkfOffsets runs it.
 void BM_EkfOffsetsFullStep(benchmark::State& state) {
   StepCursor<2> c(Prepared());
   for (auto _ : state) {

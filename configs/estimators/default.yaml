@@ -68,7 +68,7 @@ direct:
 # added to that coefficient of the estimator's model. Supported: CL0, CD0, CLalpha, Cm0, CYbeta.
 offsets:
   enabled: true
-  max_prediction_step_s: 0.005   # s, prediction sub-step of this filter (maneuvers bias the offsets at 10 ms)
+  max_prediction_step_s: 0.005   # s, state sub-step of this filter (maneuvers bias the offsets at 10 ms)
   coefficients:
     # process_noise_per_sqrt_s: random-walk density q (Q = q^2 dt); initial_sigma: prior 1-sigma.
     CL0: {process_noise_per_sqrt_s: 1.0e-4, initial_sigma: 0.1}

@@ -164,6 +164,7 @@ EkfT<K>::EkfT(const EkfModelConstants& constants, const EkfOptions& options,
       r_attitude_(options.sigma_attitude_rad.cwiseProduct(options.sigma_attitude_rad)),
       r_accel_(options.sigma_accel_m_s2.cwiseProduct(options.sigma_accel_m_s2)),
       r_airspeed_(options.sigma_airspeed_m_s * options.sigma_airspeed_m_s),
+      state_step_s_(K > 0 ? offsets.max_prediction_step_s : options.max_prediction_step_s),
       isa_(covariance::ActiveIsa()),
       kernels_(&covariance::KernelsOf<kSize>(isa_)) {
   step_nis_.fill(kNaN);
@@ -207,10 +208,16 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
     Diverge("non-positive or non-finite prediction step");
     return;
   }
+  // The covariance in n steps of h <= ekf.max_prediction_step_s; within each, the state in m
+  // sub-steps of hs <= the state's step (the offsets filter's offsets.max_prediction_step_s: forward
+  // Euler's error in the mean is what its finer steps are for, docs/method.md §6.2). For the plain
+  // filter m = 1.
   const int n = dt_s <= options_.max_prediction_step_s
                     ? 1
                     : static_cast<int>(std::ceil(dt_s / options_.max_prediction_step_s));
   const double h = dt_s / n;
+  const int m = h <= state_step_s_ ? 1 : static_cast<int>(std::ceil(h / state_step_s_));
+  const double hs = h / m;
   constexpr int kD = State::kDynamic;
   for (int step = 0; step < n; ++step) {
     const EulerTrig trig = EulerTrig::Of(x_(State::kPsi), x_(State::kTheta), x_(State::kPhi));
@@ -219,16 +226,17 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
     typename EkfModelT<K>::OffsetColumns b;
     AeroLinearization sub_step_aero;
     model_.Process(x_, u, trig, &f, &a, step == 0 ? &prediction_aero_ : &sub_step_aero, &b);
-    x_.template head<kD>() += h * f;
+    x_.template head<kD>() += hs * f;
+    const double dt = h;  // the covariance's step
 
-    // P = F P F^T with F = [[F9, 0, hB], [0, I, 0], [0, 0, I]] (D: dynamic, W: wind, O: offsets),
+    // P = F P F^T with F = [[F9, 0, dt B], [0, I, 0], [0, 0, I]] (D: dynamic, W: wind, O: offsets),
     // using the sparsity of F9 (kDynamicPattern) and of B (only the force and moment rows):
-    //   T = P F[D, :]^T = P[:, D] F9^T + P[:, O] (hB)^T  (n x 9) gives the cross blocks T[W, :] and
-    //   T[O, :]; P[D, D] = F[D, :] T = F9 T[D, :] + hB T[O, :], column i = sum_k F9(i, k) T[D, :]^T
-    //   column k + sum_o hB(i, o) T[O, :]^T column o (P is symmetric). P[W, W], P[W, O], P[O, O]
+    //   T = P F[D, :]^T = P[:, D] F9^T + P[:, O] (dt B)^T  (n x 9) gives the cross blocks T[W, :] and
+    //   T[O, :]; P[D, D] = F[D, :] T = F9 T[D, :] + dt B T[O, :], column i = sum_k F9(i, k) T[D, :]^T
+    //   column k + sum_o dt B(i, o) T[O, :]^T column o (P is symmetric). P[W, W], P[W, O], P[O, O]
     //   are unchanged.
-    // Row i of F[D, :] as (column, weight) pairs (PredictColumns): F9 = I + h A on the pattern,
-    // h B on the offsets. Column i of T combines these columns of P; column i of P[D, D] the same
+    // Row i of F[D, :] as (column, weight) pairs (PredictColumns): F9 = I + dt A on the pattern,
+    // dt B on the offsets. Column i of T combines these columns of P; column i of P[D, D] the same
     // columns of T[D, :]^T (the wind columns are never among them).
     static constexpr PredictColumns<K> kColumns = MakePredictColumns<K>();
     std::array<std::array<double, kD + K>, kD> weights;
@@ -237,9 +245,9 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
       for (int m = 0; m < kColumns.n[i]; ++m) {
         const int c = kColumns.cols[i][m];
         if (c < kD) {
-          weights[i][m] = c == i ? h * a(i, c) + 1.0 : h * a(i, c);
+          weights[i][m] = c == i ? dt * a(i, c) + 1.0 : dt * a(i, c);
         } else {
-          weights[i][m] = h * b(i, c - State::kOffset);
+          weights[i][m] = dt * b(i, c - State::kOffset);
         }
       }
     }
@@ -271,7 +279,7 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
     p_.template block<kSize - kD, kD>(kD, 0) = t.template bottomRows<kSize - kD>();
     p_.template block<kD, kSize - kD>(0, kD) = t.template bottomRows<kSize - kD>().transpose();
 
-    p_.diagonal() += h * q_density2_;
+    p_.diagonal() += dt * q_density2_;
     if (options_.wind_couples_air_velocity) {
       // Wind noise n enters as dW = n, dV_b = -R^T n: Q += G Sigma G^T, G = [-R^T; 0; 0; I]
       // (the W-W block Sigma is already on the diagonal above).
@@ -283,7 +291,7 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
       for (int i = 0; i < 3; ++i) {
 #pragma GCC unroll 3
         for (int k = 0; k < 3; ++k) {
-          rt_sigma[i][k] = r(k, i) * (h * q_density2_(State::kWindN + k));
+          rt_sigma[i][k] = r(k, i) * (dt * q_density2_(State::kWindN + k));
           p_(State::kU + i, State::kWindN + k) -= rt_sigma[i][k];
           p_(State::kWindN + k, State::kU + i) -= rt_sigma[i][k];
         }
@@ -300,6 +308,13 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
           if (j != i) p_(State::kU + j, State::kU + i) += q;
         }
       }
+    }
+
+    for (int sub = 1; sub < m; ++sub) {
+      const EulerTrig sub_trig = EulerTrig::Of(x_(State::kPsi), x_(State::kTheta), x_(State::kPhi));
+      ForcesMoments<double> fm;
+      model_.Derivative(x_, u, sub_trig, &f, &fm);
+      x_.template head<kD>() += hs * f;
     }
   }
 }

@@ -6,7 +6,9 @@
 //
 // One filter step at INS time t_k:
 //   Predict(dt, u_{k-1}):  x^- = x + dt f(x, u),  P^- = F P F^T + Q,  F = I + dt df/dx  (forward
-//                          Euler, sub-stepped when dt exceeds max_prediction_step_s)
+//                          Euler, sub-stepped when dt exceeds max_prediction_step_s; the offsets
+//                          filter integrates x in sub-steps of offsets.max_prediction_step_s within
+//                          each covariance step)
 //   BeginUpdate(u_k):      fixes the linearisation point x^- of this step's observations
 //                          (docs/method.md §6: h and H = dh/dx are evaluated at x^-)
 //   Fuse*(...):            the rows of each sensor that has a new sample. Rows are processed one at
@@ -124,6 +126,9 @@ class EkfT {
   StateVec p0_sigma_;                              // initial 1-sigma per state
   Vec3d r_gnss_, r_rates_, r_attitude_, r_accel_;  // sigma^2
   double r_airspeed_ = 1.0;
+  // Longest step of the state's integration within a covariance step: offsets.max_prediction_step_s
+  // for the offsets filter (K > 0), max_prediction_step_s (one sub-step) for the plain filter.
+  double state_step_s_;
   // The covariance kernels of build isa_ (covariance::ActiveIsa() at construction, or UseIsa).
   covariance::Isa isa_;
   const covariance::Kernels<kSize>* kernels_;

@@ -263,27 +263,48 @@ void EkfModelT<K>::LinearizeAeroAt(const StateVec& x, const Controls<double>& u,
 }
 
 template <int K>
+void EkfModelT<K>::DerivativeFrom(const StateVec& x, const EulerTrig& trig,
+                                  const ForcesMoments<double>& fm, DynamicVector* f) const {
+  const Vec3d v_air = x.template segment<3>(State::kU);
+  const Vec3d omega = x.template segment<3>(State::kP);
+  const double g = k_.gravity_m_s2;
+  const double sth = trig.s_theta, cth = trig.c_theta, sph = trig.s_phi, cph = trig.c_phi;
+  const double tth = sth / cth;
+  const Vec3d gravity_body(-g * sth, g * cth * sph, g * cth * cph);  // = GravityBody(theta, phi, g)
+  f->segment<3>(State::kU) =
+      TranslationalAcceleration(k_.mass, v_air, omega, fm.force_body, gravity_body);
+  f->segment<3>(State::kP) = AngularAcceleration(k_.mass, omega, fm.moment_body);
+  const double a_term = sph * omega(1) + cph * omega(2);  // enters psi_dot and phi_dot
+  (*f)(State::kPsi) = a_term / cth;                       // = EulerRates(theta, phi, omega)
+  (*f)(State::kTheta) = cph * omega(1) - sph * omega(2);
+  (*f)(State::kPhi) = omega(0) + a_term * tth;
+}
+
+template <int K>
+void EkfModelT<K>::Derivative(const StateVec& x, const Controls<double>& u, const EulerTrig& trig,
+                              DynamicVector* f, ForcesMoments<double>* fm) const {
+  ModelParameters<double> scratch;
+  *fm = ComputeForcesMoments(k_.aircraft, Parameters(x, &scratch),
+                             Vec3d(x.template segment<3>(State::kU)),
+                             Vec3d(x.template segment<3>(State::kP)), u, k_.rho_kg_m3);
+  DerivativeFrom(x, trig, *fm, f);
+}
+
+template <int K>
 void EkfModelT<K>::Process(const StateVec& x, const Controls<double>& u, const EulerTrig& trig,
                            DynamicVector* f, DynamicMatrix* a, AeroLinearization* aero,
                            OffsetColumns* b) const {
   const Vec3d v_air = x.template segment<3>(State::kU);
   const Vec3d omega = x.template segment<3>(State::kP);
   LinearizeAeroAt(x, u, aero);
+  DerivativeFrom(x, trig, aero->fm, f);
   const double g = k_.gravity_m_s2;
   const double sth = trig.s_theta, cth = trig.c_theta, sph = trig.s_phi, cph = trig.c_phi;
   const double tth = sth / cth;
-  const Vec3d gravity_body(-g * sth, g * cth * sph, g * cth * cph);  // = GravityBody(theta, phi, g)
-
   const double m = k_.mass.mass_kg;
-  f->segment<3>(State::kU) =
-      TranslationalAcceleration(k_.mass, v_air, omega, aero->fm.force_body, gravity_body);
-  f->segment<3>(State::kP) = AngularAcceleration(k_.mass, omega, aero->fm.moment_body);
   const double p = omega(0), q = omega(1), r = omega(2);
   const double a_term = sph * q + cph * r;  // enters psi_dot and phi_dot
   const double b_term = cph * q - sph * r;  // = theta_dot
-  (*f)(State::kPsi) = a_term / cth;         // = EulerRates(theta, phi, omega)
-  (*f)(State::kTheta) = b_term;
-  (*f)(State::kPhi) = p + a_term * tth;
 
   a->setZero();
   // Translational rows: dF/dz / m + the Coriolis term -omega x v (written out: this runs every

@@ -241,6 +241,9 @@ class EkfModelT {
   // aircraft's own parameters, untouched, when K = 0).
   const ModelParameters<double>& Parameters(const StateVec& x,
                                             ModelParameters<double>* scratch) const;
+  // f from the aerodynamics fm at x (shared by Process and Derivative).
+  void DerivativeFrom(const StateVec& x, const EulerTrig& trig, const ForcesMoments<double>& fm,
+                      DynamicVector* f) const;
 
   // f(x, u) and A = df/dx restricted to the dynamic block (the wind rows and columns of df/dx are
   // zero), and B = df/d(offsets) of the dynamic rows (when K > 0; may be null for K = 0). `trig`
@@ -248,6 +251,10 @@ class EkfModelT {
   void Process(const StateVec& x, const Controls<double>& u, const EulerTrig& trig,
                DynamicVector* f, DynamicMatrix* a, AeroLinearization* aero,
                OffsetColumns* b = nullptr) const;
+
+  // f(x, u) alone (Process without the Jacobians); `fm` receives the aerodynamics at x.
+  void Derivative(const StateVec& x, const Controls<double>& u, const EulerTrig& trig,
+                  DynamicVector* f, ForcesMoments<double>* fm) const;
 
   // Specific force (F / m) at x and its Jacobian with respect to [u, v, w, p, q, r], and with
   // respect to the offsets (when K > 0; may be null for K = 0).

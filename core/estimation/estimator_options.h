@@ -118,9 +118,10 @@ struct OffsetOptions {
       {},                    // CYbeta
   }};
 
-  // The offsets filter predicts in sub-steps no longer than this (its own value of
-  // EkfOptions::max_prediction_step_s): over the 10 ms INS interval forward Euler leaves a
-  // systematic error during maneuvers that the offsets would absorb (docs/method.md §6.2).
+  // The offsets filter integrates its state in sub-steps no longer than this (its covariance in the
+  // steps of EkfOptions::max_prediction_step_s, as the plain filter's): over the 10 ms INS interval
+  // forward Euler leaves a systematic error in the mean during maneuvers that the offsets would
+  // absorb (docs/method.md §6.2).
   double max_prediction_step_s = 0.005;  // s, in [1e-4, 0.1]
 
   // Number of offset states: the estimated coefficients, 0 when disabled.

@@ -433,8 +433,7 @@ void RunEkfOffsets(const FlightLog& log, const Aircraft& aircraft, const EkfOpti
                    const OffsetOptions& offsets, EstimateSeries* out, EkfDiagnostics* diag,
                    std::vector<OffsetSeries>* offset_series) {
   CheckEstimatorInputs(log);
-  EkfOptions options = ekf_options;
-  options.max_prediction_step_s = offsets.max_prediction_step_s;
+  const EkfOptions& options = ekf_options;
   CheckOptions(options, offsets);
   switch (offsets.Count()) {
     case 1:

@@ -129,8 +129,9 @@ void CheckEstimatorInputs(const FlightLog& log);
 void RunEkf(const FlightLog& log, const Aircraft& estimator_aircraft, const EkfOptions& options,
             EstimateSeries* ekf, EkfDiagnostics* diagnostics);
 // The EKF with the offset states of `offsets` (offsets.Count() in 1..5; InputError otherwise) into
-// *ekf, *diagnostics and *offset_series (one per offset state), reusing their buffers. The
-// prediction sub-step is offsets.max_prediction_step_s instead of options.max_prediction_step_s.
+// *ekf, *diagnostics and *offset_series (one per offset state), reusing their buffers. The state
+// is integrated in sub-steps of offsets.max_prediction_step_s (the covariance at
+// options.max_prediction_step_s, as the plain filter's).
 void RunEkfOffsets(const FlightLog& log, const Aircraft& estimator_aircraft,
                    const EkfOptions& options, const OffsetOptions& offsets, EstimateSeries* ekf,
                    EkfDiagnostics* diagnostics, std::vector<OffsetSeries>* offset_series);

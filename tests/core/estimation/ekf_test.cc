@@ -271,7 +271,9 @@ class EkfOffsetsTest : public EkfTest {
 TEST_F(EkfOffsetsTest, PredictionIsForwardEulerWithFPFtPlusQ) {
   EkfOptions options;
   options.wind_couples_air_velocity = false;
-  EkfT<2> ekf(constants_, options, offsets_);
+  OffsetOptions one_step = offsets_;
+  one_step.max_prediction_step_s = 0.01;  // the state in one step, as the covariance
+  EkfT<2> ekf(constants_, options, one_step);
   ekf.Initialize(x0k_);
   // Correlate the offsets with the other states before predicting.
   ekf.BeginUpdate(u_);
@@ -303,6 +305,44 @@ TEST_F(EkfOffsetsTest, PredictionIsForwardEulerWithFPFtPlusQ) {
   EXPECT_NEAR(ekf.P()(State::kOffset, State::kOffset),
               p0(State::kOffset, State::kOffset) + q(State::kOffset) * q(State::kOffset) * dt,
               1e-15);
+}
+
+// With offsets.max_prediction_step_s = 5 ms a 10 ms prediction integrates the state in two forward
+// Euler steps (the second from the state after the first) and propagates the covariance once over
+// the 10 ms with the Jacobian at the start.
+TEST_F(EkfOffsetsTest, StateIsIntegratedInSubStepsAndTheCovarianceOnce) {
+  EkfOptions options;
+  options.wind_couples_air_velocity = false;
+  ASSERT_DOUBLE_EQ(offsets_.max_prediction_step_s, 0.005);
+  EkfT<2> ekf(constants_, options, offsets_);
+  ekf.Initialize(x0k_);
+  ekf.BeginUpdate(u_);
+  ekf.FuseAccelerometer(Vec3d(0.3, -0.05, -9.4));
+  ASSERT_TRUE(ekf.EndStep()) << ekf.reason();
+  const StateVectorOf<2> x = ekf.x();
+  const StateMatrixOf<2> p0 = ekf.P();
+  ekf.Predict(0.01, u_);
+  const EkfModelT<2> model(ekf.model().constants());
+  StateVectorOf<2> x_half, x_next, unused_x;
+  StateMatrixOf<2> f_half, unused_f, f_whole;
+  model.EulerStep(x, u_, 0.005, &x_half, &f_half);
+  model.EulerStep(x_half, u_, 0.005, &x_next, &unused_f);
+  model.EulerStep(x, u_, 0.01, &unused_x, &f_whole);
+  StateVectorOf<2> q;
+  q << options.q_air_velocity_m_s2, options.q_rate_rad_s2, options.q_attitude_rad_s,
+      options.q_wind_m_s2, offsets_.coefficients[0].process_noise_per_sqrt_s,
+      offsets_.coefficients[1].process_noise_per_sqrt_s;
+  const StateMatrixOf<2> p_ref =
+      f_whole * p0 * f_whole.transpose() + StateMatrixOf<2>(q.cwiseProduct(q).asDiagonal()) * 0.01;
+  for (int i = 0; i < State::kSize + 2; ++i) {
+    EXPECT_NEAR(ekf.x()(i), x_next(i), 1e-12 * (1.0 + std::abs(x_next(i)))) << "state " << i;
+    for (int j = 0; j < State::kSize + 2; ++j) {
+      EXPECT_NEAR(ekf.P()(i, j), p_ref(i, j), 1e-12 * std::sqrt(p_ref(i, i) * p_ref(j, j)))
+          << "P(" << i << "," << j << ")";
+    }
+  }
+  // The two half steps are not one whole step: the test can tell them apart.
+  EXPECT_GT((x_next - unused_x).head<State::kDynamic>().cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST_F(EkfOffsetsTest, SequentialJosephUpdateEqualsBatchUpdate) {
@@ -355,6 +395,7 @@ TEST_F(EkfOffsetsTest, SequentialJosephUpdateEqualsBatchUpdate) {
 TEST_F(EkfOffsetsTest, FrozenOffsetsReproduceThePlainFilter) {
   OffsetOptions frozen = offsets_;
   for (int i = 0; i < 2; ++i) frozen.coefficients[static_cast<std::size_t>(i)] = {true, 0.0, 1e-12};
+  frozen.max_prediction_step_s = EkfOptions{}.max_prediction_step_s;  // the plain filter's steps
   Ekf plain(constants_, EkfOptions{});
   EkfT<2> with_offsets(constants_, EkfOptions{}, frozen);
   plain.Initialize(x0_);
