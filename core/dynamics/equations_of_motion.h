@@ -35,9 +35,10 @@ Vec3<T> TranslationalAcceleration(const MassProperties& mp, const Vec3<T>& v_bod
 // m v for a constant 3x3 matrix (inertia or its inverse) and a vector of T, written out so that it
 // inlines and needs no cast of m to T. Each row is summed left to right; with the zero products of
 // inertia of a symmetric airframe (Jxy = Jyz = 0, Aircraft::Inertia) the result equals Eigen's m * v
-// bit for bit.
+// bit for bit. Declared inline so that GCC's -O2 inliner takes it (and AngularAcceleration) into
+// the simulator's derivative and the EKF instead of calling them.
 template <typename T>
-Vec3<T> MultiplyConstantMatrix(const Mat3d& m, const Vec3<T>& v) {
+inline Vec3<T> MultiplyConstantMatrix(const Mat3d& m, const Vec3<T>& v) {
   return Vec3<T>(m(0, 0) * v(0) + m(0, 1) * v(1) + m(0, 2) * v(2),
                  m(1, 0) * v(0) + m(1, 1) * v(1) + m(1, 2) * v(2),
                  m(2, 0) * v(0) + m(2, 1) * v(1) + m(2, 2) * v(2));
@@ -45,8 +46,8 @@ Vec3<T> MultiplyConstantMatrix(const Mat3d& m, const Vec3<T>& v) {
 
 // domega/dt in body axes, rad/s^2.
 template <typename T>
-Vec3<T> AngularAcceleration(const MassProperties& mp, const Vec3<T>& omega,
-                            const Vec3<T>& moment_body) {
+inline Vec3<T> AngularAcceleration(const MassProperties& mp, const Vec3<T>& omega,
+                                   const Vec3<T>& moment_body) {
   const Vec3<T> j_omega = MultiplyConstantMatrix(mp.inertia, omega);
   return MultiplyConstantMatrix(mp.inertia_inv, Vec3<T>(moment_body - omega.cross(j_omega)));
 }

@@ -8,28 +8,60 @@
 namespace aerosens {
 namespace {
 
-// Air data of v_air_body (ComputeAirData) and R_body_wind (RotationBodyFromWindOfVelocity) in one
-// pass that shares their square roots and divides once by each (their quotients equal to rounding);
+// The air data of v_air_body = [u, v, w] (ComputeAirData's airspeed, alpha and beta) with the
+// cosines and sines of alpha and beta, the entries of R_body_wind (RotationBodyFromWindCosSin).
+// The square roots are shared and each is divided by once (the quotients equal to rounding);
 // alpha = atan(w / u) when u > 0, which equals atan2(w, u) to rounding and costs less (glibc),
-// atan2 otherwise.
-void AirDataAndWindRotation(const Vec3d& v_air_body, AirData<double>* air, Mat3d* r_body_wind) {
-  const double u = v_air_body(0), v = v_air_body(1), w = v_air_body(2);
+// atan2 otherwise. Everything that does not need the angles is computed before the two library
+// calls, so that few values live across them.
+struct AirDataAndAngles {
+  AirData<double> air;
+  double ca, sa, cb, sb;
+};
+
+AirDataAndAngles AirDataOfVelocity(double u, double v, double w) {
+  AirDataAndAngles a;
   const double uw = std::sqrt(u * u + w * w);
-  air->airspeed = std::sqrt(u * u + v * v + w * w);
-  air->alpha = u > 0.0 ? std::atan(w / u) : std::atan2(w, u);
-  const double inv_airspeed = 1.0 / air->airspeed;
-  const double sb = v * inv_airspeed;
-  air->beta = std::asin(sb);
-  double ca, sa;
+  a.air.airspeed = std::sqrt(u * u + v * v + w * w);
+  const double inv_airspeed = 1.0 / a.air.airspeed;
+  a.sb = v * inv_airspeed;
+  a.cb = uw * inv_airspeed;
+  a.air.alpha = u > 0.0 ? std::atan(w / u) : std::atan2(w, u);
+  a.air.beta = std::asin(a.sb);
   if (uw > 0.0) {
     const double inv_uw = 1.0 / uw;
-    ca = u * inv_uw;
-    sa = w * inv_uw;
+    a.ca = u * inv_uw;
+    a.sa = w * inv_uw;
   } else {
-    ca = std::cos(air->alpha);
-    sa = std::sin(air->alpha);
+    a.ca = std::cos(a.air.alpha);
+    a.sa = std::sin(a.air.alpha);
   }
-  *r_body_wind = RotationBodyFromWindCosSin(ca, sa, uw * inv_airspeed, sb);
+  return a;
+}
+
+// ComputeForcesMomentsFromAirData(ac, c, air, RotationBodyFromWindCosSin(ca, sa, cb, sb), omega, u,
+// rho) bit for bit, written out with scalars: the same operations in the same order, the product
+// R_body_wind f_wind summed as Eigen sums Mat3d * Vec3d (rows 0 and 1 left to right, row 2 as
+// a0 + (a1 + a2)); the zero entry R_body_wind(1, 2) is left out (its +-0 product changes no finite
+// sum). tests/core/sim/dynamics_test.cc compares the derivative with the shared functions.
+ForcesMoments<double> TruthForcesMoments(const Aircraft& ac, const AirDataAndAngles& a,
+                                         const Vec3d& omega, const Controls<double>& u,
+                                         double rho) {
+  const ModelParameters<double>& c = ac.params;
+  ForcesMoments<double> out;
+  out.air = a.air;
+  out.coef = EvaluateCoefficients(ac, c, a.air, omega, u);
+  const double airspeed = a.air.airspeed;
+  const double qbar_s = 0.5 * rho * airspeed * airspeed * ac.wing_area_m2;
+  const double f0 = -qbar_s * out.coef.CD, f1 = qbar_s * out.coef.CC, f2 = -qbar_s * out.coef.CL;
+  out.thrust = Thrust(ac, c, airspeed, u.delta_p, rho);
+  const double r00 = a.ca * a.cb, r01 = -a.ca * a.sb, r02 = -a.sa;
+  const double r20 = a.sa * a.cb, r21 = -a.sa * a.sb, r22 = a.ca;
+  out.force_body = Vec3d((r00 * f0 + r01 * f1) + r02 * f2 + out.thrust, a.sb * f0 + a.cb * f1,
+                         r20 * f0 + (r21 * f1 + r22 * f2));
+  out.moment_body = Vec3d(qbar_s * ac.span_m * out.coef.Cl, qbar_s * ac.chord_m * out.coef.Cm,
+                          qbar_s * ac.span_m * out.coef.Cn);
+  return out;
 }
 
 }  // namespace
@@ -59,59 +91,65 @@ TruthVector TruthDynamics::Derivative(const TruthVector& x, const Controls<doubl
   return DerivativeAtDensity(x, u, wind_ned, Density(x), outputs);
 }
 
+// The derivative of the header written with scalars (the shared Eigen expressions it replaces, in
+// the same order: tests/core/sim/dynamics_test.cc checks them bit for bit): the products with
+// R_ned_body summed as Eigen sums them (R^T v left to right; R v rows 0 and 1 left to right, row 2
+// as a0 + (a1 + a2)). What depends only on the state is written to the result before the air
+// data's library calls, so that few values live across them.
 TruthVector TruthDynamics::DerivativeAtDensity(const TruthVector& x, const Controls<double>& u,
                                                const Vec3d& wind_ned, double rho,
                                                TruthOutputs* outputs) const {
+  const Mat3d r = TruthRotationNedBody(x);
+  const double ug = x(kTruthU), vg = x(kTruthV), wg = x(kTruthW);
+  const double p = x(kTruthP), q = x(kTruthQ), rr = x(kTruthR);
   const double qw = x(kTruthQw), qx = x(kTruthQx), qy = x(kTruthQy), qz = x(kTruthQz);
-  const Mat3d r_ned_body = TruthRotationNedBody(x);
-  const Vec3d v_ground_body(x(kTruthU), x(kTruthV), x(kTruthW));
-  const Vec3d omega(x(kTruthP), x(kTruthQ), x(kTruthR));
-
-  const Vec3d v_air_body = v_ground_body - r_ned_body.transpose() * wind_ned;
-
-  ForcesMoments<double> fm_local;
-  ForcesMoments<double>& fm = outputs != nullptr ? outputs->forces : fm_local;
-  Vec3d force_body = Vec3d::Zero();
-  Vec3d moment_body = Vec3d::Zero();
-  if (options_.aerodynamics) {
-    AirData<double> air;
-    Mat3d r_body_wind;
-    AirDataAndWindRotation(v_air_body, &air, &r_body_wind);
-    fm = ComputeForcesMomentsFromAirData(aircraft_, aircraft_.params, air, r_body_wind, omega, u,
-                                         rho);
-    force_body = fm.force_body;
-    moment_body = fm.moment_body;
-  }
-  // R_body_ned [0, 0, g] is the third row of R_ned_body times g.
-  const Vec3d gravity_body = options_.gravity
-                                 ? Vec3d(options_.gravity_m_s2 * r_ned_body.row(2).transpose())
-                                 : Vec3d::Zero();
-
-  const Vec3d v_dot =
-      TranslationalAcceleration(mass_, v_ground_body, omega, force_body, gravity_body);
-  const Vec3d omega_dot = AngularAcceleration(mass_, omega, moment_body);
-  const Vec3d p_dot = r_ned_body * v_ground_body;
 
   TruthVector d;
-  d(kTruthPn) = p_dot(0);
-  d(kTruthPe) = p_dot(1);
-  d(kTruthPd) = p_dot(2);
-  d(kTruthU) = v_dot(0);
-  d(kTruthV) = v_dot(1);
-  d(kTruthW) = v_dot(2);
+  // dp/dt = R_ned_body v_ground_body.
+  d(kTruthPn) = (r(0, 0) * ug + r(0, 1) * vg) + r(0, 2) * wg;
+  d(kTruthPe) = (r(1, 0) * ug + r(1, 1) * vg) + r(1, 2) * wg;
+  d(kTruthPd) = r(2, 0) * ug + (r(2, 1) * vg + r(2, 2) * wg);
   // q_dot = 0.5 q (x) [0, omega]
-  const double p = omega(0), q = omega(1), rr = omega(2);
   d(kTruthQw) = -0.5 * (qx * p + qy * q + qz * rr);
   d(kTruthQx) = 0.5 * (qw * p + qy * rr - qz * q);
   d(kTruthQy) = 0.5 * (qw * q + qz * p - qx * rr);
   d(kTruthQz) = 0.5 * (qw * rr + qx * q - qy * p);
+  // R_body_ned [0, 0, g] is the third row of R_ned_body times g (exact zeros without gravity).
+  const bool gravity = options_.gravity;
+  const double g = options_.gravity_m_s2;
+  const double g0 = gravity ? g * r(2, 0) : 0.0, g1 = gravity ? g * r(2, 1) : 0.0,
+               g2 = gravity ? g * r(2, 2) : 0.0;
+  // v_air_body = v_ground_body - R_body_ned wind_ned.
+  const double wn = wind_ned(0), we = wind_ned(1), wd = wind_ned(2);
+  const Vec3d v_air_body(ug - ((r(0, 0) * wn + r(1, 0) * we) + r(2, 0) * wd),
+                         vg - ((r(0, 1) * wn + r(1, 1) * we) + r(2, 1) * wd),
+                         wg - ((r(0, 2) * wn + r(1, 2) * we) + r(2, 2) * wd));
+
+  const Vec3d omega(p, q, rr);
+  Vec3d force_body = Vec3d::Zero();
+  Vec3d moment_body = Vec3d::Zero();
+  if (options_.aerodynamics) {
+    // A local, copied out only when asked for, so that the stages keep it in registers.
+    const AirDataAndAngles air = AirDataOfVelocity(v_air_body(0), v_air_body(1), v_air_body(2));
+    const ForcesMoments<double> fm = TruthForcesMoments(aircraft_, air, omega, u, rho);
+    force_body = fm.force_body;
+    moment_body = fm.moment_body;
+    if (outputs != nullptr) outputs->forces = fm;
+  }
+  const double a0 = force_body(0) / mass_.mass_kg, a1 = force_body(1) / mass_.mass_kg,
+               a2 = force_body(2) / mass_.mass_kg;
+  // dv_g/dt = F / m + R_body_ned [0, 0, g] - omega x v_ground_body (TranslationalAcceleration).
+  d(kTruthU) = (a0 + g0) - (q * wg - rr * vg);
+  d(kTruthV) = (a1 + g1) - (rr * ug - p * wg);
+  d(kTruthW) = (a2 + g2) - (p * vg - q * ug);
+  const Vec3d omega_dot = AngularAcceleration(mass_, omega, moment_body);
   d(kTruthP) = omega_dot(0);
   d(kTruthQ) = omega_dot(1);
   d(kTruthR) = omega_dot(2);
 
   if (outputs != nullptr) {
     outputs->v_air_body = v_air_body;
-    outputs->specific_force_body = force_body / mass_.mass_kg;
+    outputs->specific_force_body = Vec3d(a0, a1, a2);
     outputs->density_kg_m3 = rho;
   }
   return d;

@@ -4,9 +4,13 @@
 // shapes from their definitions.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <complex>
+#include <cstdint>
+#include <random>
 #include <string>
+#include <utility>
 
 #include "core/aircraft/aero_model.h"
 #include "core/aircraft/aircraft.h"
@@ -193,6 +197,121 @@ TEST(TruthDynamics, Rk4WithMidWindConvergesAtFourthOrderInATimeVaryingWind) {
   Rk4StepWithMidWind(dyn, u, Vec3d(0.5 * (wind(0.0) + wind(0.002))), wind(0.002), 0.002, k1, &db,
                      &b);
   for (int i = 0; i < kTruthSize; ++i) EXPECT_EQ(a(i), b(i)) << i;
+}
+
+// The derivative composed of the shared model functions and Eigen expressions, as
+// TruthDynamics::DerivativeAtDensity computed it before it was written out with scalars (the air
+// data sharing its square roots, alpha = atan(w / u) for u > 0).
+TruthVector ReferenceDerivative(const TruthDynamics& dyn, const TruthVector& x,
+                                const Controls<double>& u, const Vec3d& wind_ned, double rho,
+                                TruthOutputs* out) {
+  const Aircraft& ac = dyn.aircraft();
+  const Mat3d r_ned_body = TruthRotationNedBody(x);
+  const Vec3d v_ground_body = TruthGroundVelocityBody(x);
+  const Vec3d omega = TruthRates(x);
+  const Vec3d v_air_body = v_ground_body - r_ned_body.transpose() * wind_ned;
+  Vec3d force_body = Vec3d::Zero(), moment_body = Vec3d::Zero();
+  if (dyn.options().aerodynamics) {
+    const double vu = v_air_body(0), vv = v_air_body(1), vw = v_air_body(2);
+    const double uw = std::sqrt(vu * vu + vw * vw);
+    AirData<double> air;
+    air.airspeed = std::sqrt(vu * vu + vv * vv + vw * vw);
+    air.alpha = vu > 0.0 ? std::atan(vw / vu) : std::atan2(vw, vu);
+    const double inv_airspeed = 1.0 / air.airspeed;
+    const double sb = vv * inv_airspeed;
+    air.beta = std::asin(sb);
+    const double ca = uw > 0.0 ? vu * (1.0 / uw) : std::cos(air.alpha);
+    const double sa = uw > 0.0 ? vw * (1.0 / uw) : std::sin(air.alpha);
+    out->forces = ComputeForcesMomentsFromAirData(
+        ac, ac.params, air, RotationBodyFromWindCosSin(ca, sa, uw * inv_airspeed, sb), omega, u,
+        rho);
+    force_body = out->forces.force_body;
+    moment_body = out->forces.moment_body;
+  }
+  const TruthForceOptions& o = dyn.options();
+  const Vec3d gravity_body =
+      o.gravity ? Vec3d(o.gravity_m_s2 * r_ned_body.row(2).transpose()) : Vec3d::Zero();
+  const MassProperties& mp = dyn.mass_properties();
+  TruthVector d;
+  d.segment<3>(kTruthPn) = r_ned_body * v_ground_body;
+  d.segment<3>(kTruthU) =
+      TranslationalAcceleration(mp, v_ground_body, omega, force_body, gravity_body);
+  const double qw = x(kTruthQw), qx = x(kTruthQx), qy = x(kTruthQy), qz = x(kTruthQz);
+  const double p = omega(0), q = omega(1), rr = omega(2);
+  d(kTruthQw) = -0.5 * (qx * p + qy * q + qz * rr);
+  d(kTruthQx) = 0.5 * (qw * p + qy * rr - qz * q);
+  d(kTruthQy) = 0.5 * (qw * q + qz * p - qx * rr);
+  d(kTruthQz) = 0.5 * (qw * rr + qx * q - qy * p);
+  d.segment<3>(kTruthP) = AngularAcceleration(mp, omega, moment_body);
+  out->v_air_body = v_air_body;
+  out->specific_force_body = force_body / mp.mass_kg;
+  out->density_kg_m3 = rho;
+  return d;
+}
+
+// Bit patterns, so that +0 and -0 (and NaN payloads) count as different.
+std::uint64_t Bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+void ExpectSameBits(const Vec3d& a, const Vec3d& b, const std::string& what) {
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(Bits(a(i)), Bits(b(i))) << what << " " << i;
+}
+
+// The scalar derivative is the shared model bit for bit: both aircraft (linear model and thrust;
+// quadratic model and aerosonde propulsion), aerodynamics and gravity on and off, states with
+// negative u, large sideslip, u = w = 0, a quaternion off unit norm, and their outputs.
+TEST(TruthDynamics, DerivativeEqualsTheSharedModelBitForBit) {
+  std::mt19937_64 gen(15);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (const char* file : {"aircraft/study_flying_wing.yaml", "aircraft/skywalker_x8.yaml"}) {
+    const Aircraft ac = LoadAircraft(Config(file));
+    for (const bool aero : {true, false}) {
+      for (const bool gravity : {true, false}) {
+        TruthForceOptions options;
+        options.aerodynamics = aero;
+        options.gravity = gravity;
+        const TruthDynamics dyn(ac, options);
+        for (int n = 0; n < 20000; ++n) {
+          const Vec3d v_ground(n % 97 == 0 ? 0.0 : 18.0 + 15.0 * uni(gen), 12.0 * uni(gen),
+                               n % 97 == 0 ? 0.0 : 8.0 * uni(gen));
+          const Quatd q(uni(gen), uni(gen), uni(gen), uni(gen));
+          TruthVector x =
+              MakeTruthState(Vec3d(uni(gen), uni(gen), -50.0 + 20.0 * uni(gen)), v_ground, q,
+                             Vec3d(3.0 * uni(gen), 3.0 * uni(gen), 3.0 * uni(gen)));
+          x.segment<4>(kTruthQw) *= 1.0 + 1e-3 * uni(gen);  // the RK4 stages are off unit norm
+          const Vec3d wind =
+              n % 97 == 0 ? Vec3d::Zero() : Vec3d(8.0 * uni(gen), 8.0 * uni(gen), 3.0 * uni(gen));
+          const Controls<double> u{0.3 * uni(gen), 0.3 * uni(gen), 0.5 + 0.5 * uni(gen)};
+          const double rho = 1.2 + 0.05 * uni(gen);
+          TruthOutputs got, want;
+          const TruthVector d = dyn.DerivativeAtDensity(x, u, wind, rho, &got);
+          const TruthVector d_ref = ReferenceDerivative(dyn, x, u, wind, rho, &want);
+          const std::string what = std::string(file) + " aero " + std::to_string(aero) +
+                                   " gravity " + std::to_string(gravity) + " n " +
+                                   std::to_string(n);
+          for (int i = 0; i < kTruthSize; ++i)
+            ASSERT_EQ(Bits(d(i)), Bits(d_ref(i))) << what << " component " << i;
+          ExpectSameBits(got.v_air_body, want.v_air_body, what + " v_air");
+          ExpectSameBits(got.specific_force_body, want.specific_force_body, what + " f/m");
+          EXPECT_EQ(Bits(got.density_kg_m3), Bits(want.density_kg_m3)) << what;
+          if (!aero) continue;
+          ExpectSameBits(got.forces.force_body, want.forces.force_body, what + " force");
+          ExpectSameBits(got.forces.moment_body, want.forces.moment_body, what + " moment");
+          EXPECT_EQ(Bits(got.forces.thrust), Bits(want.forces.thrust)) << what;
+          for (const auto& [a, b] : {std::pair{got.forces.air.airspeed, want.forces.air.airspeed},
+                                     {got.forces.air.alpha, want.forces.air.alpha},
+                                     {got.forces.air.beta, want.forces.air.beta},
+                                     {got.forces.coef.CL, want.forces.coef.CL},
+                                     {got.forces.coef.CD, want.forces.coef.CD},
+                                     {got.forces.coef.CC, want.forces.coef.CC},
+                                     {got.forces.coef.Cl, want.forces.coef.Cl},
+                                     {got.forces.coef.Cm, want.forces.coef.Cm},
+                                     {got.forces.coef.Cn, want.forces.coef.Cn}}) {
+            ASSERT_EQ(Bits(a), Bits(b)) << what;
+          }
+        }
+      }
+    }
+  }
 }
 
 TEST(TruthDynamics, AirRelativeVelocityUsesTheWindInBodyAxes) {
