@@ -53,6 +53,19 @@ GaussianTables MakeGaussianTables() {
   return z;
 }
 
+double Rng::GaussianOutsideRectangle(const GaussianTables& z, std::uint64_t bits, double x) {
+  for (;;) {
+    const int layer = static_cast<int>(bits & 0xFF);
+    const bool negative = (bits & 0x100) != 0;
+    double sample = 0.0;
+    if (SampleOutsideRectangles(z, layer, x, &sample)) return negative ? -sample : sample;
+    bits = NextU64();
+    const int next_layer = static_cast<int>(bits & 0xFF);
+    x = static_cast<double>(bits >> 11) * z.scaled_width[next_layer];
+    if (x < z.inner[next_layer]) return (bits & 0x100) != 0 ? -x : x;
+  }
+}
+
 bool Rng::SampleOutsideRectangles(const GaussianTables& z, int layer, double x, double* sample) {
   if (layer == 0) {
     // Tail x > r: x = r + e1 / r with e1, e2 exponential, accepted when 2 e2 > (e1 / r)^2.

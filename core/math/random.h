@@ -80,18 +80,16 @@ class Rng {
   // Uniform in [0, 1) with 53 random bits.
   double Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
 
-  // Standard normal sample (ziggurat; see the file comment).
+  // Standard normal sample (ziggurat; see the file comment). Only the first draw's rectangle test
+  // is inline; the rare rest (the same steps, the same draws) is GaussianOutsideRectangle, so that
+  // the common path is small enough to inline into the turbulence filters and the sensors.
   double Gaussian() {
     const GaussianTables& z = GetGaussianTables();
-    for (;;) {
-      const std::uint64_t bits = NextU64();
-      const int layer = static_cast<int>(bits & 0xFF);
-      const double x = static_cast<double>(bits >> 11) * z.scaled_width[layer];
-      const bool negative = (bits & 0x100) != 0;
-      if (x < z.inner[layer]) return negative ? -x : x;
-      double sample = 0.0;
-      if (SampleOutsideRectangles(z, layer, x, &sample)) return negative ? -sample : sample;
-    }
+    const std::uint64_t bits = NextU64();
+    const int layer = static_cast<int>(bits & 0xFF);
+    const double x = static_cast<double>(bits >> 11) * z.scaled_width[layer];
+    if (x < z.inner[layer]) return (bits & 0x100) != 0 ? -x : x;
+    return GaussianOutsideRectangle(z, bits, x);
   }
 
  private:
@@ -102,6 +100,10 @@ class Rng {
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     return z ^ (z >> 31);
   }
+
+  // Gaussian from a draw `bits` whose x = (bits >> 11) scaled_width[layer] lies outside its layer's
+  // rectangle: the wedge or tail step, then new draws until one is accepted.
+  double GaussianOutsideRectangle(const GaussianTables& z, std::uint64_t bits, double x);
 
   // The rare steps of Gaussian: for layer 0 a sample of the tail beyond r (Marsaglia's method,
   // always accepted), for the other layers the wedge test of x (accepted when a uniform height in

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
+#include <string>
 
 #include "core/atmosphere/isa.h"
 #include "core/common/csv.h"
@@ -84,17 +86,27 @@ void StartLog(const Scenario& scenario, std::uint64_t seed, std::int64_t num_ste
   }
 }
 
-// Why the flight has diverged at this state, or "" while it has not.
-std::string Divergence(const TruthVector& x, const Vec3d& wind_ned, double airspeed,
-                       double altitude, const SimOptions& sim) {
-  if (!x.allFinite() || !wind_ned.allFinite()) return "the state became non-finite";
+// Whether every component of the state is finite, as Eigen's allFinite (an out-of-line call in
+// this loop) but branch-free: x - x is 0 for a finite component and NaN otherwise, so the sum is
+// NaN exactly when one is not finite (it cannot overflow: every term is 0 or NaN).
+bool AllFinite(const TruthVector& x) {
+  double sum = 0.0;
+  for (int i = 0; i < kTruthSize; ++i) sum += x(i) - x(i);
+  return sum == sum;
+}
+
+// Why the flight has diverged at this state, or nothing while it has not (no string is built on
+// the steps that do not diverge).
+std::optional<std::string> Divergence(const TruthVector& x, const Vec3d& wind_ned, double airspeed,
+                                      double altitude, const SimOptions& sim) {
+  if (!AllFinite(x) || !wind_ned.allFinite()) return "the state became non-finite";
   if (airspeed < kMinAirspeedFraction * sim.airspeed_m_s) {
     std::ostringstream why;
     why << "airspeed fell to " << airspeed << " m/s";
     return why.str();
   }
   if (altitude <= 0.0) return "the aircraft reached the ground";
-  return "";
+  return std::nullopt;
 }
 
 // The summary's gust statistics (over every wind sample) and deviations from the set points (over
@@ -179,7 +191,7 @@ void SimulateInto(const Scenario& scenario, std::uint64_t seed, FlightLog* log_o
   TruthVector x = InitialState(trim, wind_ned);
   FlightStatistics stats;
   stats.AddWind(wind_ned, profile_ned);
-  std::string failure;
+  std::optional<std::string> failure;
   double failure_t = 0.0;
   TruthOutputs out;
   TruthSample truth;
@@ -196,7 +208,7 @@ void SimulateInto(const Scenario& scenario, std::uint64_t seed, FlightLog* log_o
     const double altitude = -x(kTruthPd);
 
     failure = Divergence(x, wind_ned, airspeed, altitude, sim);
-    if (!failure.empty()) {
+    if (failure) {
       failure_t = t;
       break;
     }
@@ -257,9 +269,9 @@ void SimulateInto(const Scenario& scenario, std::uint64_t seed, FlightLog* log_o
     profile_ned = profile_end;
   }
 
-  if (!failure.empty()) {
+  if (failure) {
     std::ostringstream msg;
-    msg << context << ": the simulated flight diverged at t = " << failure_t << " s: " << failure
+    msg << context << ": the simulated flight diverged at t = " << failure_t << " s: " << *failure
         << " (check the autopilot gains, turbulence intensity and maneuver amplitudes)";
     throw JobError(msg.str());
   }

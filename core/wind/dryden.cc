@@ -186,7 +186,9 @@ DrydenTurbulence::DrydenTurbulence(const DrydenOptions& options, double airspeed
   w_.x = {rng_w_.Gaussian(), rng_w_.Gaussian()};
 }
 
-void DrydenTurbulence::Advance(SecondOrder* f, Rng* rng) {
+// Inline: Step calls it twice per sample, and the call (register saves, the Gaussian tables' guard
+// loaded again) cost as much as its arithmetic.
+inline void DrydenTurbulence::Advance(SecondOrder* f, Rng* rng) {
   const double n1 = rng->Gaussian();
   const double n2 = rng->Gaussian();
   const double x1 = f->phi[0] * f->x[0] + f->phi[1] * f->x[1] + f->chol[0] * n1;

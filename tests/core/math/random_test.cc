@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -73,6 +74,40 @@ TEST(Gaussian, PassesKolmogorovSmirnovAgainstTheNormalCdf) {
   }
   // Critical value of the KS statistic at the 0.1 % level: 1.95 / sqrt(n).
   EXPECT_LT(d, 1.95 / std::sqrt(nd));
+}
+
+// The ziggurat written as one loop from the public draws (NextU64, Uniform) and tables, as Gaussian
+// was before its rectangle test was split from the rare steps: the same algorithm, for the draws.
+double ReferenceGaussian(Rng* rng) {
+  const GaussianTables& z = GetGaussianTables();
+  for (;;) {
+    const std::uint64_t bits = rng->NextU64();
+    const auto layer = static_cast<std::size_t>(bits & 0xFF);
+    const double x = static_cast<double>(bits >> 11) * z.scaled_width[layer];
+    const double sign = (bits & 0x100) != 0 ? -1.0 : 1.0;
+    if (x < z.inner[layer]) return sign * x;
+    if (layer == 0) {
+      for (;;) {
+        const double e1 = -std::log(1.0 - rng->Uniform()) / z.r;
+        const double e2 = -std::log(1.0 - rng->Uniform());
+        if (e2 + e2 > e1 * e1) return sign * (z.r + e1);
+      }
+    }
+    const double y = z.f_at[layer] + rng->Uniform() * (z.f_at[layer + 1] - z.f_at[layer]);
+    if (y < std::exp(-0.5 * x * x)) return sign * x;
+  }
+}
+
+// A seed keeps its Gaussian draws bit for bit (the turbulence and sensor noise of every seeded
+// flight): 4 million draws, among them about 1,000 tail samples and 40,000 wedge steps.
+TEST(Gaussian, DrawsTheReferenceZigguratSequenceBitForBit) {
+  Rng rng(21, "sequence");
+  Rng reference(21, "sequence");
+  for (int i = 0; i < 4000000; ++i) {
+    const double got = rng.Gaussian();
+    const double want = ReferenceGaussian(&reference);
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(want)) << i;
+  }
 }
 
 TEST(Gaussian, HistogramAndTailsMatchTheNormalDistribution) {
