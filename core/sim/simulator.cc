@@ -199,7 +199,7 @@ void SimulateInto(const Scenario& scenario, std::uint64_t seed, FlightLog* log_o
   for (std::int64_t k = 0;; k += m) {
     const double t = static_cast<double>(k) * dt;
     const Mat3d r_ned_body = TruthRotationNedBody(x);
-    const Vec3d euler = EulerFromRotation<double>(r_ned_body);
+    const Vec3d euler = TruthEulerFromRotation(r_ned_body);
     const Vec3d omega = TruthRates(x);
     const Vec3d v_ground_body = TruthGroundVelocityBody(x);
     const Vec3d v_ground_ned = r_ned_body * v_ground_body;

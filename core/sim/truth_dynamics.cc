@@ -8,12 +8,24 @@
 namespace aerosens {
 namespace {
 
+// asin(s) for an angle in [-45, 45] deg from its sine s = y / |(x, y)|, x > 0, where it equals
+// atan2(y, x) to within 1e-15 rad: s carries about 2 ulp, and asin's condition number is at most
+// 1.27 there. glibc's asin costs half of its atan and a fifth of its atan2 and, unlike them, does
+// not save and restore the rounding mode on each call (tests/core/sim/dynamics_test.cc checks the
+// angles against atan2 and asin).
+constexpr double kMaxSineForAsin = 0.7071;  // just below sin(45 deg)
+
+// The angle atan2(y, x) from y, x and s = y / |(x, y)|: asin(s) inside +-45 deg, atan2 outside.
+double AngleOfSine(double y, double x, double s) {
+  return x > 0.0 && std::abs(s) <= kMaxSineForAsin ? std::asin(s) : std::atan2(y, x);
+}
+
 // The air data of v_air_body = [u, v, w] (ComputeAirData's airspeed, alpha and beta) with the
 // cosines and sines of alpha and beta, the entries of R_body_wind (RotationBodyFromWindCosSin).
 // The square roots are shared and each is divided by once (the quotients equal to rounding);
-// alpha = atan(w / u) when u > 0, which equals atan2(w, u) to rounding and costs less (glibc),
-// atan2 otherwise. Everything that does not need the angles is computed before the two library
-// calls, so that few values live across them.
+// alpha = asin(sin alpha) for |alpha| <= 45 deg and u > 0 (AngleOfSine), atan2 otherwise.
+// Everything that does not need the angles is computed before the two library calls, so that few
+// values live across them.
 struct AirDataAndAngles {
   AirData<double> air;
   double ca, sa, cb, sb;
@@ -26,16 +38,17 @@ AirDataAndAngles AirDataOfVelocity(double u, double v, double w) {
   const double inv_airspeed = 1.0 / a.air.airspeed;
   a.sb = v * inv_airspeed;
   a.cb = uw * inv_airspeed;
-  a.air.alpha = u > 0.0 ? std::atan(w / u) : std::atan2(w, u);
-  a.air.beta = std::asin(a.sb);
   if (uw > 0.0) {
     const double inv_uw = 1.0 / uw;
     a.ca = u * inv_uw;
     a.sa = w * inv_uw;
+    a.air.alpha = AngleOfSine(w, u, a.sa);
   } else {
+    a.air.alpha = std::atan2(w, u);
     a.ca = std::cos(a.air.alpha);
     a.sa = std::sin(a.air.alpha);
   }
+  a.air.beta = std::asin(a.sb);
   return a;
 }
 
@@ -74,9 +87,19 @@ TruthVector MakeTruthState(const Vec3d& position_ned, const Vec3d& v_ground_body
   return x;
 }
 
-Vec3d TruthEuler(const TruthVector& x) {
-  return EulerFromRotation<double>(TruthRotationNedBody(x));
+Vec3d TruthEulerFromRotation(const Mat3d& r) {
+  double s = -r(2, 0);
+  if (s > 1.0) s = 1.0;
+  if (s < -1.0) s = -1.0;
+  // psi = atan2(r10, r00) and phi = atan2(r21, r22), through asin inside +-45 deg.
+  const double psi =
+      AngleOfSine(r(1, 0), r(0, 0), r(1, 0) / std::sqrt(r(0, 0) * r(0, 0) + r(1, 0) * r(1, 0)));
+  const double phi =
+      AngleOfSine(r(2, 1), r(2, 2), r(2, 1) / std::sqrt(r(2, 2) * r(2, 2) + r(2, 1) * r(2, 1)));
+  return Vec3d(psi, std::asin(s), phi);
 }
+
+Vec3d TruthEuler(const TruthVector& x) { return TruthEulerFromRotation(TruthRotationNedBody(x)); }
 
 TruthDynamics::TruthDynamics(const Aircraft& aircraft, const TruthForceOptions& options)
     : aircraft_(aircraft), mass_(aircraft.mass_kg, aircraft.Inertia()), options_(options) {}

@@ -85,7 +85,12 @@ inline Mat3d TruthRotationNedBody(const TruthVector& x) {
   return r;
 }
 
-// Euler angles [psi, theta, phi] (3-2-1) of a state.
+// Euler angles [psi, theta, phi] (3-2-1) of a rotation R_ned_body: EulerFromRotation's angles
+// (core/math/rotations.h) to within 1e-15 rad, with psi and phi inside +-45 deg from asin of their
+// sines instead of atan2, which costs five times as much in glibc (the simulator evaluates them at
+// every rigid-body step for the autopilot).
+Vec3d TruthEulerFromRotation(const Mat3d& r_ned_body);
+// Euler angles [psi, theta, phi] (3-2-1) of a state (TruthEulerFromRotation).
 Vec3d TruthEuler(const TruthVector& x);
 
 // Which forces act; both on for the simulator, both off for a free rigid body.

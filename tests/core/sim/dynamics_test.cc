@@ -4,6 +4,7 @@
 // shapes from their definitions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <complex>
@@ -201,7 +202,8 @@ TEST(TruthDynamics, Rk4WithMidWindConvergesAtFourthOrderInATimeVaryingWind) {
 
 // The derivative composed of the shared model functions and Eigen expressions, as
 // TruthDynamics::DerivativeAtDensity computed it before it was written out with scalars (the air
-// data sharing its square roots, alpha = atan(w / u) for u > 0).
+// data sharing its square roots), with the truth's alpha: asin(sin alpha) for u > 0 and |sin alpha|
+// <= 0.7071, atan2 otherwise (compared with atan2 itself in AirDataAnglesEqualAtan2AndAsin).
 TruthVector ReferenceDerivative(const TruthDynamics& dyn, const TruthVector& x,
                                 const Controls<double>& u, const Vec3d& wind_ned, double rho,
                                 TruthOutputs* out) {
@@ -216,12 +218,14 @@ TruthVector ReferenceDerivative(const TruthDynamics& dyn, const TruthVector& x,
     const double uw = std::sqrt(vu * vu + vw * vw);
     AirData<double> air;
     air.airspeed = std::sqrt(vu * vu + vv * vv + vw * vw);
-    air.alpha = vu > 0.0 ? std::atan(vw / vu) : std::atan2(vw, vu);
     const double inv_airspeed = 1.0 / air.airspeed;
     const double sb = vv * inv_airspeed;
     air.beta = std::asin(sb);
+    const double sa_of_uw = uw > 0.0 ? vw * (1.0 / uw) : 0.0;
+    air.alpha = uw > 0.0 && vu > 0.0 && std::abs(sa_of_uw) <= 0.7071 ? std::asin(sa_of_uw)
+                                                                     : std::atan2(vw, vu);
     const double ca = uw > 0.0 ? vu * (1.0 / uw) : std::cos(air.alpha);
-    const double sa = uw > 0.0 ? vw * (1.0 / uw) : std::sin(air.alpha);
+    const double sa = uw > 0.0 ? sa_of_uw : std::sin(air.alpha);
     out->forces = ComputeForcesMomentsFromAirData(
         ac, ac.params, air, RotationBodyFromWindCosSin(ca, sa, uw * inv_airspeed, sb), omega, u,
         rho);
@@ -312,6 +316,58 @@ TEST(TruthDynamics, DerivativeEqualsTheSharedModelBitForBit) {
       }
     }
   }
+}
+
+// The truth's alpha (asin of its sine inside +-45 deg) and beta equal atan2(w, u) and asin(v / V)
+// to 1e-15 rad, on a grid of air velocities with u of both signs, |alpha| up to 180 deg (the
+// switch to atan2 at 45 deg included) and sideslip up to 80 deg.
+TEST(TruthDynamics, AirDataAnglesEqualAtan2AndAsin) {
+  const Aircraft ac = LoadAircraft(Config("aircraft/study_flying_wing.yaml"));
+  const TruthDynamics dyn(ac);
+  const Controls<double> u{0.0, 0.05, 0.5};
+  double worst_alpha = 0.0, worst_beta = 0.0;
+  int n = 0;
+  for (double alpha_deg = -180.0; alpha_deg <= 180.0; alpha_deg += 0.37) {
+    for (double beta_deg = -80.0; beta_deg <= 80.0; beta_deg += 2.9) {
+      const double a = alpha_deg * kDegToRad, b = beta_deg * kDegToRad;
+      const Vec3d v_air = AirVelocityBody(17.0, a, b);
+      const TruthVector x =
+          MakeTruthState(Vec3d(0.0, 0.0, -50.0), v_air, Quatd::Identity(), Vec3d::Zero());
+      TruthOutputs out;
+      dyn.DerivativeAtDensity(x, u, Vec3d::Zero(), 1.2, &out);
+      const Vec3d& va = out.v_air_body;
+      worst_alpha =
+          std::max(worst_alpha, std::abs(out.forces.air.alpha - std::atan2(va(2), va(0))));
+      worst_beta =
+          std::max(worst_beta, std::abs(out.forces.air.beta - std::asin(va(1) / va.norm())));
+      ++n;
+    }
+  }
+  EXPECT_GT(n, 50000);
+  EXPECT_LE(worst_alpha, 1e-15);
+  EXPECT_LE(worst_beta, 1e-15);
+}
+
+// TruthEuler (asin of the sines of psi and phi inside +-45 deg) equals EulerFromRotation (atan2) to
+// 1e-15 rad over all headings and bank angles and pitch up to 85 deg, also for a quaternion off unit
+// norm as RK4 leaves it.
+TEST(TruthDynamics, EulerAnglesEqualEulerFromRotation) {
+  double worst = 0.0;
+  for (double psi = -179.0; psi <= 180.0; psi += 3.1) {
+    for (double theta = -85.0; theta <= 85.0; theta += 4.3) {
+      for (double phi = -179.5; phi <= 180.0; phi += 2.3) {
+        TruthVector x =
+            MakeTruthState(Vec3d::Zero(), Vec3d::Zero(),
+                           QuaternionFromEuler(psi * kDegToRad, theta * kDegToRad, phi * kDegToRad),
+                           Vec3d::Zero());
+        x.segment<4>(kTruthQw) *= 1.0 + 1e-9 * std::sin(psi + theta + phi);
+        const Vec3d got = TruthEuler(x);
+        const Vec3d want = EulerFromRotation<double>(TruthRotationNedBody(x));
+        worst = std::max(worst, (got - want).cwiseAbs().maxCoeff());
+      }
+    }
+  }
+  EXPECT_LE(worst, 1e-15);
 }
 
 TEST(TruthDynamics, AirRelativeVelocityUsesTheWindInBodyAxes) {
