@@ -6,10 +6,12 @@
 //   AEROSENS_UPDATE_GOLDEN=1 ctest --test-dir build/release -R GoldenStudy   (fails after rewriting)
 // The same study with the integrator before the multirate RK4 (tests/data/golden/rk4_fixed/) must
 // reproduce that scheme's golden file. It is regenerated (with the same variable) only for a
-// deliberate change outside the simulator (the estimators, the metrics), never for a change of the
-// simulator: the old scheme has to stay exact. It was regenerated for the EKF step's
-// reformulation and for the EKF model's Jacobians written in scalars (rounding only, 21 December
-// 2026 both).
+// deliberate change of what both schemes share (the estimators, the metrics, the truth derivative),
+// never for a change of the old scheme's integration itself, which has to stay as it was. On
+// 21 December 2026 both files were regenerated for rounding only (the EKF step's reformulation, the
+// EKF model's Jacobians in scalars, the truth's alpha and Euler angles from asin of their sines;
+// largest change of a metric about 7e-12 relative) and once for the offsets filter's covariance
+// steps (its rows only, RMSEs by up to 1.7 %).
 #include <gtest/gtest.h>
 
 #include <cmath>
