@@ -22,33 +22,24 @@ typedef double Packet4 __attribute__((vector_size(32)));
 template <typename V>
 constexpr int kLanes = static_cast<int>(sizeof(V) / sizeof(double));
 
-template <typename V, int N>
-[[gnu::always_inline]] inline void SubtractOuterBody(double* p, const double* b) {
-  for (int c = 0; c < N; ++c) {
-    const double bc = b[c];
-    double* col = p + c * N;
-    int r = 0;
+// One packet of type P of a column: col[r ..] -= b_0[r ..] bc[0], then b_1[r ..] bc[1], ... for
+// the M columns b_k = b + k * N.
+template <typename P, int N, int M>
+[[gnu::always_inline]] inline void SubtractPacket(double* col, const double* b, const double* bc,
+                                                  int r) {
+  P pv;
+  std::memcpy(&pv, col + r, sizeof pv);
 #pragma GCC unroll 16
-    for (; r + kLanes<V> <= N; r += kLanes<V>) {
-      V pv, bv;
-      std::memcpy(&pv, col + r, sizeof pv);
-      std::memcpy(&bv, b + r, sizeof bv);
-      pv -= bv * bc;
-      std::memcpy(col + r, &pv, sizeof pv);
-    }
-    if constexpr (kLanes<V> == 4 && N % 4 >= 2) {  // a 2-lane packet for the tail's first two
-      Packet2 pv, bv;
-      std::memcpy(&pv, col + r, sizeof pv);
-      std::memcpy(&bv, b + r, sizeof bv);
-      pv -= bv * bc;
-      std::memcpy(col + r, &pv, sizeof pv);
-      r += 2;
-    }
-#pragma GCC unroll 16
-    for (; r < N; ++r) col[r] -= b[r] * bc;
+  for (int k = 0; k < M; ++k) {
+    P bv;
+    std::memcpy(&bv, b + k * N + r, sizeof bv);
+    pv -= bv * bc[k];
   }
+  std::memcpy(col + r, &pv, sizeof pv);
 }
 
+// P -= b_0 b_0^T, then b_1 b_1^T, ... (M columns of b), column by column: whole packets of V, in
+// the avx2 build a 2-lane packet for a tail of 2 or 3, then scalars.
 template <typename V, int N, int M>
 [[gnu::always_inline]] inline void SubtractOutersBody(double* p, const double* b) {
   for (int c = 0; c < N; ++c) {
@@ -58,27 +49,9 @@ template <typename V, int N, int M>
     double* col = p + c * N;
     int r = 0;
 #pragma GCC unroll 16
-    for (; r + kLanes<V> <= N; r += kLanes<V>) {
-      V pv;
-      std::memcpy(&pv, col + r, sizeof pv);
-#pragma GCC unroll 16
-      for (int k = 0; k < M; ++k) {
-        V bv;
-        std::memcpy(&bv, b + k * N + r, sizeof bv);
-        pv -= bv * bc[k];
-      }
-      std::memcpy(col + r, &pv, sizeof pv);
-    }
+    for (; r + kLanes<V> <= N; r += kLanes<V>) SubtractPacket<V, N, M>(col, b, bc, r);
     if constexpr (kLanes<V> == 4 && N % 4 >= 2) {
-      Packet2 pv;
-      std::memcpy(&pv, col + r, sizeof pv);
-#pragma GCC unroll 16
-      for (int k = 0; k < M; ++k) {
-        Packet2 bv;
-        std::memcpy(&bv, b + k * N + r, sizeof bv);
-        pv -= bv * bc[k];
-      }
-      std::memcpy(col + r, &pv, sizeof pv);
+      SubtractPacket<Packet2, N, M>(col, b, bc, r);
       r += 2;
     }
 #pragma GCC unroll 16
@@ -234,7 +207,7 @@ __attribute__((target("avx2"))) void CombineHeadsAvx2(double* out, const double*
 
 template <int N>
 void SubtractOuterGeneric(double* p, const double* b) {
-  SubtractOuterBody<Packet2, N>(p, b);
+  SubtractOutersBody<Packet2, N, 1>(p, b);
 }
 template <int N>
 void SubtractOutersGeneric(double* p, const double* b, int m) {
@@ -249,7 +222,7 @@ void CombineColumnsGeneric(double* out, const double* p, const int* idx, const d
 // target("avx2") enables AVX and AVX2 but not FMA, so no multiply and subtract is fused.
 template <int N>
 __attribute__((target("avx2"))) void SubtractOuterAvx2(double* p, const double* b) {
-  SubtractOuterBody<Packet4, N>(p, b);
+  SubtractOutersBody<Packet4, N, 1>(p, b);
 }
 template <int N>
 __attribute__((target("avx2"))) void SubtractOutersAvx2(double* p, const double* b, int m) {

@@ -7,8 +7,8 @@
 // Both builds do exactly the same IEEE operations element by element, in the same order (a
 // multiply and a subtract per term, never fused: the avx2 build does not enable FMA, and no kernel
 // reduces across packets), so they give bit-identical results: the ISA changes the speed of a
-// filter, never its numbers. tests/core/estimation/covariance_kernels_test.cc checks this bit for bit
-// and checks each kernel against a plain loop.
+// filter, never its numbers. tests/core/estimation/covariance_kernels_test.cc checks this bit for
+// bit and checks each kernel against a plain loop.
 //
 // The build is chosen at the first use: avx2 where the processor has it, unless the environment
 // variable AEROSENS_ISA is "generic" (or "avx2" to insist; an unknown value or avx2 on a processor

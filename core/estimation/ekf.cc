@@ -78,7 +78,7 @@ EkfModelConstants WithOffsetLayout(const EkfModelConstants& constants,
   return k;
 }
 
-// The columns that can be non-zero in row i of F[D, :] = [F9, 0, hB]: row i of kDynamicPattern,
+// The columns that can be non-zero in row i of F[D, :] = [F9, 0, dt B]: row i of kDynamicPattern,
 // then for the force and moment rows the K offset columns (the only rows of B that are non-zero).
 template <int K>
 struct PredictColumns {
@@ -110,9 +110,9 @@ constexpr std::array<int, 6 + K> AccelColumns() {
 }
 
 // Whether the symmetric N x N matrix p (column-major) is positive definite: the unblocked
-// Cholesky factorisation of its lower triangle in a copy, which fails at the first pivot that is not
-// positive (or not a number). Written out because Eigen's LLT, run every pd_check_interval_steps,
-// cost several times the factorisation's 650 FLOPs.
+// Cholesky factorisation of its lower triangle in a copy, which fails at the first pivot that is
+// not positive (or not a number). Written out because Eigen's LLT, run every
+// pd_check_interval_steps, cost several times the factorisation's 650 FLOPs.
 template <int N>
 bool CholeskySucceeds(const double* p) {
   double l[N * N];  // L(i, k) at l[k * N + i]
@@ -208,16 +208,16 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
     Diverge("non-positive or non-finite prediction step");
     return;
   }
-  // The covariance in n steps of h <= ekf.max_prediction_step_s; within each, the state in m
-  // sub-steps of hs <= the state's step (the offsets filter's offsets.max_prediction_step_s: forward
-  // Euler's error in the mean is what its finer steps are for, docs/method.md §6.2). For the plain
-  // filter m = 1.
+  // The covariance in n steps of h <= ekf.max_prediction_step_s; within each, the state in
+  // `substeps` sub-steps of hs <= the state's step (the offsets filter's
+  // offsets.max_prediction_step_s: forward Euler's error in the mean is what its finer steps are
+  // for, docs/method.md §6.2). For the plain filter substeps = 1.
   const int n = dt_s <= options_.max_prediction_step_s
                     ? 1
                     : static_cast<int>(std::ceil(dt_s / options_.max_prediction_step_s));
   const double h = dt_s / n;
-  const int m = h <= state_step_s_ ? 1 : static_cast<int>(std::ceil(h / state_step_s_));
-  const double hs = h / m;
+  const int substeps = h <= state_step_s_ ? 1 : static_cast<int>(std::ceil(h / state_step_s_));
+  const double hs = h / substeps;
   constexpr int kD = State::kDynamic;
   for (int step = 0; step < n; ++step) {
     const EulerTrig trig = EulerTrig::Of(x_(State::kPsi), x_(State::kTheta), x_(State::kPhi));
@@ -231,10 +231,10 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
 
     // P = F P F^T with F = [[F9, 0, dt B], [0, I, 0], [0, 0, I]] (D: dynamic, W: wind, O: offsets),
     // using the sparsity of F9 (kDynamicPattern) and of B (only the force and moment rows):
-    //   T = P F[D, :]^T = P[:, D] F9^T + P[:, O] (dt B)^T  (n x 9) gives the cross blocks T[W, :] and
-    //   T[O, :]; P[D, D] = F[D, :] T = F9 T[D, :] + dt B T[O, :], column i = sum_k F9(i, k) T[D, :]^T
-    //   column k + sum_o dt B(i, o) T[O, :]^T column o (P is symmetric). P[W, W], P[W, O], P[O, O]
-    //   are unchanged.
+    //   T = P F[D, :]^T = P[:, D] F9^T + P[:, O] (dt B)^T  (n x 9) gives the cross blocks T[W, :]
+    //   and T[O, :]; P[D, D] = F[D, :] T = F9 T[D, :] + dt B T[O, :], column i = sum_k F9(i, k)
+    //   T[D, :]^T column k + sum_o dt B(i, o) T[O, :]^T column o (P is symmetric). P[W, W],
+    //   P[W, O], P[O, O] are unchanged.
     // Row i of F[D, :] as (column, weight) pairs (PredictColumns): F9 = I + dt A on the pattern,
     // dt B on the offsets. Column i of T combines these columns of P; column i of P[D, D] the same
     // columns of T[D, :]^T (the wind columns are never among them).
@@ -310,7 +310,7 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
       }
     }
 
-    for (int sub = 1; sub < m; ++sub) {
+    for (int sub = 1; sub < substeps; ++sub) {
       const EulerTrig sub_trig = EulerTrig::Of(x_(State::kPsi), x_(State::kTheta), x_(State::kPhi));
       ForcesMoments<double> fm;
       model_.Derivative(x_, u, sub_trig, &f, &fm);
@@ -367,9 +367,10 @@ void EkfT<K>::FuseIdentityRows(EkfSensor sensor, int first, const Vec3d& z, cons
                                bool wrap_first) {
   // Row j has h = e_i (i = first + j): P h^T is column i of P and h P h^T its diagonal element.
   // The rows are fused one after the other, but P is written once: the column that row j sees,
-  // P e_i after the rows before it, is a_j = P e_i - sum_{k<j} b_k b_k(i), and the subtract_outers kernel applies
-  // P -= b_0 b_0^T, b_1 b_1^T, ... element by element in the same order, so the result is
-  // bit-identical to updating P after every row (one pass over P instead of three).
+  // P e_i after the rows before it, is a_j = P e_i - sum_{k<j} b_k b_k(i), and the
+  // subtract_outers kernel applies P -= b_0 b_0^T, b_1 b_1^T, ... element by element in the same
+  // order, so the result is bit-identical to updating P after every row (one pass over P instead
+  // of three).
   Eigen::Matrix<double, kSize, 3> b;
   int m = 0;
   for (int j = 0; j < 3; ++j) {

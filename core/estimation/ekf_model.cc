@@ -70,9 +70,9 @@ void EkfModelT<K>::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega,
   out->fm = ComputeForcesMoments(ac, c, v_air_body, omega, u, rho);
   const ForcesMoments<double>& fm = out->fm;
   const AeroCoefficientsAt<double>& coef = fm.coef;
-  // Written out in scalars (no small Eigen temporaries), every loop unrolled so that the arrays stay
-  // in registers: this runs twice per filter step. Columns j of the derivatives are z = [u, v, w,
-  // p, q, r].
+  // Written out in scalars (no small Eigen temporaries), every loop unrolled so that the arrays
+  // stay in registers: this runs twice per filter step. Columns j of the derivatives are
+  // z = [u, v, w, p, q, r].
 
   // Air data and its derivatives with respect to V_b, without trigonometric calls:
   // cos(alpha) = u / |(u, w)|, sin(alpha) = w / |(u, w)|, cos(beta) = |(u, w)| / V,

@@ -264,6 +264,14 @@ class EkfOffsetsTest : public EkfTest {
     x0k_.head<State::kSize>() = x0_;
     x0k_.tail<2>() << 0.01, -0.002;
   }
+  // The process noise densities q of the 14 states (q^2 dt is the prediction's Q).
+  StateVectorOf<2> NoiseDensities(const EkfOptions& options) const {
+    StateVectorOf<2> q;
+    q << options.q_air_velocity_m_s2, options.q_rate_rad_s2, options.q_attitude_rad_s,
+        options.q_wind_m_s2, offsets_.coefficients[0].process_noise_per_sqrt_s,
+        offsets_.coefficients[1].process_noise_per_sqrt_s;
+    return q;
+  }
   OffsetOptions offsets_;  // the default: CL0 and CD0
   StateVectorOf<2> x0k_;
 };
@@ -287,10 +295,7 @@ TEST_F(EkfOffsetsTest, PredictionIsForwardEulerWithFPFtPlusQ) {
   StateVectorOf<2> x_next;
   StateMatrixOf<2> f;
   model.EulerStep(x, u_, dt, &x_next, &f);
-  StateVectorOf<2> q;
-  q << options.q_air_velocity_m_s2, options.q_rate_rad_s2, options.q_attitude_rad_s,
-      options.q_wind_m_s2, offsets_.coefficients[0].process_noise_per_sqrt_s,
-      offsets_.coefficients[1].process_noise_per_sqrt_s;
+  const StateVectorOf<2> q = NoiseDensities(options);
   const StateMatrixOf<2> p_ref =
       f * p0 * f.transpose() + StateMatrixOf<2>(q.cwiseProduct(q).asDiagonal()) * dt;
   for (int i = 0; i < State::kSize + 2; ++i)
@@ -328,10 +333,7 @@ TEST_F(EkfOffsetsTest, StateIsIntegratedInSubStepsAndTheCovarianceOnce) {
   model.EulerStep(x, u_, 0.005, &x_half, &f_half);
   model.EulerStep(x_half, u_, 0.005, &x_next, &unused_f);
   model.EulerStep(x, u_, 0.01, &unused_x, &f_whole);
-  StateVectorOf<2> q;
-  q << options.q_air_velocity_m_s2, options.q_rate_rad_s2, options.q_attitude_rad_s,
-      options.q_wind_m_s2, offsets_.coefficients[0].process_noise_per_sqrt_s,
-      offsets_.coefficients[1].process_noise_per_sqrt_s;
+  const StateVectorOf<2> q = NoiseDensities(options);
   const StateMatrixOf<2> p_ref =
       f_whole * p0 * f_whole.transpose() + StateMatrixOf<2>(q.cwiseProduct(q).asDiagonal()) * 0.01;
   for (int i = 0; i < State::kSize + 2; ++i) {
