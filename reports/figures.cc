@@ -827,6 +827,43 @@ std::string StackedPanels(const FlightFigureData& d, const std::string& title,
 
 const char* const kSeriesColors[] = {kVermillion, kBlue, kGreen, kOrange, kPurple, kSky};
 
+// The clauses and y ranges of stacked panels, filled one data file at a time.
+struct Panels {
+  std::vector<std::vector<std::string>> clauses;
+  std::vector<PanelValues> values;
+  explicit Panels(std::size_t n) : clauses(n), values(n) {}
+
+  // For each panel k whose series[k] has a finite value: the clause plotting column
+  // first_column + k of `file` with `style` (gnuplot's "lw ... lc ... title ..."), in degrees
+  // (the column is in radians) when `degrees`.
+  void Add(const std::string& file, const std::vector<const std::vector<double>*>& series,
+           std::size_t first_column, bool degrees, const std::string& style) {
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      if (!AnyFinite(*series[k])) continue;
+      const std::string column = std::to_string(first_column + k);
+      values[k].Add(*series[k], degrees ? 180.0 / kPi : 1.0);
+      clauses[k].push_back(
+          file + (degrees ? " using 1:(column(" + column + ") * 180 / pi)" : " using 1:" + column) +
+          " with lines " + style);
+    }
+  }
+};
+
+// Adds the data file of `label` (columns `names` of `columns`, time first) to the figure and
+// returns its quoted name for the plot clauses.
+std::string AddSeriesFile(GnuplotFigure* figure, const FlightFigureData& d,
+                          const std::filesystem::path& stem, const std::string& label,
+                          const std::vector<std::string>& names,
+                          const std::vector<const std::vector<double>*>& columns) {
+  figure->data.push_back(SeriesData(stem, label, names, columns, d.max_points));
+  return GnuplotQuote(figure->data.back().file_name, false);
+}
+
+// The style of the e-th estimator's line.
+std::string EstimatorStyle(std::size_t e, const std::string& label) {
+  return std::string("lw 1.2 lc rgb ") + kSeriesColors[e % 6] + " title " + Q(label);
+}
+
 }  // namespace
 
 GnuplotFigure BuildFlightWindFigure(const FlightFigureData& d, const std::filesystem::path& stem) {
@@ -836,8 +873,7 @@ GnuplotFigure BuildFlightWindFigure(const FlightFigureData& d, const std::filesy
   figure.title = "wind over time: " + d.title;
   figure.width_px = 900;
   figure.height_px = 780;
-  std::vector<std::vector<std::string>> clauses(3);
-  std::vector<PanelValues> values(3);
+  Panels panels(3);
   const FlightTruth& t = d.truth;
   if (!t.t_s.empty()) {
     const bool profile = !t.wn_profile_m_s.empty();
@@ -847,43 +883,26 @@ GnuplotFigure BuildFlightWindFigure(const FlightFigureData& d, const std::filesy
       names.insert(names.end(), {"wn_profile_m_s", "we_profile_m_s", "wd_profile_m_s"});
       cols.insert(cols.end(), {&t.wn_profile_m_s, &t.we_profile_m_s, &t.wd_profile_m_s});
     }
-    figure.data.push_back(SeriesData(stem, "truth", names, cols, d.max_points));
-    const std::string file = GnuplotQuote(figure.data.back().file_name, false);
-    const std::vector<const std::vector<double>*> total = {&t.wn_m_s, &t.we_m_s, &t.wd_m_s};
-    const std::vector<const std::vector<double>*> prof = {&t.wn_profile_m_s, &t.we_profile_m_s,
-                                                          &t.wd_profile_m_s};
-    for (std::size_t k = 0; k < 3; ++k) {
-      if (AnyFinite(*total[k])) {
-        values[k].Add(*total[k], 1.0);
-        clauses[k].push_back(file + " using 1:" + std::to_string(2 + k) +
-                             " with lines lw 1.6 lc rgb '#000000' title 'true (total)'");
-      }
-      if (profile && AnyFinite(*prof[k])) {
-        values[k].Add(*prof[k], 1.0);
-        clauses[k].push_back(file + " using 1:" + std::to_string(5 + k) +
-                             " with lines lw 1.6 dt 2 lc rgb '#808080' title 'true (profile)'");
-      }
+    const std::string file = AddSeriesFile(&figure, d, stem, "truth", names, cols);
+    panels.Add(file, {&t.wn_m_s, &t.we_m_s, &t.wd_m_s}, 2, false,
+               "lw 1.6 lc rgb '#000000' title 'true (total)'");
+    if (profile) {
+      panels.Add(file, {&t.wn_profile_m_s, &t.we_profile_m_s, &t.wd_profile_m_s}, 5, false,
+                 "lw 1.6 dt 2 lc rgb '#808080' title 'true (profile)'");
     }
   }
   for (std::size_t e = 0; e < d.estimators.size(); ++e) {
     const FlightSeries& s = d.estimators[e];
     if (s.t_s.empty()) continue;
-    figure.data.push_back(SeriesData(stem, s.label, {"t_s", "wn_m_s", "we_m_s", "wd_m_s"},
-                                     {&s.t_s, &s.wn_m_s, &s.we_m_s, &s.wd_m_s}, d.max_points));
-    const std::string file = GnuplotQuote(figure.data.back().file_name, false);
-    const std::vector<const std::vector<double>*> w = {&s.wn_m_s, &s.we_m_s, &s.wd_m_s};
-    for (std::size_t k = 0; k < 3; ++k) {
-      if (!AnyFinite(*w[k])) continue;
-      values[k].Add(*w[k], 1.0);
-      clauses[k].push_back(file + " using 1:" + std::to_string(2 + k) +
-                           " with lines lw 1.2 lc rgb " + kSeriesColors[e % 6] + " title " +
-                           Q(s.label));
-    }
+    const std::string file =
+        AddSeriesFile(&figure, d, stem, s.label, {"t_s", "wn_m_s", "we_m_s", "wd_m_s"},
+                      {&s.t_s, &s.wn_m_s, &s.we_m_s, &s.wd_m_s});
+    panels.Add(file, {&s.wn_m_s, &s.we_m_s, &s.wd_m_s}, 2, false, EstimatorStyle(e, s.label));
   }
   figure.commands = StackedPanels(d, figure.title,
                                   {AxisLabel("north wind", "m/s"), AxisLabel("east wind", "m/s"),
                                    AxisLabel("down wind", "m/s")},
-                                  clauses, values, "flight wind");
+                                  panels.clauses, panels.values, "flight wind");
   return figure;
 }
 
@@ -895,43 +914,25 @@ GnuplotFigure BuildFlightAirDataFigure(const FlightFigureData& d,
   figure.title = "angle of attack and sideslip over time: " + d.title;
   figure.width_px = 900;
   figure.height_px = 620;
-  std::vector<std::vector<std::string>> clauses(2);
-  std::vector<PanelValues> values(2);
-  const double deg = 180.0 / kPi;
-  auto using_deg = [](std::size_t col) {
-    return " using 1:(column(" + std::to_string(col) + ") * 180 / pi)";
-  };
+  Panels panels(2);
   const FlightTruth& t = d.truth;
   if (!t.t_s.empty() && !t.alpha_rad.empty()) {
-    figure.data.push_back(SeriesData(stem, "truth", {"t_s", "alpha_rad", "beta_rad"},
-                                     {&t.t_s, &t.alpha_rad, &t.beta_rad}, d.max_points));
-    const std::string file = GnuplotQuote(figure.data.back().file_name, false);
-    const std::vector<const std::vector<double>*> v = {&t.alpha_rad, &t.beta_rad};
-    for (std::size_t k = 0; k < 2; ++k) {
-      if (AnyFinite(*v[k])) {
-        values[k].Add(*v[k], deg);
-        clauses[k].push_back(file + using_deg(2 + k) +
-                             " with lines lw 1.6 lc rgb '#000000' title 'true'");
-      }
-    }
+    const std::string file =
+        AddSeriesFile(&figure, d, stem, "truth", {"t_s", "alpha_rad", "beta_rad"},
+                      {&t.t_s, &t.alpha_rad, &t.beta_rad});
+    panels.Add(file, {&t.alpha_rad, &t.beta_rad}, 2, true, "lw 1.6 lc rgb '#000000' title 'true'");
   }
   for (std::size_t e = 0; e < d.estimators.size(); ++e) {
     const FlightSeries& s = d.estimators[e];
     if (s.t_s.empty() || s.alpha_rad.empty()) continue;
-    figure.data.push_back(SeriesData(stem, s.label, {"t_s", "alpha_rad", "beta_rad"},
-                                     {&s.t_s, &s.alpha_rad, &s.beta_rad}, d.max_points));
-    const std::string file = GnuplotQuote(figure.data.back().file_name, false);
-    const std::vector<const std::vector<double>*> v = {&s.alpha_rad, &s.beta_rad};
-    for (std::size_t k = 0; k < 2; ++k) {
-      if (!AnyFinite(*v[k])) continue;
-      values[k].Add(*v[k], deg);
-      clauses[k].push_back(file + using_deg(2 + k) + " with lines lw 1.2 lc rgb " +
-                           kSeriesColors[e % 6] + " title " + Q(s.label));
-    }
+    const std::string file =
+        AddSeriesFile(&figure, d, stem, s.label, {"t_s", "alpha_rad", "beta_rad"},
+                      {&s.t_s, &s.alpha_rad, &s.beta_rad});
+    panels.Add(file, {&s.alpha_rad, &s.beta_rad}, 2, true, EstimatorStyle(e, s.label));
   }
   figure.commands = StackedPanels(
-      d, figure.title, {AxisLabel("angle of attack", "deg"), AxisLabel("sideslip", "deg")}, clauses,
-      values, "flight air data");
+      d, figure.title, {AxisLabel("angle of attack", "deg"), AxisLabel("sideslip", "deg")},
+      panels.clauses, panels.values, "flight air data");
   return figure;
 }
 
