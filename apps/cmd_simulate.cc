@@ -15,6 +15,7 @@
 #include "core/common/error.h"
 #include "core/flight_log/flight_log_csv.h"
 #include "core/math/types.h"
+#include "core/sim/integrator.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulator.h"
 #include "core/ulog/flight_log_ulog.h"
@@ -55,9 +56,13 @@ int RunSimulate(const SimulateArgs& args) {
   std::printf("scenario      %s (seed %llu)\n", scenario.name.c_str(),
               static_cast<unsigned long long>(args.seed));
   std::printf("aircraft      %s\n", scenario.truth_aircraft.name.c_str());
-  std::printf("flight        %.1f s at %.2f m/s, %.1f m, dt %.4g s (%lld steps, %.3f s wall)\n",
-              s.duration_s, scenario.sim.airspeed_m_s, scenario.sim.altitude_m, s.dt_s,
-              static_cast<long long>(s.num_steps), wall_s);
+  std::printf(
+      "flight        %.1f s at %.2f m/s, %.1f m, dt %.4g s (%lld wind samples, %.3f s wall)\n",
+      s.duration_s, scenario.sim.airspeed_m_s, scenario.sim.altitude_m, s.dt_s,
+      static_cast<long long>(s.num_steps + 1), wall_s);
+  std::printf("integrator    %s, rigid-body step %.4g s (%lld steps)\n",
+              IntegratorMethodName(s.integrator).c_str(), s.integration_step_s,
+              static_cast<long long>(s.num_integration_steps));
   std::printf(
       "trim          alpha %.3f deg, elevator %.3f deg, throttle %.4f (beta %.3f deg, aileron %.3f "
       "deg, "
