@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,7 +23,6 @@
 namespace aerosens::cli {
 
 using identification::DecideFittedOutput;
-using identification::FitFlightLog;
 using identification::FitInputs;
 using identification::FitJob;
 using identification::FitOverrides;
@@ -35,7 +33,9 @@ using identification::FormatChannelTable;
 using identification::FormatEstimateTable;
 using identification::FormatIssues;
 using identification::LoadFitInputs;
+using identification::ReportContextOf;
 using identification::ResolveFitJob;
+using identification::RunFit;
 using identification::WriteFitReport;
 using identification::WriteFittedAircraft;
 namespace {
@@ -75,17 +75,11 @@ int RunFit(const FitArgs& args) {
     std::printf("simulating %s (seed %llu)\n", job.scenario.string().c_str(),
                 static_cast<unsigned long long>(job.seed));
   const FitInputs in = LoadFitInputs(job);
-  const FlightLog& log = in.log;
-  const Aircraft& prior = in.prior;
-  const std::optional<Aircraft>& truth = in.truth;
-  const std::string& log_source = in.log_source;
-  const std::string& truth_source = in.truth_source;
   for (const auto& n : in.log_notes) std::printf("log note: %s\n", n.c_str());
-  std::printf("log: %s\nprior: %s\n", log_source.c_str(), job.prior.string().c_str());
+  std::printf("log: %s\nprior: %s\n", in.log_source.c_str(), job.prior.string().c_str());
   std::fflush(stdout);
 
-  FitResult result = FitFlightLog(log, prior, job.options, truth ? &*truth : nullptr, &std::cout);
-  if (!job.fitted_name.empty()) result.fitted.name = job.fitted_name;
+  const FitResult result = RunFit(in, job, &std::cout);
 
   std::cout << "\n"
             << FormatEstimateTable(result) << "\n"
@@ -95,12 +89,7 @@ int RunFit(const FitArgs& args) {
   std::cout << "airborne segments: " << result.segments.Describe() << " ("
             << result.segments.Criteria() << ")\n";
 
-  FitReportContext ctx;
-  ctx.log_source = log_source;
-  ctx.prior_path = job.prior.string();
-  ctx.truth_source = truth_source;
-  ctx.fitted_path = job.fitted.string();
-  ctx.command = args.command_line;
+  FitReportContext ctx = ReportContextOf(in, job, args.command_line);
   const bool write_fitted = DecideFittedOutput(result, args.allow_unidentified, &ctx);
   if (!job.fitted.empty() && write_fitted) {
     WriteFittedAircraft(result, job, ctx);

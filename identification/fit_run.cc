@@ -58,6 +58,24 @@ FitInputs LoadFitInputs(const FitJob& job) {
   return in;
 }
 
+FitResult RunFit(const FitInputs& inputs, const FitJob& job, std::ostream* progress) {
+  FitResult result = FitFlightLog(inputs.log, inputs.prior, job.options,
+                                  inputs.truth ? &*inputs.truth : nullptr, progress);
+  if (!job.fitted_name.empty()) result.fitted.name = job.fitted_name;
+  return result;
+}
+
+FitReportContext ReportContextOf(const FitInputs& inputs, const FitJob& job,
+                                 const std::string& command) {
+  FitReportContext context;
+  context.log_source = inputs.log_source;
+  context.prior_path = job.prior.string();
+  context.truth_source = inputs.truth_source;
+  context.fitted_path = job.fitted.string();
+  context.command = command;
+  return context;
+}
+
 void WriteFittedAircraft(const FitResult& result, const FitJob& job,
                          const FitReportContext& context) {
   if (job.fitted.empty()) return;

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +49,14 @@ struct FitInputs {
   std::vector<std::string> log_notes;  // ULog conversion notes
 };
 FitInputs LoadFitInputs(const FitJob& job);
+
+// FitFlightLog of the job's inputs (against their truth when there is one), the fitted aircraft
+// named job.fitted_name when that is set; progress lines go to `progress` (may be null).
+FitResult RunFit(const FitInputs& inputs, const FitJob& job, std::ostream* progress);
+
+// The report's context of a job: its sources and paths, and `command` as the command line.
+FitReportContext ReportContextOf(const FitInputs& inputs, const FitJob& job,
+                                 const std::string& command);
 
 // Writes job.fitted (nothing when empty), after checking that its text reads back as a valid
 // aircraft; creates its directory. JobError when it cannot be written.

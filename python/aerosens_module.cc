@@ -73,7 +73,6 @@ namespace aerosens::python {
 using identification::ChannelStats;
 using identification::DecideFittedOutput;
 using identification::EstimatedQuantity;
-using identification::FitFlightLog;
 using identification::FitInputs;
 using identification::FitJob;
 using identification::FitOverrides;
@@ -85,7 +84,9 @@ using identification::IssueKindName;
 using identification::kFitChannelNames;
 using identification::kNumFitChannels;
 using identification::LoadFitInputs;
+using identification::ReportContextOf;
 using identification::ResolveFitJob;
+using identification::RunFit;
 using identification::WriteFitReport;
 using identification::WriteFittedAircraft;
 namespace {
@@ -549,15 +550,8 @@ py::dict Fit(const std::optional<std::filesystem::path>& config,
     Outcome out;
     out.job = ResolveFitJob(config_path, overrides);
     const FitInputs in = LoadFitInputs(out.job);
-    out.result = FitFlightLog(in.log, in.prior, out.job.options, in.truth ? &*in.truth : nullptr,
-                              progress ? &std::cerr : nullptr);
-    if (!out.job.fitted_name.empty()) out.result.fitted.name = out.job.fitted_name;
-    FitReportContext ctx;
-    ctx.log_source = in.log_source;
-    ctx.prior_path = out.job.prior.string();
-    ctx.truth_source = in.truth_source;
-    ctx.fitted_path = out.job.fitted.string();
-    ctx.command = "aerosens.fit (Python)";
+    out.result = RunFit(in, out.job, progress ? &std::cerr : nullptr);
+    FitReportContext ctx = ReportContextOf(in, out.job, "aerosens.fit (Python)");
     out.fitted_written =
         DecideFittedOutput(out.result, allow_unidentified, &ctx) && !out.job.fitted.empty();
     out.untrustworthy = ctx.untrustworthy;

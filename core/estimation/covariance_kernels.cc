@@ -81,18 +81,20 @@ template <typename V, int N>
   }
 }
 
-template <typename V, int N>
-[[gnu::always_inline]] inline void CombineColumnsBody(double* out, const double* p, const int* idx,
-                                                      const double* w, int count) {
-  constexpr int kPackets = N / kLanes<V>;
-  // In the avx2 build a tail of 2 or 3 starts with a 2-lane packet.
-  constexpr bool kHalf = kLanes<V> == 4 && N % 4 >= 2;
+// out[r] = w_0 src[idx_0 * Stride + r] + w_1 src[idx_1 * Stride + r] + ... for r < Rows: whole
+// packets of V, in the avx2 build a 2-lane packet for a tail of 2 or 3, then scalars.
+template <typename V, int Stride, int Rows>
+[[gnu::always_inline]] inline void CombineBody(double* out, const double* src, const int* idx,
+                                               const double* w, int count) {
+  static_assert(Rows <= Stride, "the rows must fit in a column");
+  constexpr int kPackets = Rows / kLanes<V>;
+  constexpr bool kHalf = kLanes<V> == 4 && Rows % 4 >= 2;
   constexpr int kTail = kPackets * kLanes<V> + (kHalf ? 2 : 0);
-  V acc[kPackets];
+  V acc[kPackets > 0 ? kPackets : 1];
   Packet2 half{};
-  double tail[N - kTail > 0 ? N - kTail : 1];
+  double tail[Rows - kTail > 0 ? Rows - kTail : 1];
   {
-    const double* col = p + idx[0] * N;
+    const double* col = src + idx[0] * Stride;
 #pragma GCC unroll 16
     for (int j = 0; j < kPackets; ++j) {
       std::memcpy(&acc[j], col + j * kLanes<V>, sizeof(V));
@@ -103,10 +105,10 @@ template <typename V, int N>
       half *= w[0];
     }
 #pragma GCC unroll 16
-    for (int r = kTail; r < N; ++r) tail[r - kTail] = col[r] * w[0];
+    for (int r = kTail; r < Rows; ++r) tail[r - kTail] = col[r] * w[0];
   }
   for (int k = 1; k < count; ++k) {
-    const double* col = p + idx[k] * N;
+    const double* col = src + idx[k] * Stride;
     const double wk = w[k];
 #pragma GCC unroll 16
     for (int j = 0; j < kPackets; ++j) {
@@ -120,79 +122,39 @@ template <typename V, int N>
       half += v * wk;
     }
 #pragma GCC unroll 16
-    for (int r = kTail; r < N; ++r) tail[r - kTail] += col[r] * wk;
+    for (int r = kTail; r < Rows; ++r) tail[r - kTail] += col[r] * wk;
   }
 #pragma GCC unroll 16
   for (int j = 0; j < kPackets; ++j) std::memcpy(out + j * kLanes<V>, &acc[j], sizeof(V));
   if constexpr (kHalf) std::memcpy(out + kPackets * kLanes<V>, &half, sizeof half);
 #pragma GCC unroll 16
-  for (int r = kTail; r < N; ++r) out[r] = tail[r - kTail];
+  for (int r = kTail; r < Rows; ++r) out[r] = tail[r - kTail];
 }
 
-// out[r] for r < Packets * lanes + Tail of the heads of the kHeadStride-row columns of src.
-template <typename V, int Packets, int Tail>
-[[gnu::always_inline]] inline void CombineHeadsBody(double* out, const double* src, const int* idx,
-                                                    const double* w, int count) {
-  constexpr int kTail = Packets * kLanes<V>;
-  static_assert(kTail + Tail <= kHeadStride, "the head is longer than the column");
-  V acc[Packets];
-  double tail[Tail > 0 ? Tail : 1];
-  {
-    const double* col = src + idx[0] * kHeadStride;
-#pragma GCC unroll 16
-    for (int j = 0; j < Packets; ++j) {
-      std::memcpy(&acc[j], col + j * kLanes<V>, sizeof(V));
-      acc[j] *= w[0];
-    }
-#pragma GCC unroll 16
-    for (int r = 0; r < Tail; ++r) tail[r] = col[kTail + r] * w[0];
-  }
-  for (int k = 1; k < count; ++k) {
-    const double* col = src + idx[k] * kHeadStride;
-    const double wk = w[k];
-#pragma GCC unroll 16
-    for (int j = 0; j < Packets; ++j) {
-      V v;
-      std::memcpy(&v, col + j * kLanes<V>, sizeof v);
-      acc[j] += v * wk;
-    }
-#pragma GCC unroll 16
-    for (int r = 0; r < Tail; ++r) tail[r] += col[kTail + r] * wk;
-  }
-#pragma GCC unroll 16
-  for (int j = 0; j < Packets; ++j) std::memcpy(out + j * kLanes<V>, &acc[j], sizeof(V));
-#pragma GCC unroll 16
-  for (int r = 0; r < Tail; ++r) out[kTail + r] = tail[r];
-}
-
-// `rows` rounded up to whole packets while they fit in the column, the rest as a scalar tail.
+// The heads of kHeadStride-row columns: `rows` rounded up to whole packets of V while they fit in
+// the column (all kHeadStride rows otherwise).
 template <typename V>
 [[gnu::always_inline]] inline void CombineHeadsDispatch(double* out, const double* src, int rows,
                                                         const int* idx, const double* w,
                                                         int count) {
   constexpr int kL = kLanes<V>;
-  constexpr int kWhole = kHeadStride / kL;  // packets that fit in a column
-  const int packets = (rows + kL - 1) / kL;
-  if (packets > kWhole) {
-    CombineHeadsBody<V, kWhole, kHeadStride - kWhole * kL>(out, src, idx, w, count);
-    return;
-  }
-  switch (packets) {
+  switch ((rows + kL - 1) / kL) {
     case 1:
-      CombineHeadsBody<V, 1, 0>(out, src, idx, w, count);
-      break;
+      return CombineBody<V, kHeadStride, kL>(out, src, idx, w, count);
     case 2:
-      CombineHeadsBody<V, 2, 0>(out, src, idx, w, count);
-      break;
+      return CombineBody<V, kHeadStride, 2 * kL>(out, src, idx, w, count);
     case 3:
-      if constexpr (kWhole >= 3) CombineHeadsBody<V, 3, 0>(out, src, idx, w, count);
+      if constexpr (3 * kL <= kHeadStride)
+        return CombineBody<V, kHeadStride, 3 * kL>(out, src, idx, w, count);
       break;
     case 4:
-      if constexpr (kWhole >= 4) CombineHeadsBody<V, 4, 0>(out, src, idx, w, count);
+      if constexpr (4 * kL <= kHeadStride)
+        return CombineBody<V, kHeadStride, 4 * kL>(out, src, idx, w, count);
       break;
     default:
       break;
   }
+  CombineBody<V, kHeadStride, kHeadStride>(out, src, idx, w, count);
 }
 
 void CombineHeadsGeneric(double* out, const double* src, int rows, const int* idx, const double* w,
@@ -216,7 +178,7 @@ void SubtractOutersGeneric(double* p, const double* b, int m) {
 template <int N>
 void CombineColumnsGeneric(double* out, const double* p, const int* idx, const double* w,
                            int count) {
-  CombineColumnsBody<Packet2, N>(out, p, idx, w, count);
+  CombineBody<Packet2, N, N>(out, p, idx, w, count);
 }
 
 // target("avx2") enables AVX and AVX2 but not FMA, so no multiply and subtract is fused.
@@ -232,7 +194,7 @@ template <int N>
 __attribute__((target("avx2"))) void CombineColumnsAvx2(double* out, const double* p,
                                                         const int* idx, const double* w,
                                                         int count) {
-  CombineColumnsBody<Packet4, N>(out, p, idx, w, count);
+  CombineBody<Packet4, N, N>(out, p, idx, w, count);
 }
 
 constexpr int kUnset = -1;
@@ -276,11 +238,15 @@ Isa ActiveIsa() {
   return static_cast<Isa>(isa);
 }
 
-void SetIsa(Isa isa) {
+void RequireSupported(Isa isa, const char* who) {
   if (!IsaSupported(isa)) {
-    throw std::invalid_argument(std::string("covariance::SetIsa: this processor cannot run the ") +
+    throw std::invalid_argument(std::string(who) + ": this processor cannot run the " +
                                 IsaName(isa) + " build");
   }
+}
+
+void SetIsa(Isa isa) {
+  RequireSupported(isa, "covariance::SetIsa");
   active_isa.store(static_cast<int>(isa), std::memory_order_release);
 }
 

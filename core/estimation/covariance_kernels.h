@@ -31,6 +31,8 @@ Isa ActiveIsa();
 // Makes `isa` the build of filters constructed from now on; std::invalid_argument when the
 // processor cannot run it. Not for use while other threads construct filters.
 void SetIsa(Isa isa);
+// std::invalid_argument "<who>: this processor cannot run the <isa> build" unless IsaSupported.
+void RequireSupported(Isa isa, const char* who);
 
 // The kernels of one build for N x N matrices. Column-major storage: element (r, c) at [c * N + r].
 template <int N>

@@ -172,10 +172,7 @@ EkfT<K>::EkfT(const EkfModelConstants& constants, const EkfOptions& options,
 
 template <int K>
 void EkfT<K>::UseIsa(covariance::Isa isa) {
-  if (!covariance::IsaSupported(isa)) {
-    throw std::invalid_argument(std::string("EkfT::UseIsa: this processor cannot run the ") +
-                                covariance::IsaName(isa) + " build");
-  }
+  covariance::RequireSupported(isa, "EkfT::UseIsa");
   isa_ = isa;
   kernels_ = &covariance::KernelsOf<kSize>(isa);
 }

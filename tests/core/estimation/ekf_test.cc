@@ -272,6 +272,17 @@ class EkfOffsetsTest : public EkfTest {
         offsets_.coefficients[1].process_noise_per_sqrt_s;
     return q;
   }
+  // x within 1e-12 (1 + |x_ref|) per state and P within 1e-12 sqrt(P_ref,ii P_ref,jj) per element.
+  static void ExpectStateAndCovariance(const EkfT<2>& ekf, const StateVectorOf<2>& x_ref,
+                                       const StateMatrixOf<2>& p_ref) {
+    for (int i = 0; i < State::kSize + 2; ++i) {
+      EXPECT_NEAR(ekf.x()(i), x_ref(i), 1e-12 * (1.0 + std::abs(x_ref(i)))) << "state " << i;
+      for (int j = 0; j < State::kSize + 2; ++j) {
+        EXPECT_NEAR(ekf.P()(i, j), p_ref(i, j), 1e-12 * std::sqrt(p_ref(i, i) * p_ref(j, j)))
+            << "P(" << i << "," << j << ")";
+      }
+    }
+  }
   OffsetOptions offsets_;  // the default: CL0 and CD0
   StateVectorOf<2> x0k_;
 };
@@ -298,14 +309,7 @@ TEST_F(EkfOffsetsTest, PredictionIsForwardEulerWithFPFtPlusQ) {
   const StateVectorOf<2> q = NoiseDensities(options);
   const StateMatrixOf<2> p_ref =
       f * p0 * f.transpose() + StateMatrixOf<2>(q.cwiseProduct(q).asDiagonal()) * dt;
-  for (int i = 0; i < State::kSize + 2; ++i)
-    EXPECT_NEAR(ekf.x()(i), x_next(i), 1e-12 * (1.0 + std::abs(x_next(i))));
-  for (int i = 0; i < State::kSize + 2; ++i) {
-    for (int j = 0; j < State::kSize + 2; ++j) {
-      EXPECT_NEAR(ekf.P()(i, j), p_ref(i, j), 1e-12 * std::sqrt(p_ref(i, i) * p_ref(j, j)))
-          << "P(" << i << "," << j << ")";
-    }
-  }
+  ExpectStateAndCovariance(ekf, x_next, p_ref);
   // The offsets' own variances grow by q^2 dt only (their rows of F are identity rows).
   EXPECT_NEAR(ekf.P()(State::kOffset, State::kOffset),
               p0(State::kOffset, State::kOffset) + q(State::kOffset) * q(State::kOffset) * dt,
@@ -336,13 +340,7 @@ TEST_F(EkfOffsetsTest, StateIsIntegratedInSubStepsAndTheCovarianceOnce) {
   const StateVectorOf<2> q = NoiseDensities(options);
   const StateMatrixOf<2> p_ref =
       f_whole * p0 * f_whole.transpose() + StateMatrixOf<2>(q.cwiseProduct(q).asDiagonal()) * 0.01;
-  for (int i = 0; i < State::kSize + 2; ++i) {
-    EXPECT_NEAR(ekf.x()(i), x_next(i), 1e-12 * (1.0 + std::abs(x_next(i)))) << "state " << i;
-    for (int j = 0; j < State::kSize + 2; ++j) {
-      EXPECT_NEAR(ekf.P()(i, j), p_ref(i, j), 1e-12 * std::sqrt(p_ref(i, i) * p_ref(j, j)))
-          << "P(" << i << "," << j << ")";
-    }
-  }
+  ExpectStateAndCovariance(ekf, x_next, p_ref);
   // The two half steps are not one whole step: the test can tell them apart.
   EXPECT_GT((x_next - unused_x).head<State::kDynamic>().cwiseAbs().maxCoeff(), 1e-9);
 }
