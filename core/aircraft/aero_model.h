@@ -101,6 +101,20 @@ T Thrust(const Aircraft& ac, const ModelParameters<T>& c, const T& airspeed, con
   return T(0.5) * rho * T(ac.prop_area_m2 * ac.c_prop) * v_d * (v_d - airspeed);
 }
 
+// dThrust/dairspeed (N s/m) at fixed throttle: zero for the linear propulsion model; for the
+// aerosonde model, with k = rho A c_prop / 2 and v_d = V + delta_p (k_motor - V) (dv_d/dV =
+// 1 - delta_p), d[k v_d (v_d - V)]/dV = k v_d ((1 - delta_p) - 1) + k (1 - delta_p) (v_d - V), in
+// the order in which a dual number through Thrust forms it (the same bits as
+// Thrust<ceres::Jet<double, 1>>'s derivative, without a jet copy of the parameters).
+inline double ThrustAirspeedDerivative(const Aircraft& ac, double airspeed, double delta_p,
+                                       double rho) {
+  if (ac.propulsion == PropulsionModel::kLinear) return 0.0;
+  const double k = 0.5 * rho * (ac.prop_area_m2 * ac.c_prop);
+  const double v_d = airspeed + delta_p * (ac.k_motor_m_s - airspeed);
+  const double dv_d = 1.0 - delta_p;
+  return (k * v_d) * (dv_d - 1.0) + (k * dv_d) * (v_d - airspeed);
+}
+
 // Forces and moments from the air data of v_air_body and the wind-to-body rotation R_body_wind(alpha,
 // beta), evaluated by the caller (ComputeAirData and RotationBodyFromWindOfVelocity, or an equivalent
 // evaluation that shares their square roots, as the simulator's truth dynamics does).

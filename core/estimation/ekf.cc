@@ -109,24 +109,26 @@ constexpr std::array<int, 6 + K> AccelColumns() {
   return idx;
 }
 
-// Whether the symmetric N x N matrix p (column-major) is positive definite: the unblocked
-// Cholesky factorisation of its lower triangle in a copy, which fails at the first pivot that is
-// not positive (or not a number). Written out because Eigen's LLT, run every
-// pd_check_interval_steps, cost several times the factorisation's 650 FLOPs.
+// Whether the symmetric N x N matrix p (column-major) is positive definite: symmetric Gaussian
+// elimination (the L D L^T factorisation) of its lower triangle in a copy, which fails at the first
+// pivot that is not positive (or not a number); a symmetric matrix is positive definite exactly when
+// all of its pivots are. Written out because Eigen's LLT, run every pd_check_interval_steps, cost
+// several times the factorisation's 650 FLOPs, and without the square roots of a Cholesky
+// factorisation: one division per pivot is the whole dependency chain between pivots, and the
+// updates of the columns to its right (a multiply and a subtract per element) vectorise.
 template <int N>
-bool CholeskySucceeds(const double* p) {
-  double l[N * N];  // L(i, k) at l[k * N + i]
+bool PositiveDefinite(const double* p) {
+  double l[N * N];  // element (i, k) at l[k * N + i]; only i >= k is used
   std::memcpy(l, p, sizeof l);
   for (int j = 0; j < N; ++j) {
-    double d = l[j * N + j];
-    for (int k = 0; k < j; ++k) d -= l[k * N + j] * l[k * N + j];
+    const double* col_j = l + j * N;
+    const double d = col_j[j];
     if (!(d > 0.0)) return false;
-    const double l_jj = std::sqrt(d);
-    l[j * N + j] = l_jj;
-    for (int i = j + 1; i < N; ++i) {
-      double e = l[j * N + i];
-      for (int k = 0; k < j; ++k) e -= l[k * N + i] * l[k * N + j];
-      l[j * N + i] = e / l_jj;
+    const double inv_d = 1.0 / d;
+    for (int k = j + 1; k < N; ++k) {
+      const double m = col_j[k] * inv_d;
+      double* col_k = l + k * N;
+      for (int i = k; i < N; ++i) col_k[i] -= m * col_j[i];
     }
   }
   return true;
@@ -506,8 +508,8 @@ bool EkfT<K>::EndStep() {
       Diverge("non-finite covariance");
       return false;
     }
-    if (!CholeskySucceeds<kSize>(p_.data())) {
-      Diverge("covariance lost positive definiteness (Cholesky failed)");
+    if (!PositiveDefinite<kSize>(p_.data())) {
+      Diverge("covariance lost positive definiteness (a pivot of its factorisation)");
       return false;
     }
   }

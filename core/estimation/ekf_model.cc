@@ -1,7 +1,5 @@
 #include "core/estimation/ekf_model.h"
 
-#include <ceres/jet.h>
-
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -165,11 +163,8 @@ void EkfModelT<K>::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega,
   const double dr_db_f[3] = {-ca * sb * f_wind[0] - ca * cb * f_wind[1],
                              cb * f_wind[0] - sb * f_wind[1],
                              -sa * sb * f_wind[0] - sa * cb * f_wind[1]};
-  // Thrust depends on the airspeed (aerosonde model) and the throttle: dT/dV from a dual number.
-  using Jet1 = ceres::Jet<double, 1>;
-  ModelParameters<Jet1> thrust_params;
-  thrust_params[kTp] = Jet1(c[kTp]);
-  const double d_thrust_dv = Thrust(ac, thrust_params, Jet1(v, 0), Jet1(u.delta_p), Jet1(rho)).v(0);
+  // Thrust depends on the airspeed (aerosonde model) and the throttle.
+  const double d_thrust_dv = ThrustAirspeedDerivative(ac, v, u.delta_p, rho);
 #pragma GCC unroll 3
   for (int i = 0; i < 3; ++i) {
 #pragma GCC unroll 3

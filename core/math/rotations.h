@@ -110,6 +110,7 @@ Quat<T> QuaternionFromEuler(const T& psi, const T& theta, const T& phi) {
 
 // Wraps an angle to (-pi, pi].
 inline double WrapPi(double a) {
+  if (a > -kPi && a <= kPi) return a;  // what remainder gives there, without its cost
   a = std::remainder(a, 2.0 * kPi);
   if (a <= -kPi) a += 2.0 * kPi;
   return a;

@@ -3,6 +3,7 @@
 // (Gryte et al. 2018, krisgry/x8 simX8.m).
 #include "core/aircraft/aero_model.h"
 
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -122,6 +123,29 @@ TEST(AeroModel, AlphaFromLiftCoefficientInvertsTheLiftModel) {
     const double qbar_s = 0.5 * rho * v * v * ac.wing_area_m2;
     EXPECT_NEAR(LiftCoefficientFromSpecificForce(ac, qbar_s, fm.force_body(2) / ac.mass_kg),
                 fm.coef.CL, 1e-14);
+  }
+}
+
+// dT/dV: a dual number through Thrust (the same bits, by construction of the formula's order) and a
+// central difference (independent), for both propulsion models and throttles across the range.
+TEST(AeroModel, ThrustAirspeedDerivativeMatchesADualNumberAndADifference) {
+  using Jet1 = ceres::Jet<double, 1>;
+  for (const char* file : {"aircraft/study_flying_wing.yaml", "aircraft/skywalker_x8.yaml"}) {
+    const Aircraft ac = LoadAircraft(Config(file));
+    const ModelParameters<Jet1> jet_params = ac.params.Cast<Jet1>();
+    for (const double dp : {0.0, 0.3, 0.72, 1.0}) {
+      for (const double v : {12.0, 18.5, 27.0}) {
+        const double rho = 1.18;
+        const double d = ThrustAirspeedDerivative(ac, v, dp, rho);
+        const double jet = Thrust(ac, jet_params, Jet1(v, 0), Jet1(dp), Jet1(rho)).v(0);
+        EXPECT_EQ(d, jet) << file << " dp " << dp << " V " << v;
+        const double h = 1e-4;
+        const double diff =
+            (Thrust(ac, ac.params, v + h, dp, rho) - Thrust(ac, ac.params, v - h, dp, rho)) /
+            (2 * h);
+        EXPECT_NEAR(d, diff, 1e-8 * (1.0 + std::abs(diff))) << file << " dp " << dp << " V " << v;
+      }
+    }
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -241,7 +242,34 @@ TEST_F(EkfTest, LossOfPositiveDefinitenessIsDetected) {
     p(State::kU, State::kV) = p(State::kV, State::kU) = 2.0;
     ekf.SetCovariance(p);
     EXPECT_FALSE(ekf.EndStep());
-    EXPECT_NE(ekf.reason().find("Cholesky"), std::string::npos) << ekf.reason();
+    EXPECT_NE(ekf.reason().find("pivot"), std::string::npos) << ekf.reason();
+  }
+  {
+    // Every 2x2 principal minor of the u-v-w block [[1, c, -c], [c, 1, c], [-c, c, 1]] is positive
+    // (1 - c^2), the block is not (determinant 1 - 3 c^2 - 2 c^3 < 0 for c = 0.9): only a test of
+    // the whole matrix sees it (its eigenvalues are 1 + c, 1 + c, 1 - 2 c).
+    Ekf ekf(constants_, options);
+    ekf.Initialize(x0_);
+    StateMatrix p = ekf.P();
+    const double c = 0.9;
+    p.block<3, 3>(State::kU, State::kU) << 1.0, c, -c, c, 1.0, c, -c, c, 1.0;
+    ekf.SetCovariance(p);
+    EXPECT_FALSE(ekf.EndStep());
+    EXPECT_NE(ekf.reason().find("pivot"), std::string::npos) << ekf.reason();
+  }
+  {
+    // Positive definite however badly conditioned: the same block with c = -0.9999 (eigenvalues
+    // 1e-4, 1e-4, 2.9998) and a wind pair correlated at 0.999 passes.
+    Ekf ekf(constants_, options);
+    ekf.Initialize(x0_);
+    StateMatrix p = ekf.P();
+    const double c = -0.9999;
+    p.block<3, 3>(State::kU, State::kU) << 1.0, c, -c, c, 1.0, c, -c, c, 1.0;
+    p(State::kWindN, State::kWindE) = p(State::kWindE, State::kWindN) =
+        0.999 * std::sqrt(p(State::kWindN, State::kWindN) * p(State::kWindE, State::kWindE));
+    ASSERT_GT(Eigen::SelfAdjointEigenSolver<StateMatrix>(p).eigenvalues().minCoeff(), 0.0);
+    ekf.SetCovariance(p);
+    EXPECT_TRUE(ekf.EndStep()) << ekf.reason();
   }
   {
     Ekf ekf(constants_, options);

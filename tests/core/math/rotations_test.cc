@@ -1,11 +1,14 @@
 // AirVelocityBody (core/math/rotations.h) against its inverse ComputeAirData: V_b of (V, alpha,
 // beta) gives back V, alpha and beta, and its components are those of the wind-frame unit vector
-// rotated into body axes.
+// rotated into body axes. WrapPi against the IEEE remainder it is defined by.
 #include "core/math/rotations.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
 
 namespace aerosens {
 namespace {
@@ -34,6 +37,29 @@ TEST(AirVelocityBody, IsTheWindAxisRotatedIntoBodyAxes) {
   EXPECT_EQ(planar(1), 0.0);
   EXPECT_EQ(planar(0), v * std::cos(alpha));
   EXPECT_EQ(planar(2), v * std::sin(alpha));
+}
+
+// The result in (-pi, pi] from std::remainder and the correction at -pi, for angles on both sides
+// of the short cut for angles already in range (bit for bit, the boundaries and their neighbours
+// included).
+TEST(WrapPi, IsTheRemainderOfTwoPiInMinusPiToPi) {
+  const auto reference = [](double a) {
+    a = std::remainder(a, 2.0 * kPi);
+    return a <= -kPi ? a + 2.0 * kPi : a;
+  };
+  std::vector<double> angles = {0.0, -0.0, 1e-300, 0.3, -2.9, 3.0, 7.5, -7.5, 100.0, -1e6};
+  for (const double edge : {kPi, -kPi, 2.0 * kPi, -2.0 * kPi, 3.0 * kPi}) {
+    angles.push_back(edge);
+    angles.push_back(std::nextafter(edge, 0.0));
+    angles.push_back(std::nextafter(edge, edge * 2.0));
+  }
+  for (const double a : angles) {
+    const double w = WrapPi(a), r = reference(a);
+    EXPECT_EQ(std::memcmp(&w, &r, sizeof w), 0) << a << ": " << w << " against " << r;
+    EXPECT_GT(w, -kPi) << a;
+    EXPECT_LE(w, kPi) << a;
+  }
+  EXPECT_TRUE(std::isnan(WrapPi(std::numeric_limits<double>::quiet_NaN())));
 }
 
 }  // namespace
