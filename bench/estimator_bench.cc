@@ -117,7 +117,8 @@ void BM_EkfFullStepGeneric(benchmark::State& state) {
 BENCHMARK(BM_EkfFullStepGeneric);
 
 // The same with the offsets filter's two offset states (CL0, CD0): 14 states instead of 12, and its
-// prediction in 5 ms sub-steps (two per 10 ms INS step) as RunEkfOffsets runs it.
+// state integrated as RunEkfOffsets integrates it by default (the Taylor series over each 10 ms INS
+// step, offsets.state_integration: taylor).
 void BM_EkfOffsetsFullStep(benchmark::State& state) {
   StepCursor<2> c(Prepared());
   for (auto _ : state) {

@@ -72,7 +72,10 @@ direct:
 # added to that coefficient of the estimator's model. Supported: CL0, CD0, CLalpha, Cm0, CYbeta.
 offsets:
   enabled: true
-  max_prediction_step_s: 0.005   # s, prediction sub-step of this filter (maneuvers bias the offsets at 10 ms)
+  # The state over each ekf step: taylor (x + h f + h^2/2 A f + h^3/6 A^2 f, A = df/dx) or euler
+  # (sub-steps of max_prediction_step_s); forward Euler at 10 ms leaves a maneuver bias in the offsets.
+  state_integration: taylor
+  max_prediction_step_s: 0.005   # s, the euler sub-step (unused by taylor)
   coefficients:
     # process_noise_per_sqrt_s: random-walk density q (Q = q^2 dt); initial_sigma: prior 1-sigma.
     CL0: {process_noise_per_sqrt_s: 1.0e-4, initial_sigma: 0.1}

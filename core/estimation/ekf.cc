@@ -31,6 +31,23 @@ constexpr DynamicRowPattern kDynamicPattern[State::kDynamic] = {
 };
 // clang-format on
 
+// A v for the dynamic block A = df/dx, on A's pattern (kDynamicPattern), both loops unrolled so
+// that the pattern is compiled in (a general product, or a loop over the pattern at run time,
+// costs several times the 56 multiply-adds).
+DynamicVector MultiplyDynamic(const DynamicMatrix& a, const DynamicVector& v) {
+  DynamicVector out;
+#pragma GCC unroll 9
+  for (int i = 0; i < State::kDynamic; ++i) {
+    double sum = 0.0;
+#pragma GCC unroll 9
+    for (int m = 0; m < kDynamicPattern[i].n; ++m) {
+      sum += a(i, kDynamicPattern[i].cols[m]) * v(kDynamicPattern[i].cols[m]);
+    }
+    out(i) = sum;
+  }
+  return out;
+}
+
 // The estimated coefficients' options in state order (State::kOffset + i).
 template <int K>
 std::array<OffsetCoefficientOptions, static_cast<std::size_t>(K)> OffsetStates(
@@ -166,7 +183,9 @@ EkfT<K>::EkfT(const EkfModelConstants& constants, const EkfOptions& options,
       r_attitude_(options.sigma_attitude_rad.cwiseProduct(options.sigma_attitude_rad)),
       r_accel_(options.sigma_accel_m_s2.cwiseProduct(options.sigma_accel_m_s2)),
       r_airspeed_(options.sigma_airspeed_m_s * options.sigma_airspeed_m_s),
-      state_step_s_(K > 0 ? offsets.max_prediction_step_s : options.max_prediction_step_s),
+      taylor_(K > 0 && offsets.state_integration == OffsetOptions::StateIntegration::kTaylor),
+      state_step_s_(K > 0 && !taylor_ ? offsets.max_prediction_step_s
+                                      : options.max_prediction_step_s),
       isa_(covariance::ActiveIsa()),
       kernels_(&covariance::KernelsOf<kSize>(isa_)) {
   step_nis_.fill(kNaN);
@@ -207,15 +226,16 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
     Diverge("non-positive or non-finite prediction step");
     return;
   }
-  // The covariance in n steps of h <= ekf.max_prediction_step_s; within each, the state in
-  // `substeps` sub-steps of hs <= the state's step (the offsets filter's
-  // offsets.max_prediction_step_s: forward Euler's error in the mean is what its finer steps are
-  // for, docs/method.md §6.2). For the plain filter substeps = 1.
+  // The covariance in n steps of h <= ekf.max_prediction_step_s. Within each, the state: by forward
+  // Euler (the plain filter), by the series of the offsets filter's taylor, or in `substeps`
+  // forward-Euler sub-steps of hs <= offsets.max_prediction_step_s (its euler). Forward Euler's
+  // error in the mean is what the offsets filter's finer integration is for (docs/method.md §6.2).
   const int n = dt_s <= options_.max_prediction_step_s
                     ? 1
                     : static_cast<int>(std::ceil(dt_s / options_.max_prediction_step_s));
   const double h = dt_s / n;
-  const int substeps = h <= state_step_s_ ? 1 : static_cast<int>(std::ceil(h / state_step_s_));
+  const int substeps =
+      taylor_ || h <= state_step_s_ ? 1 : static_cast<int>(std::ceil(h / state_step_s_));
   const double hs = h / substeps;
   constexpr int kD = State::kDynamic;
   for (int step = 0; step < n; ++step) {
@@ -225,7 +245,15 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
     typename EkfModelT<K>::OffsetColumns b;
     AeroLinearization sub_step_aero;
     model_.Process(x_, u, trig, &f, &a, step == 0 ? &prediction_aero_ : &sub_step_aero, &b);
-    x_.template head<kD>() += hs * f;
+    if (taylor_) {
+      // The offsets and the controls are constant over the step, so d2x/dt2 = A f, and A (A f) is
+      // the linear part of d3x/dt3.
+      const DynamicVector af = MultiplyDynamic(a, f);
+      const DynamicVector aaf = MultiplyDynamic(a, af);
+      x_.template head<kD>() += h * f + (h * h / 2.0) * af + (h * h * h / 6.0) * aaf;
+    } else {
+      x_.template head<kD>() += hs * f;
+    }
     const double dt = h;  // the covariance's step
 
     // P = F P F^T with F = [[F9, 0, dt B], [0, I, 0], [0, 0, I]] (D: dynamic, W: wind, O: offsets),

@@ -7,8 +7,10 @@
 // One filter step at INS time t_k:
 //   Predict(dt, u_{k-1}):  x^- = x + dt f(x, u),  P^- = F P F^T + Q,  F = I + dt df/dx  (forward
 //                          Euler, sub-stepped when dt exceeds max_prediction_step_s; the offsets
-//                          filter integrates x in sub-steps of offsets.max_prediction_step_s within
-//                          each covariance step)
+//                          filter integrates x over each covariance step by the Taylor series
+//                          x + h f + h^2/2 A f + h^3/6 A^2 f with A = df/dx, or with
+//                          offsets.state_integration: euler in sub-steps of
+//                          offsets.max_prediction_step_s)
 //   BeginUpdate(u_k):      fixes the linearisation point x^- of this step's observations
 //                          (docs/method.md §6: h and H = dh/dx are evaluated at x^-)
 //   Fuse*(...):            the rows of each sensor that has a new sample. Rows are processed one at
@@ -22,8 +24,9 @@
 //                          as a column of P and write P once per sensor (bit-identical to once
 //                          per row).
 //   EndStep():             wraps psi and checks health: a non-finite state or covariance, a
-//                          non-positive variance or innovation variance, or a failed Cholesky
-//                          factorisation (every pd_check_interval_steps) sets the status to
+//                          non-positive variance or innovation variance, or a pivot of P's
+//                          L D L^T factorisation that is not positive (every
+//                          pd_check_interval_steps) sets the status to
 //                          diverged with a reason. After divergence every call is a no-op.
 // Predict keeps P exactly symmetric too (it computes the upper triangle of the dynamic block and
 // mirrors it), so P is never symmetrised.
@@ -126,8 +129,10 @@ class EkfT {
   StateVec p0_sigma_;                              // initial 1-sigma per state
   Vec3d r_gnss_, r_rates_, r_attitude_, r_accel_;  // sigma^2
   double r_airspeed_ = 1.0;
-  // Longest step of the state's integration within a covariance step: offsets.max_prediction_step_s
-  // for the offsets filter (K > 0), max_prediction_step_s (one sub-step) for the plain filter.
+  // The offsets filter's Taylor-series state step (K > 0 and offsets.state_integration taylor).
+  bool taylor_;
+  // Longest Euler step of the state within a covariance step: offsets.max_prediction_step_s for the
+  // offsets filter with state_integration euler, else max_prediction_step_s (one sub-step).
   double state_step_s_;
   // The covariance kernels of build isa_ (covariance::ActiveIsa() at construction, or UseIsa).
   covariance::Isa isa_;

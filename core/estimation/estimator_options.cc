@@ -86,10 +86,15 @@ void ParseDirect(const ConfigNode& node, DirectOptions* o) {
   node.CheckNoUnknownKeys();
 }
 
-// offsets: {enabled, coefficients: {<name>: {process_noise_per_sqrt_s, initial_sigma}, ...}}. A
-// coefficients mapping replaces the default set: exactly the coefficients it names are estimated.
+// offsets: {enabled, state_integration, max_prediction_step_s, coefficients: {<name>:
+// {process_noise_per_sqrt_s, initial_sigma}, ...}}. A coefficients mapping replaces the default
+// set: exactly the coefficients it names are estimated.
 void ParseOffsets(const ConfigNode& node, OffsetOptions* o) {
   node.Read("enabled", &o->enabled);
+  std::string integration = StateIntegrationName(o->state_integration);
+  node.ReadChoice("state_integration", &integration, {"taylor", "euler"});
+  o->state_integration = integration == "euler" ? OffsetOptions::StateIntegration::kEuler
+                                                : OffsetOptions::StateIntegration::kTaylor;
   node.Read("max_prediction_step_s", &o->max_prediction_step_s);
   if (auto coefficients = node.OptionalChild("coefficients")) {
     if (!coefficients->IsMap()) {
@@ -127,6 +132,10 @@ int OffsetOptions::Count() const {
   int n = 0;
   for (const OffsetCoefficientOptions& c : coefficients) n += c.estimated ? 1 : 0;
   return n;
+}
+
+const char* StateIntegrationName(OffsetOptions::StateIntegration integration) {
+  return integration == OffsetOptions::StateIntegration::kEuler ? "euler" : "taylor";
 }
 
 std::string_view OffsetCoefficientName(int i) {

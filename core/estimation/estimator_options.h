@@ -118,15 +118,26 @@ struct OffsetOptions {
       {},                    // CYbeta
   }};
 
-  // The offsets filter integrates its state in sub-steps no longer than this (its covariance in the
-  // steps of EkfOptions::max_prediction_step_s, as the plain filter's): over the 10 ms INS interval
-  // forward Euler leaves a systematic error in the mean during maneuvers that the offsets would
-  // absorb (docs/method.md §6.2).
+  // How the offsets filter integrates its state over a covariance step h (a step of
+  // EkfOptions::max_prediction_step_s, as the plain filter's): over the 10 ms INS interval forward
+  // Euler leaves a systematic error in the mean during maneuvers that the offsets would absorb
+  // (docs/method.md §6.2).
+  //   kTaylor  x + h f + h^2/2 A f + h^3/6 A^2 f with A = df/dx, the Jacobian the covariance step
+  //            forms anyway: the Taylor series of the mean, exact to second order and in the third
+  //            order's linear part, with no further evaluation of the model (the default);
+  //   kEuler   forward Euler in sub-steps no longer than max_prediction_step_s, each a further
+  //            evaluation of the model's forces and moments.
+  enum class StateIntegration { kTaylor, kEuler };
+  StateIntegration state_integration = StateIntegration::kTaylor;
+  // The sub-step of kEuler (unused by kTaylor).
   double max_prediction_step_s = 0.005;  // s, in [1e-4, 0.1]
 
   // Number of offset states: the estimated coefficients, 0 when disabled.
   int Count() const;
 };
+
+// "taylor" or "euler".
+const char* StateIntegrationName(OffsetOptions::StateIntegration integration);
 
 // Name of the i-th coefficient of kOffsetCoefficients ("CL0", ...).
 std::string_view OffsetCoefficientName(int i);

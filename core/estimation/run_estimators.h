@@ -130,7 +130,7 @@ void RunEkf(const FlightLog& log, const Aircraft& estimator_aircraft, const EkfO
             EstimateSeries* ekf, EkfDiagnostics* diagnostics);
 // The EKF with the offset states of `offsets` (offsets.Count() in 1..5; InputError otherwise) into
 // *ekf, *diagnostics and *offset_series (one per offset state), reusing their buffers. The state
-// is integrated in sub-steps of offsets.max_prediction_step_s (the covariance at
+// is integrated as offsets.state_integration says (the covariance in the steps of
 // options.max_prediction_step_s, as the plain filter's).
 void RunEkfOffsets(const FlightLog& log, const Aircraft& estimator_aircraft,
                    const EkfOptions& options, const OffsetOptions& offsets, EstimateSeries* ekf,

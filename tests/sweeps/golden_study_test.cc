@@ -11,7 +11,8 @@
 // 21 December 2026 both files were regenerated for rounding only (the EKF step's reformulation, the
 // EKF model's Jacobians in scalars, the truth's alpha and Euler angles from asin of their sines;
 // largest change of a metric about 7e-12 relative) and once for the offsets filter's covariance
-// steps (its rows only, RMSEs by up to 1.7 %).
+// steps (its rows only, RMSEs by up to 1.7 %); on 22 December 2026 for the offsets filter's Taylor
+// state step (its rows only, RMSEs by up to 1.1 %).
 #include <gtest/gtest.h>
 
 #include <cmath>

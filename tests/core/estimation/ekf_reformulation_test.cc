@@ -195,9 +195,11 @@ TEST(EkfReformulation, PlainFilterMatchesTheJosephFormStepOver90s) {
 
 TEST(EkfReformulation, OffsetsFilterMatchesTheJosephFormStepOver90s) {
   const Flight& f = SteadyFlight();
-  const OffsetOptions offsets;  // CL0 and CD0
+  OffsetOptions offsets;  // CL0 and CD0
+  // The reference integrates the state by forward Euler in each covariance step.
+  offsets.state_integration = OffsetOptions::StateIntegration::kEuler;
   EkfOptions options = f.options.ekf;
-  options.max_prediction_step_s = offsets.max_prediction_step_s;  // as RunEkfOffsets
+  options.max_prediction_step_s = offsets.max_prediction_step_s;  // 5 ms steps of both
   ExpectAgreement(Compare<2>(f, options, offsets), 9000u);
 }
 

@@ -10,6 +10,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -319,6 +320,7 @@ TEST_F(EkfOffsetsTest, PredictionIsForwardEulerWithFPFtPlusQ) {
   EkfOptions options;
   options.wind_couples_air_velocity = false;
   OffsetOptions one_step = offsets_;
+  one_step.state_integration = OffsetOptions::StateIntegration::kEuler;
   one_step.max_prediction_step_s = 0.01;  // the state in one step, as the covariance
   EkfT<2> ekf(constants_, options, one_step);
   ekf.Initialize(x0k_);
@@ -344,14 +346,16 @@ TEST_F(EkfOffsetsTest, PredictionIsForwardEulerWithFPFtPlusQ) {
               1e-15);
 }
 
-// With offsets.max_prediction_step_s = 5 ms a 10 ms prediction integrates the state in two forward
-// Euler steps (the second from the state after the first) and propagates the covariance once over
-// the 10 ms with the Jacobian at the start.
+// With offsets.state_integration euler and max_prediction_step_s = 5 ms a 10 ms prediction
+// integrates the state in two forward Euler steps (the second from the state after the first) and
+// propagates the covariance once over the 10 ms with the Jacobian at the start.
 TEST_F(EkfOffsetsTest, StateIsIntegratedInSubStepsAndTheCovarianceOnce) {
   EkfOptions options;
   options.wind_couples_air_velocity = false;
-  ASSERT_DOUBLE_EQ(offsets_.max_prediction_step_s, 0.005);
-  EkfT<2> ekf(constants_, options, offsets_);
+  OffsetOptions euler = offsets_;
+  euler.state_integration = OffsetOptions::StateIntegration::kEuler;
+  ASSERT_DOUBLE_EQ(euler.max_prediction_step_s, 0.005);
+  EkfT<2> ekf(constants_, options, euler);
   ekf.Initialize(x0k_);
   ekf.BeginUpdate(u_);
   ekf.FuseAccelerometer(Vec3d(0.3, -0.05, -9.4));
@@ -371,6 +375,88 @@ TEST_F(EkfOffsetsTest, StateIsIntegratedInSubStepsAndTheCovarianceOnce) {
   ExpectStateAndCovariance(ekf, x_next, p_ref);
   // The two half steps are not one whole step: the test can tell them apart.
   EXPECT_GT((x_next - unused_x).head<State::kDynamic>().cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// The default state integration (taylor): x + h f + h^2/2 A f + h^3/6 A^2 f over the covariance
+// step, with A = df/dx from the dense Jacobian of EulerStep (F = I + h A), and the covariance as
+// forward Euler's.
+TEST_F(EkfOffsetsTest, TaylorStateStepIsTheSeriesWithTheCovarianceStepsJacobian) {
+  EkfOptions options;
+  options.wind_couples_air_velocity = false;
+  ASSERT_EQ(offsets_.state_integration, OffsetOptions::StateIntegration::kTaylor);
+  EkfT<2> ekf(constants_, options, offsets_);
+  ekf.Initialize(x0k_);
+  ekf.BeginUpdate(u_);
+  ekf.FuseAccelerometer(Vec3d(0.3, -0.05, -9.4));
+  ASSERT_TRUE(ekf.EndStep()) << ekf.reason();
+  const StateVectorOf<2> x = ekf.x();
+  const StateMatrixOf<2> p0 = ekf.P();
+  const double h = 0.01;
+  ekf.Predict(h, u_);
+  const EkfModelT<2> model(ekf.model().constants());
+  StateVectorOf<2> x_euler;
+  StateMatrixOf<2> f_jac;
+  model.EulerStep(x, u_, h, &x_euler, &f_jac);
+  const StateVectorOf<2> f = (x_euler - x) / h;  // zero in the wind and offset rows
+  const StateMatrixOf<2> a = (f_jac - StateMatrixOf<2>::Identity()) / h;
+  const StateVectorOf<2> x_ref = x + h * f + h * h / 2.0 * (a * f) + h * h * h / 6.0 * (a * a * f);
+  const StateVectorOf<2> q = NoiseDensities(options);
+  const StateMatrixOf<2> p_ref =
+      f_jac * p0 * f_jac.transpose() + StateMatrixOf<2>(q.cwiseProduct(q).asDiagonal()) * h;
+  ExpectStateAndCovariance(ekf, x_ref, p_ref);
+  // The cubic term is there: without it the state differs by more than the tolerance.
+  const StateVectorOf<2> second_order = x + h * f + h * h / 2.0 * (a * f);
+  EXPECT_GT((ekf.x() - second_order).head<State::kDynamic>().cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// The mean's integration error over one 10 ms step against a converged reference (classical RK4
+// of the filter's own model in 0.1 ms steps, the offsets and controls held): the Taylor step is
+// much closer than forward Euler in two 5 ms sub-steps (the euler setting's default), and its
+// error falls at least with the cube of the step (it is exact to second order).
+TEST_F(EkfOffsetsTest, TaylorStateStepIsCloserToTheExactMeanThanEulerSubSteps) {
+  // A maneuvering state: pitching and rolling at 0.6 and 0.9 rad/s, 0.15 rad of sideslip-like v.
+  StateVectorOf<2> x = x0k_;
+  x.segment<3>(State::kU) << 17.5, 2.5, 1.4;
+  x.segment<3>(State::kP) << 0.9, 0.6, -0.3;
+  const EkfT<2> probe(constants_, EkfOptions{}, offsets_);
+  const EkfModelT<2> model(probe.model().constants());
+  const auto exact = [&](double t) {
+    const auto deriv = [&](const StateVectorOf<2>& s) {
+      StateVectorOf<2> out = StateVectorOf<2>::Zero();
+      DynamicVector d;
+      ForcesMoments<double> fm;
+      model.Derivative(s, u_, EulerTrig::Of(s(State::kPsi), s(State::kTheta), s(State::kPhi)), &d,
+                       &fm);
+      out.head<State::kDynamic>() = d;
+      return out;
+    };
+    StateVectorOf<2> s = x;
+    const int n = static_cast<int>(std::lround(t / 1e-4));
+    const double dt = t / n;
+    for (int i = 0; i < n; ++i) {
+      const StateVectorOf<2> k1 = deriv(s), k2 = deriv(s + 0.5 * dt * k1),
+                             k3 = deriv(s + 0.5 * dt * k2), k4 = deriv(s + dt * k3);
+      s += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    return s;
+  };
+  const auto predicted = [&](const OffsetOptions& offsets, double h) {
+    EkfT<2> ekf(constants_, EkfOptions{}, offsets);
+    ekf.Initialize(x);
+    ekf.Predict(h, u_);
+    return ekf.x();
+  };
+  OffsetOptions euler = offsets_;
+  euler.state_integration = OffsetOptions::StateIntegration::kEuler;
+  const auto error = [](const StateVectorOf<2>& a, const StateVectorOf<2>& b) {
+    return (a - b).head<State::kDynamic>().norm();
+  };
+  const double taylor_10ms = error(predicted(offsets_, 0.01), exact(0.01));
+  const double taylor_5ms = error(predicted(offsets_, 0.005), exact(0.005));
+  const double euler_10ms = error(predicted(euler, 0.01), exact(0.01));
+  std::printf("taylor %.4g (5 ms: %.4g), euler %.4g\n", taylor_10ms, taylor_5ms, euler_10ms);
+  EXPECT_LT(taylor_10ms, 0.25 * euler_10ms) << taylor_10ms << " against " << euler_10ms;
+  EXPECT_GT(taylor_10ms / taylor_5ms, 6.0) << taylor_10ms << ", " << taylor_5ms;
 }
 
 TEST_F(EkfOffsetsTest, SequentialJosephUpdateEqualsBatchUpdate) {
@@ -423,7 +509,8 @@ TEST_F(EkfOffsetsTest, SequentialJosephUpdateEqualsBatchUpdate) {
 TEST_F(EkfOffsetsTest, FrozenOffsetsReproduceThePlainFilter) {
   OffsetOptions frozen = offsets_;
   for (int i = 0; i < 2; ++i) frozen.coefficients[static_cast<std::size_t>(i)] = {true, 0.0, 1e-12};
-  frozen.max_prediction_step_s = EkfOptions{}.max_prediction_step_s;  // the plain filter's steps
+  frozen.state_integration = OffsetOptions::StateIntegration::kEuler;  // as the plain filter
+  frozen.max_prediction_step_s = EkfOptions{}.max_prediction_step_s;   // in its steps
   Ekf plain(constants_, EkfOptions{});
   EkfT<2> with_offsets(constants_, EkfOptions{}, frozen);
   plain.Initialize(x0_);

@@ -50,6 +50,8 @@ void ExpectSame(const EstimatorOptions& a, const EstimatorOptions& b) {
   EXPECT_EQ(a.direct.enabled, b.direct.enabled);
   EXPECT_EQ(a.direct.gnss_alignment, b.direct.gnss_alignment);
   EXPECT_EQ(a.offsets.enabled, b.offsets.enabled);
+  EXPECT_EQ(a.offsets.state_integration, b.offsets.state_integration);
+  EXPECT_DOUBLE_EQ(a.offsets.max_prediction_step_s, b.offsets.max_prediction_step_s);
   for (int i = 0; i < kNumOffsetCoefficients; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const OffsetCoefficientOptions& p = a.offsets.coefficients[k];
@@ -80,7 +82,14 @@ TEST(EstimatorOptions, DefaultOffsetsAreCL0AndCD0) {
   EXPECT_EQ(o.offsets.Count(), 2);
   EXPECT_TRUE(o.offsets.coefficients[0].estimated);  // CL0
   EXPECT_TRUE(o.offsets.coefficients[1].estimated);  // CD0
+  EXPECT_EQ(o.offsets.state_integration, OffsetOptions::StateIntegration::kTaylor);
   EXPECT_EQ(o.offsets.max_prediction_step_s, 0.005);
+  const auto euler = ParseEstimatorOptions(ConfigNode::LoadString(
+      "offsets: {state_integration: euler, max_prediction_step_s: 0.001}\n", "test.yaml"));
+  EXPECT_EQ(euler.offsets.state_integration, OffsetOptions::StateIntegration::kEuler);
+  EXPECT_EQ(euler.offsets.max_prediction_step_s, 0.001);
+  EXPECT_STREQ(StateIntegrationName(euler.offsets.state_integration), "euler");
+  EXPECT_STREQ(StateIntegrationName(o.offsets.state_integration), "taylor");
   EXPECT_EQ(OffsetCoefficientName(0), "CL0");
   EXPECT_EQ(OffsetCoefficientName(4), "CYbeta");
 }
@@ -204,6 +213,10 @@ TEST(EstimatorOptions, BadOffsetsNameFileLineAndKey) {
   EXPECT_NE(none.find("no coefficient"), std::string::npos) << none;
   const std::string not_map = ErrorOf("offsets:\n  coefficients:\n    CL0: 0.1\n");
   EXPECT_NE(not_map.find("offsets.coefficients.CL0"), std::string::npos) << not_map;
+  const std::string integration = ErrorOf("offsets:\n  enabled: true\n  state_integration: rk4\n");
+  EXPECT_NE(integration.find("est.yaml:3"), std::string::npos) << integration;
+  EXPECT_NE(integration.find("offsets.state_integration"), std::string::npos) << integration;
+  EXPECT_NE(integration.find("taylor"), std::string::npos) << integration;
 }
 
 // One validator owns the ranges: the parser reports its problem at the key's line, and options

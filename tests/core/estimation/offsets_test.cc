@@ -2,11 +2,13 @@
 // with a wrong CL0 and CD0 in the estimator's model the offsets converge to the model error (truth
 // minus model) within 3 sigma when the prediction is fine enough, and keep a maneuver bias with the
 // default 10 ms prediction; in steady level flight the pitching-moment model pins the CL0 offset
-// (unless Cm0 is estimated too); the plain EKF's output does not depend on the offsets filter;
-// every subset of coefficients runs; SummariseOffsets.
+// (unless Cm0 is estimated too); the default Taylor state step settles where a converged
+// integration does; the plain EKF's output does not depend on the offsets
+// filter; every subset of coefficients runs; SummariseOffsets.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -57,6 +59,7 @@ const FlightLog& IdentificationLog() {
 TEST(EkfOffsets, ConvergeToTheModelErrorOnTheIdentificationLog) {
   const FlightLog& log = IdentificationLog();
   EstimatorOptions options;
+  options.offsets.state_integration = OffsetOptions::StateIntegration::kEuler;
   options.offsets.max_prediction_step_s = 0.001;
   const Estimates e = RunEstimators(log, WrongModel(Identification().truth_aircraft), options);
   ASSERT_EQ(e.ekf_offsets.status, "ok") << e.ekf_offsets.reason;
@@ -91,6 +94,7 @@ TEST(EkfOffsets, ConvergeToTheModelErrorOnTheIdentificationLog) {
 TEST(EkfOffsets, TenMillisecondPredictionLeavesAManeuverBias) {
   const FlightLog& log = IdentificationLog();
   EstimatorOptions options;
+  options.offsets.state_integration = OffsetOptions::StateIntegration::kEuler;
   options.offsets.max_prediction_step_s = 0.01;
   const Estimates e = RunEstimators(log, WrongModel(Identification().truth_aircraft), options);
   ASSERT_EQ(e.ekf_offsets.status, "ok") << e.ekf_offsets.reason;
@@ -101,6 +105,44 @@ TEST(EkfOffsets, TenMillisecondPredictionLeavesAManeuverBias) {
   const WindMetrics offsets = ComputeWindMetrics(e.ekf_offsets, log.truth, t0, MetricsOptions{});
   EXPECT_LT(offsets.rmse_hspeed, 0.5 * plain.rmse_hspeed);              // measured 0.19 vs 0.62 m/s
   EXPECT_LT(std::abs(offsets.bias_wn), 0.5 * std::abs(plain.bias_wn));  // 0.12 vs 0.43 m/s
+}
+
+// With the true model, what the offsets settle at is a bias of the filter, part of it the mean's
+// integration error over the maneuvers. Forward Euler converges as its sub-step shrinks; in 0.25 ms
+// sub-steps it stands for the exact integration. Measured (seed 1, means after 60 s), CL0 and CD0:
+// -0.00069 and -0.00015 so integrated, +0.0038 and +0.00026 in 5 ms Euler sub-steps, -0.00098 and
+// -0.00018 with the default Taylor step, whose integration error in the offsets is thus a
+// sixteenth of 5 ms Euler's.
+TEST(EkfOffsets, TaylorStateStepSettlesWhereAConvergedIntegrationDoes) {
+  const FlightLog& log = IdentificationLog();
+  const double settled = log.ins.t.front() + 60.0;
+  const auto settled_offsets = [&](OffsetOptions::StateIntegration integration, double step_s) {
+    EstimatorOptions options;
+    options.offsets.state_integration = integration;
+    options.offsets.max_prediction_step_s = step_s;
+    const Estimates e = RunEstimators(log, Identification().truth_aircraft, options);
+    EXPECT_EQ(e.ekf_offsets.status, "ok") << e.ekf_offsets.reason;
+    return SummariseOffsets(e, settled);
+  };
+  using Integration = OffsetOptions::StateIntegration;
+  const std::vector<OffsetSummary> taylor =
+      settled_offsets(OffsetOptions{}.state_integration, 0.005);
+  const std::vector<OffsetSummary> euler_5ms = settled_offsets(Integration::kEuler, 0.005);
+  const std::vector<OffsetSummary> converged = settled_offsets(Integration::kEuler, 0.00025);
+  ASSERT_EQ(taylor.size(), 2u);
+  ASSERT_EQ(euler_5ms.size(), 2u);
+  ASSERT_EQ(converged.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double reference = converged[i].mean_after_settling;
+    const double taylor_error = std::abs(taylor[i].mean_after_settling - reference);
+    const double euler_error = std::abs(euler_5ms[i].mean_after_settling - reference);
+    std::printf("%s: converged %.6g, taylor %.6g, euler 5 ms %.6g\n", taylor[i].name.c_str(),
+                reference, taylor[i].mean_after_settling, euler_5ms[i].mean_after_settling);
+    EXPECT_LT(taylor_error, 0.1 * euler_error) << taylor[i].name;
+  }
+  // The bias itself is small against the model errors the offsets are there for (0.05, 0.004).
+  EXPECT_LT(std::abs(taylor[0].mean_after_settling), 0.03 * kCL0Error);
+  EXPECT_LT(std::abs(taylor[1].mean_after_settling), 0.06 * kCD0Error);
 }
 
 // In the filter's model the angle of attack is tied to the elevator by the pitching-moment balance
