@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace aerosens {
 namespace {
@@ -115,6 +116,39 @@ constexpr PredictColumns<K> MakePredictColumns() {
     out.n[i] = n;
   }
   return out;
+}
+
+template <int K>
+inline constexpr PredictColumns<K> kPredictColumns = MakePredictColumns<K>();
+
+// The weights of row I of F[D, :] in the order of kPredictColumns<K>: F9(I, c) = dt A(I, c) (+ 1 on
+// the diagonal) for the dynamic columns, dt B(I, o) for the offsets. Expanded at compile time (a
+// loop over the table at run time cost about ten instructions per weight).
+template <int K, int I, std::size_t... M>
+void PredictRowWeights(const DynamicMatrix& a, const typename EkfModelT<K>::OffsetColumns& b,
+                       double dt, std::array<double, State::kDynamic + K>* w,
+                       std::index_sequence<M...>) {
+  constexpr const std::array<int, State::kDynamic + K>& cols = kPredictColumns<K>.cols[I];
+  const auto weight = [&]<int C>() {
+    if constexpr (C >= State::kDynamic) {
+      return dt * b(I, C - State::kOffset);
+    } else if constexpr (C == I) {
+      return dt * a(I, C) + 1.0;
+    } else {
+      return dt * a(I, C);
+    }
+  };
+  (((*w)[M] = weight.template operator()<cols[M]>()), ...);
+}
+template <int K, std::size_t... I>
+void PredictWeights(const DynamicMatrix& a, const typename EkfModelT<K>::OffsetColumns& b,
+                    double dt,
+                    std::array<std::array<double, State::kDynamic + K>, State::kDynamic>* w,
+                    std::index_sequence<I...>) {
+  (PredictRowWeights<K, static_cast<int>(I)>(
+       a, b, dt, &(*w)[I],
+       std::make_index_sequence<static_cast<std::size_t>(kPredictColumns<K>.n[I])>{}),
+   ...);
 }
 
 // Columns of the accelerometer rows: [u, v, w, p, q, r] and the offsets.
@@ -265,19 +299,9 @@ void EkfT<K>::Predict(double dt_s, const Controls<double>& u) {
     // Row i of F[D, :] as (column, weight) pairs (PredictColumns): F9 = I + dt A on the pattern,
     // dt B on the offsets. Column i of T combines these columns of P; column i of P[D, D] the same
     // columns of T[D, :]^T (the wind columns are never among them).
-    static constexpr PredictColumns<K> kColumns = MakePredictColumns<K>();
+    static constexpr PredictColumns<K> kColumns = kPredictColumns<K>;
     std::array<std::array<double, kD + K>, kD> weights;
-#pragma GCC unroll 9
-    for (int i = 0; i < kD; ++i) {
-      for (int m = 0; m < kColumns.n[i]; ++m) {
-        const int c = kColumns.cols[i][m];
-        if (c < kD) {
-          weights[i][m] = c == i ? dt * a(i, c) + 1.0 : dt * a(i, c);
-        } else {
-          weights[i][m] = dt * b(i, c - State::kOffset);
-        }
-      }
-    }
+    PredictWeights<K>(a, b, dt, &weights, std::make_index_sequence<kD>{});
     Eigen::Matrix<double, kSize, kD> t;
     for (int i = 0; i < kD; ++i) {
       kernels_->combine_columns(t.col(i).data(), p_.data(), kColumns.cols[i].data(),
