@@ -38,7 +38,10 @@ OffsetLayout OffsetLayout::Of(const OffsetOptions& options) {
 
 template <int K>
 EkfModelT<K>::EkfModelT(const EkfModelConstants& constants)
-    : k_(constants), inertia_(constants.mass.inertia), inertia_inv_(constants.mass.inertia_inv) {
+    : k_(constants),
+      inertia_(constants.mass.inertia),
+      inertia_inv_(constants.mass.inertia_inv),
+      inv_mass_(1.0 / constants.mass.mass_kg) {
   if (constants.offsets.count != K) {
     throw std::invalid_argument("EkfModelT<" + std::to_string(K) + ">: the offset layout has " +
                                 std::to_string(constants.offsets.count) + " offsets");
@@ -301,10 +304,27 @@ void EkfModelT<K>::Process(const StateVec& x, const Controls<double>& u, const E
   const double a_term = sph * q + cph * r;  // enters psi_dot and phi_dot
   const double b_term = cph * q - sph * r;  // = theta_dot
 
-  a->setZero();
+  // Every entry of A is written: first those that are structurally zero (one by one: setZero
+  // compiles to a string store whose start-up cost a third of this function's time), then the
+  // others. Nothing depends on psi; du/dt has no phi term (gravity's x component is -g sin theta);
+  // the rates' rows have no attitude terms; the Euler rates depend on p, q, r, theta, phi only
+  // (psi_dot not on p, theta_dot not on p or theta).
+#pragma GCC unroll 9
+  for (int i = 0; i < State::kDynamic; ++i) (*a)(i, State::kPsi) = 0.0;
+  (*a)(State::kU, State::kPhi) = 0.0;
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) {
+    (*a)(State::kP + i, State::kTheta) = 0.0;
+    (*a)(State::kP + i, State::kPhi) = 0.0;
+#pragma GCC unroll 3
+    for (int j = 0; j < 3; ++j) (*a)(State::kPsi + i, State::kU + j) = 0.0;
+  }
+  (*a)(State::kPsi, State::kP) = 0.0;
+  (*a)(State::kTheta, State::kP) = 0.0;
+  (*a)(State::kTheta, State::kTheta) = 0.0;
   // Translational rows: dF/dz / m + the Coriolis term -omega x v (written out: this runs every
   // prediction step).
-  const double inv_m = 1.0 / m;
+  const double inv_m = inv_mass_;
   const Mat36& df = aero->d_force;
   const Mat36& dm = aero->d_moment;
 #pragma GCC unroll 3
@@ -396,7 +416,7 @@ template <int K>
 void EkfModelT<K>::Accelerometer(const StateVec& x, const Controls<double>& u, Vec3d* a, Mat36* h,
                                  AeroLinearization* aero, AccelOffsetColumns* h_offsets) const {
   LinearizeAeroAt(x, u, aero);
-  const double inv_m = 1.0 / k_.mass.mass_kg;
+  const double inv_m = inv_mass_;
   *a = aero->fm.force_body * inv_m;
   *h = aero->d_force * inv_m;
   if constexpr (K > 0) {

@@ -286,6 +286,7 @@ class EkfModelT {
   EkfModelConstants k_;
   Mat3d inertia_;
   Mat3d inertia_inv_;
+  double inv_mass_;  // 1 / mass
 };
 
 using EkfModel = EkfModelT<0>;

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <initializer_list>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -184,6 +185,38 @@ TEST_P(EkfModelTest, JacobiansMatchJetsThroughTheSharedTemplates) {
     model.ObserveAll(x, u, &z, &h);
     ExpectEntriesClose(f_jac, f_exact, 1e-11, 1e-6, "F vs jet");
     ExpectEntriesClose(h, h_exact, 1e-11, 1e-6, "H vs jet");
+  }
+}
+
+// Process writes every entry of A = df/dx itself (it does not clear the matrix first): from a
+// matrix of NaNs it gives the jets' derivative everywhere, the structural zeros exactly zero.
+TEST_P(EkfModelTest, ProcessWritesEveryEntryOfTheJacobian) {
+  using Jet = ceres::Jet<double, State::kSize>;
+  const EkfModel model(constants_);
+  for (int v = 0; v < 3; ++v) {
+    const StateVector x = TestState(v);
+    const Controls<double> u = TestControls(v);
+    StateVectorT<Jet> xj;
+    for (int i = 0; i < State::kSize; ++i) xj(i) = Jet(x(i), i);
+    const StateVectorT<Jet> fj = ProcessDerivative<Jet>(constants_, xj, u);
+    DynamicVector f;
+    DynamicMatrix a = DynamicMatrix::Constant(std::numeric_limits<double>::quiet_NaN());
+    EkfModel::OffsetColumns b;
+    AeroLinearization aero;
+    model.Process(x, u, EulerTrig::Of(x(State::kPsi), x(State::kTheta), x(State::kPhi)), &f, &a,
+                  &aero, &b);
+    ASSERT_TRUE(a.allFinite()) << "variant " << v << "\n" << a;
+    for (int i = 0; i < State::kDynamic; ++i) {
+      for (int j = 0; j < State::kDynamic; ++j) {
+        const double exact = fj(i).v(j);
+        if (exact == 0.0) {
+          EXPECT_EQ(a(i, j), 0.0) << "A(" << i << ", " << j << ") variant " << v;
+        } else {
+          EXPECT_NEAR(a(i, j), exact, 1e-11 * (1.0 + std::abs(exact)))
+              << "A(" << i << ", " << j << ") variant " << v;
+        }
+      }
+    }
   }
 }
 
