@@ -77,27 +77,30 @@ void EkfModelT<K>::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega,
 
   // Air data and its derivatives with respect to V_b, without trigonometric calls:
   // cos(alpha) = u / |(u, w)|, sin(alpha) = w / |(u, w)|, cos(beta) = |(u, w)| / V,
-  // sin(beta) = v / V.
+  // sin(beta) = v / V. Two divisions, 1 / |(u, w)| and 1 / V; every other quotient is a product
+  // with them (a division costs several multiplications' throughput).
   const double uu = v_air_body(0), vv = v_air_body(1), ww = v_air_body(2);
   const double v = fm.air.airspeed;
   const double uw2 = uu * uu + ww * ww;
   const double uw = std::sqrt(uw2);
-  const double ca = uu / uw, sa = ww / uw, cb = uw / v, sb = vv / v;
-  const double d_airspeed[3] = {uu / v, vv / v, ww / v};
-  const double d_alpha[3] = {-ww / uw2, 0.0, uu / uw2};
-  const double beta_den = v * v * uw;
-  const double d_beta[3] = {-uu * vv / beta_den, uw2 / beta_den, -vv * ww / beta_den};
+  const double inv_uw = 1.0 / uw, inv_v = 1.0 / v;
+  const double ca = uu * inv_uw, sa = ww * inv_uw, cb = uw * inv_v, sb = vv * inv_v;
+  const double d_airspeed[3] = {uu * inv_v, vv * inv_v, ww * inv_v};
+  const double inv_uw2 = inv_uw * inv_uw;
+  const double d_alpha[3] = {-ww * inv_uw2, 0.0, uu * inv_uw2};
+  const double inv_beta_den = inv_v * inv_v * inv_uw;  // 1 / (V^2 |(u, w)|)
+  const double d_beta[3] = {-uu * vv * inv_beta_den, uw2 * inv_beta_den, -vv * ww * inv_beta_den};
 
   // Partials of the coefficients of EvaluateCoefficients (aero_model.h), rows [CL, CD, CC, Cl, Cm,
   // Cn], by alpha, beta, V and by p, q, r (the controls enter additively and drop out).
   enum { kRowCL = 0, kRowCD, kRowCC, kRowCl, kRowCm, kRowCn };
-  const double bv = ac.span_m / (2.0 * v);
-  const double cv = ac.chord_m / (2.0 * v);
+  const double bv = 0.5 * ac.span_m * inv_v;
+  const double cv = 0.5 * ac.chord_m * inv_v;
   const double p_hat = omega(0) * bv, q_hat = omega(1) * cv, r_hat = omega(2) * bv;
   double by_alpha[6] = {}, by_beta[6] = {}, by_v[6] = {}, by_p[6] = {}, by_q[6] = {}, by_r[6] = {};
   by_alpha[kRowCL] = c[kCLalpha];  // CL = CL0 + CLalpha alpha + CLq q_hat + CLde delta_e
   by_q[kRowCL] = c[kCLq] * cv;
-  by_v[kRowCL] = -c[kCLq] * q_hat / v;
+  by_v[kRowCL] = -c[kCLq] * q_hat * inv_v;
   // CD = CD0 + CDalpha alpha + CDalpha2 alpha^2 + CDde delta_e [+ CDbeta beta + CDbeta2 beta^2 ...]
   by_alpha[kRowCD] = c[kCDalpha] + 2.0 * c[kCDalpha2] * fm.air.alpha;
   if (ac.form == ModelForm::kQuadratic)
@@ -114,11 +117,11 @@ void EkfModelT<K>::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega,
     by_beta[row] = c[lateral_params[i][0]];
     by_p[row] = xp * bv;
     by_r[row] = xr * bv;
-    by_v[row] = -(xp * p_hat + xr * r_hat) / v;
+    by_v[row] = -(xp * p_hat + xr * r_hat) * inv_v;
   }
   by_alpha[kRowCm] = c[kCmalpha];  // Cm = Cm0 + Cmalpha alpha + Cmq q_hat + Cmde delta_e
   by_q[kRowCm] = c[kCmq] * cv;
-  by_v[kRowCm] = -c[kCmq] * q_hat / v;
+  by_v[kRowCm] = -c[kCmq] * q_hat * inv_v;
 
   // The chain to z: dC/dz = dC/dalpha dalpha/dz + dC/dbeta dbeta/dz + dC/dV dV/dz for the velocity
   // columns (only the partials that the model has: CL and Cm have no beta term, CD no V term, the
@@ -216,9 +219,10 @@ void EkfModelT<K>::OffsetDerivatives(const Vec3d& v_air_body, const AeroLineariz
     const double uu = v_air_body(0), vv = v_air_body(1), ww = v_air_body(2);
     const double v = aero.fm.air.airspeed;
     const double uw = std::sqrt(uu * uu + ww * ww);
-    const double ca = uu / uw, sa = ww / uw, cb = uw / v, sb = vv / v;
+    const double inv_uw = 1.0 / uw, inv_v = 1.0 / v;
+    const double ca = uu * inv_uw, sa = ww * inv_uw, cb = uw * inv_v, sb = vv * inv_v;
     const double qbar_s = 0.5 * k_.rho_kg_m3 * v * v * ac.wing_area_m2;
-    const Vec3d wind_x = v_air_body / v;
+    const Vec3d wind_x = v_air_body * inv_v;
     const Vec3d wind_y(-ca * sb, cb, -sa * sb);
     const Vec3d wind_z(-sa, 0.0, ca);
     d_force->setZero();
@@ -406,9 +410,9 @@ void EkfModelT<K>::Process(const StateVec& x, const Controls<double>& u, const E
     // Offset columns: the forces drive the translational rows, the moments the rotational rows.
     Eigen::Matrix<double, 3, K> d_force, d_moment;
     OffsetDerivatives(v_air, *aero, &d_force, &d_moment);
-    b->setZero();
     b->template topRows<3>() = d_force / m;
     b->template middleRows<3>(State::kP) = inertia_inv_ * d_moment;
+    b->template bottomRows<3>().setZero();  // not b->setZero(): a string store, as for A
   }
 }
 

@@ -12,7 +12,9 @@
 // EKF model's Jacobians in scalars, the truth's alpha and Euler angles from asin of their sines;
 // largest change of a metric about 7e-12 relative) and once for the offsets filter's covariance
 // steps (its rows only, RMSEs by up to 1.7 %); on 22 December 2026 for the offsets filter's Taylor
-// state step (its rows only, RMSEs by up to 1.1 %).
+// state step (its rows only, RMSEs by up to 1.1 %) and for rounding only (the EKF model's
+// quotients as products with 1/V and 1/|(u, w)|; largest change of a metric 2.1e-12 relative, of
+// an RMSE 2.9e-14).
 #include <gtest/gtest.h>
 
 #include <cmath>
