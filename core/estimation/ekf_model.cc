@@ -1,6 +1,7 @@
 #include "core/estimation/ekf_model.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -66,6 +67,13 @@ template <int K>
 void EkfModelT<K>::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega,
                                  const Controls<double>& u, const ModelParameters<double>& c,
                                  AeroLinearization* out) const {
+  Linearize<true>(v_air_body, omega, u, c, out);
+}
+
+template <int K>
+template <bool kMoments>
+void EkfModelT<K>::Linearize(const Vec3d& v_air_body, const Vec3d& omega, const Controls<double>& u,
+                             const ModelParameters<double>& c, AeroLinearization* out) const {
   const Aircraft& ac = k_.aircraft;
   const double rho = k_.rho_kg_m3;
   out->fm = ComputeForcesMoments(ac, c, v_air_body, omega, u, rho);
@@ -186,7 +194,12 @@ void EkfModelT<K>::LinearizeAero(const Vec3d& v_air_body, const Vec3d& omega,
     }
   }
 
-  // Moments qbar S [b Cl, cbar Cm, b Cn].
+  // Moments qbar S [b Cl, cbar Cm, b Cn] (when asked for: the accelerometer needs only the forces,
+  // and without them the moments' partials above are not computed either).
+  if constexpr (!kMoments) {
+    out->d_moment.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
   const double lever[3] = {ac.span_m, ac.chord_m, ac.span_m};
   const double moment_coef[3] = {coef.Cl, coef.Cm, coef.Cn};
   const int moment_rows[3] = {kRowCl, kRowCm, kRowCn};
@@ -252,15 +265,16 @@ void EkfModelT<K>::OffsetDerivatives(const Vec3d& v_air_body, const AeroLineariz
 }
 
 template <int K>
+template <bool kMoments>
 void EkfModelT<K>::LinearizeAeroAt(const StateVec& x, const Controls<double>& u,
                                    AeroLinearization* aero) const {
   const Vec3d v_air = x.template segment<3>(State::kU);
   const Vec3d omega = x.template segment<3>(State::kP);
   if constexpr (K == 0) {
-    LinearizeAero(v_air, omega, u, aero);
+    Linearize<kMoments>(v_air, omega, u, k_.aircraft.params, aero);
   } else {
     ModelParameters<double> c;
-    LinearizeAero(v_air, omega, u, Parameters(x, &c), aero);
+    Linearize<kMoments>(v_air, omega, u, Parameters(x, &c), aero);
   }
 }
 
@@ -298,7 +312,7 @@ void EkfModelT<K>::Process(const StateVec& x, const Controls<double>& u, const E
                            OffsetColumns* b) const {
   const Vec3d v_air = x.template segment<3>(State::kU);
   const Vec3d omega = x.template segment<3>(State::kP);
-  LinearizeAeroAt(x, u, aero);
+  LinearizeAeroAt<true>(x, u, aero);
   DerivativeFrom(x, trig, aero->fm, f);
   const double g = k_.gravity_m_s2;
   const double sth = trig.s_theta, cth = trig.c_theta, sph = trig.s_phi, cph = trig.c_phi;
@@ -419,7 +433,7 @@ void EkfModelT<K>::Process(const StateVec& x, const Controls<double>& u, const E
 template <int K>
 void EkfModelT<K>::Accelerometer(const StateVec& x, const Controls<double>& u, Vec3d* a, Mat36* h,
                                  AeroLinearization* aero, AccelOffsetColumns* h_offsets) const {
-  LinearizeAeroAt(x, u, aero);
+  LinearizeAeroAt<false>(x, u, aero);
   const double inv_m = inv_mass_;
   *a = aero->fm.force_body * inv_m;
   *h = aero->d_force * inv_m;

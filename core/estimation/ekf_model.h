@@ -257,7 +257,8 @@ class EkfModelT {
                   DynamicVector* f, ForcesMoments<double>* fm) const;
 
   // Specific force (F / m) at x and its Jacobian with respect to [u, v, w, p, q, r], and with
-  // respect to the offsets (when K > 0; may be null for K = 0).
+  // respect to the offsets (when K > 0; may be null for K = 0). `aero` receives the aerodynamics
+  // at x and d_force; its d_moment, which the specific force does not need, is NaN.
   void Accelerometer(const StateVec& x, const Controls<double>& u, Vec3d* a, Mat36* h,
                      AeroLinearization* aero, AccelOffsetColumns* h_offsets = nullptr) const;
 
@@ -275,7 +276,12 @@ class EkfModelT {
                  StateMat* f_jac) const;
 
  private:
-  // LinearizeAero at x's air velocity and rates with the parameters of x (offsets added when K > 0).
+  // LinearizeAero, with d_moment only when kMoments (NaN otherwise).
+  template <bool kMoments>
+  void Linearize(const Vec3d& v_air_body, const Vec3d& omega, const Controls<double>& u,
+                 const ModelParameters<double>& c, AeroLinearization* out) const;
+  // Linearize at x's air velocity and rates with the parameters of x (offsets added when K > 0).
+  template <bool kMoments>
   void LinearizeAeroAt(const StateVec& x, const Controls<double>& u, AeroLinearization* aero) const;
   // d(force_body)/d(offsets) and d(moment_body)/d(offsets) at v_air_body, whose aerodynamics are
   // `aero`.

@@ -220,6 +220,25 @@ TEST_P(EkfModelTest, ProcessWritesEveryEntryOfTheJacobian) {
   }
 }
 
+// The accelerometer's linearisation leaves out the moments, which the specific force does not
+// need: its forces and their Jacobian are the full linearisation's, bit for bit, its d_moment NaN.
+TEST_P(EkfModelTest, AccelerometerLinearisesTheForcesOnly) {
+  const EkfModel model(constants_);
+  for (int v = 0; v < 3; ++v) {
+    const StateVector x = TestState(v);
+    const Controls<double> u = TestControls(v);
+    AeroLinearization full, accel;
+    model.LinearizeAero(x.segment<3>(State::kU), x.segment<3>(State::kP), u, &full);
+    Vec3d a;
+    Mat36 h;
+    model.Accelerometer(x, u, &a, &h, &accel);
+    EXPECT_EQ(accel.fm.force_body, full.fm.force_body) << "variant " << v;
+    EXPECT_EQ(accel.d_force, full.d_force) << "variant " << v;
+    EXPECT_TRUE(accel.d_moment.array().isNaN().all()) << "variant " << v;
+    EXPECT_TRUE(full.d_moment.allFinite()) << "variant " << v;
+  }
+}
+
 // The offset states: the fast path's values and its new columns of F and H (and the columns of the
 // dynamic states, which the offsets change through the coefficients) against the templated
 // definition, central differences and jets. All five offsets (K = 5, canonical order) and a subset
