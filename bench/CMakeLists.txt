@@ -14,6 +14,10 @@ target_link_libraries(aerosens_bench PRIVATE
   benchmark::benchmark
   aerosens_warnings)
 target_compile_definitions(aerosens_bench PRIVATE AEROSENS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The machine's yardsticks must not depend on where the linker happens to place them: the FLOP-rate
+# loop measured 11.0 instead of 11.8 GFLOP/s when it started 16 bytes past a 64-byte boundary
+# (two builds of the same source, docs/performance.md). Loops start on 64-byte boundaries here.
+set_source_files_properties(machine_bench.cc PROPERTIES COMPILE_OPTIONS "-falign-loops=64")
 # The large-study benchmark runs the aerosens program as a child process (its peak memory alone).
 add_dependencies(aerosens_bench aerosens)
 target_compile_definitions(aerosens_bench PRIVATE AEROSENS_PROGRAM="$<TARGET_FILE:aerosens>")
