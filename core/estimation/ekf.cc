@@ -420,35 +420,58 @@ void EkfT<K>::FuseIdentityRows(EkfSensor sensor, int first, const Vec3d& z, cons
   // The rows are fused one after the other, but P is written once: the column that row j sees,
   // P e_i after the rows before it, is a_j = P e_i - sum_{k<j} b_k b_k(i), and the
   // subtract_outers kernel applies P -= b_0 b_0^T, b_1 b_1^T, ... element by element in the same
-  // order, so the result is bit-identical to updating P after every row (one pass over P instead
-  // of three).
-  Eigen::Matrix<double, kSize, 3> b;
-  int m = 0;
+  // order, so P is as if updated after every row (one pass over P instead of three).
+  int rows[3];  // the rows with a measurement
+  int n = 0;
   for (int j = 0; j < 3; ++j) {
-    if (!std::isfinite(z(j))) {
+    if (std::isfinite(z(j))) {
+      rows[n++] = j;
+    } else {
       ++skipped_rows_[static_cast<int>(sensor)];
-      continue;
     }
+  }
+  // Their innovation variances s_k = a_k(i_k) + r_k (row k given the rows before it) from the
+  // L D L^T factorisation of their block S = P[I, I] + R, in scalars: s_0 = S_00, s_1 = S_11 -
+  // S_10^2 / s_0, s_2 = S_22 - S_20^2 / s_0 - c^2 / s_1 with c = S_21 - S_20 S_10 / s_0 (= a_1(i_2)).
+  // The same numbers up to rounding as from the columns a_k, but two divisions deep instead of a
+  // square root and a division per row, so the rows' square roots and vector work overlap.
+  const auto block = [&](int k, int l) {
+    const int ik = first + rows[k], il = first + rows[l];
+    return k == l ? p_(ik, ik) + r(rows[k]) : p_(ik, il);
+  };
+  double s[3] = {0.0, 0.0, 0.0};
+  if (n > 0) s[0] = block(0, 0);
+  if (n > 1) {
+    const double inv_s0 = 1.0 / s[0];
+    const double c10 = block(1, 0);
+    s[1] = block(1, 1) - c10 * c10 * inv_s0;
+    if (n > 2) {
+      const double c20 = block(2, 0);
+      const double c21 = block(2, 1) - c20 * c10 * inv_s0;
+      s[2] = block(2, 2) - c20 * c20 * inv_s0 - c21 * c21 / s[1];
+    }
+  }
+  Eigen::Matrix<double, kSize, 3> b;
+  for (int k = 0; k < n; ++k) {
+    const int j = rows[k];
     const int i = first + j;
     double y = z(j) - x_(i);
     if (j == 0 && wrap_first) y = WrapPi(y);
-    StateVec a = p_.col(i);
-    for (int k = 0; k < m; ++k) a -= b.col(k) * b(i, k);
-    const double s = a(i) + r(j);
-    if (!(s > 0.0) || !std::isfinite(s) || !std::isfinite(y)) {
-      kernels_->subtract_outers(p_.data(), b.data(), m);
+    if (!(s[k] > 0.0) || !std::isfinite(s[k]) || !std::isfinite(y)) {
+      kernels_->subtract_outers(p_.data(), b.data(), k);
       Diverge("non-positive or non-finite innovation variance");
       return;
     }
+    StateVec a = p_.col(i);
+    for (int q = 0; q < k; ++q) a -= b.col(q) * b(i, q);
     // As in FuseRow.
-    const double inv_sqrt_s = 1.0 / std::sqrt(s);
-    b.col(m) = a * inv_sqrt_s;
+    const double inv_sqrt_s = 1.0 / std::sqrt(s[k]);
+    b.col(k) = a * inv_sqrt_s;
     const double nu = y * inv_sqrt_s;
-    x_ += b.col(m) * nu;
+    x_ += b.col(k) * nu;
     AddNis(sensor, nu * nu);
-    ++m;
   }
-  kernels_->subtract_outers(p_.data(), b.data(), m);
+  kernels_->subtract_outers(p_.data(), b.data(), n);
 }
 
 template <int K>

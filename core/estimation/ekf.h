@@ -21,8 +21,9 @@
 //                          row is P = (I - K h) P = P - b b^T with b = P h^T / sqrt(h P h^T + r),
 //                          which updates P_ij and P_ji with the same product and so keeps P
 //                          exactly symmetric; the rows of rates and attitude (h = e_i) take P h^T
-//                          as a column of P and write P once per sensor (bit-identical to once
-//                          per row).
+//                          as a column of P and write P once per sensor (as once per row), their
+//                          innovation variances from the L D L^T factorisation of the sensor's
+//                          3x3 block of P + R.
 //   EndStep():             wraps psi and checks health: a non-finite state or covariance, a
 //                          non-positive variance or innovation variance, or a pivot of P's
 //                          L D L^T factorisation that is not positive (every

@@ -11,10 +11,11 @@
 // 21 December 2026 both files were regenerated for rounding only (the EKF step's reformulation, the
 // EKF model's Jacobians in scalars, the truth's alpha and Euler angles from asin of their sines;
 // largest change of a metric about 7e-12 relative) and once for the offsets filter's covariance
-// steps (its rows only, RMSEs by up to 1.7 %); on 22 December 2026 for the offsets filter's Taylor
+// steps (its rows only, RMSEs by up to 1.7 %); later that day for the offsets filter's Taylor
 // state step (its rows only, RMSEs by up to 1.1 %) and for rounding only (the EKF model's
 // quotients as products with 1/V and 1/|(u, w)|; largest change of a metric 2.1e-12 relative, of
-// an RMSE 2.9e-14).
+// an RMSE 2.9e-14), and once more for rounding only (the identity rows' innovation variances from
+// the L D L^T of their 3x3 block; largest change of a metric 7.0e-13, of an RMSE 2.8e-14).
 #include <gtest/gtest.h>
 
 #include <cmath>
