@@ -160,6 +160,32 @@ constexpr std::array<int, 6 + K> AccelColumns() {
   return idx;
 }
 
+// The pivots s_k and the off-diagonal c_kq (before scaling by 1 / s_q) of the L D L^T
+// factorisation of the symmetric n x n block (n <= 3) whose lower triangle entry(k, q) gives: for
+// a sensor's rows fused one after the other, S = H P H^T + R, s_k is row k's innovation variance
+// given the rows before it and c_kq = h_k P_q h_q^T with P_q the covariance row q sees. Two
+// divisions deep, so the rows' square roots do not wait on each other.
+struct RowPivots {
+  double s[3] = {0.0, 0.0, 0.0};
+  double c[3][3] = {};
+};
+template <typename Entry>
+RowPivots FactorRowBlock(int n, const Entry& entry) {
+  RowPivots f;
+  if (n > 0) f.s[0] = entry(0, 0);
+  if (n > 1) {
+    const double inv_s0 = 1.0 / f.s[0];
+    f.c[1][0] = entry(1, 0);
+    f.s[1] = entry(1, 1) - f.c[1][0] * f.c[1][0] * inv_s0;
+    if (n > 2) {
+      f.c[2][0] = entry(2, 0);
+      f.c[2][1] = entry(2, 1) - f.c[2][0] * f.c[1][0] * inv_s0;
+      f.s[2] = entry(2, 2) - f.c[2][0] * f.c[2][0] * inv_s0 - f.c[2][1] * f.c[2][1] / f.s[1];
+    }
+  }
+  return f;
+}
+
 // Whether the symmetric N x N matrix p (column-major) is positive definite: symmetric Gaussian
 // elimination (the L D L^T factorisation) of its lower triangle in a copy, which fails at the first
 // pivot that is not positive (or not a number); a symmetric matrix is positive definite exactly when
@@ -431,26 +457,13 @@ void EkfT<K>::FuseIdentityRows(EkfSensor sensor, int first, const Vec3d& z, cons
     }
   }
   // Their innovation variances s_k = a_k(i_k) + r_k (row k given the rows before it) from the
-  // L D L^T factorisation of their block S = P[I, I] + R, in scalars: s_0 = S_00, s_1 = S_11 -
-  // S_10^2 / s_0, s_2 = S_22 - S_20^2 / s_0 - c^2 / s_1 with c = S_21 - S_20 S_10 / s_0 (= a_1(i_2)).
-  // The same numbers up to rounding as from the columns a_k, but two divisions deep instead of a
-  // square root and a division per row, so the rows' square roots and vector work overlap.
-  const auto block = [&](int k, int l) {
+  // L D L^T factorisation of their block S = P[I, I] + R (FactorRowBlock): the same numbers up to
+  // rounding as from the columns a_k, without a square root and a division per row in sequence.
+  const RowPivots pivots = FactorRowBlock(n, [&](int k, int l) {
     const int ik = first + rows[k], il = first + rows[l];
     return k == l ? p_(ik, ik) + r(rows[k]) : p_(ik, il);
-  };
-  double s[3] = {0.0, 0.0, 0.0};
-  if (n > 0) s[0] = block(0, 0);
-  if (n > 1) {
-    const double inv_s0 = 1.0 / s[0];
-    const double c10 = block(1, 0);
-    s[1] = block(1, 1) - c10 * c10 * inv_s0;
-    if (n > 2) {
-      const double c20 = block(2, 0);
-      const double c21 = block(2, 1) - c20 * c10 * inv_s0;
-      s[2] = block(2, 2) - c20 * c20 * inv_s0 - c21 * c21 / s[1];
-    }
-  }
+  });
+  const double* s = pivots.s;
   Eigen::Matrix<double, kSize, 3> b;
   for (int k = 0; k < n; ++k) {
     const int j = rows[k];
@@ -502,22 +515,59 @@ void EkfT<K>::FuseAccelerometer(const Vec3d& z) {
     Diverge("non-finite specific-force prediction");
     return;
   }
+  // The rows with a measurement, fused one after the other but computed from the covariance P0
+  // before the sensor, with P written once (as FuseIdentityRows does): with A_k = P0 h_k^T and the
+  // factorisation of S = H P0 H^T + R over the rows (FactorRowBlock: pivots s_k, the innovation
+  // variances, and c_kq), row k's column is a_k = A_k - sum_{q<k} b_q c_kq / sqrt(s_q) (b_q^T h_k^T
+  // = c_kq / sqrt(s_q)) and b_k = a_k / sqrt(s_k).
+  // The same update as row by row up to rounding, without the chain from each row's P update to
+  // the next row's P h^T.
   static constexpr std::array<int, 6 + K> kIdx = AccelColumns<K>();
+  int rows[3];
+  int n = 0;
   for (int j = 0; j < 3; ++j) {
-    if (!std::isfinite(z(j))) continue;
-    const Eigen::Matrix<double, 6, 1> dx = (x_ - x_lin_).template head<6>();
-    double y = z(j) - a0(j) - h.row(j).dot(dx);
-    Eigen::Matrix<double, 6 + K, 1> h_row;
-    if constexpr (K == 0) {
-      h_row = h.row(j).transpose();
-    } else {
-      y -= h_offsets.row(j).dot((x_ - x_lin_).template tail<K>());
-      h_row << h.row(j).transpose(), h_offsets.row(j).transpose();
-    }
-    const double nis = ScalarUpdate<6 + K>(kIdx, h_row, y, r_accel_(j));
-    if (diverged_) return;
-    AddNis(EkfSensor::kAccel, nis);
+    if (std::isfinite(z(j))) rows[n++] = j;
   }
+  std::array<Eigen::Matrix<double, 6 + K, 1>, 3> h_rows;
+  std::array<StateVec, 3> p_h;  // A_k = P0 h_k^T
+  for (int k = 0; k < n; ++k) {
+    const int j = rows[k];
+    if constexpr (K == 0) {
+      h_rows[k] = h.row(j).transpose();
+    } else {
+      h_rows[k] << h.row(j).transpose(), h_offsets.row(j).transpose();
+    }
+    kernels_->combine_columns(p_h[k].data(), p_.data(), kIdx.data(), h_rows[k].data(), 6 + K);
+  }
+  const auto s_entry = [&](int k, int q) {  // (H P0 H^T + R)(k, q)
+    double e = 0.0;
+    for (int i = 0; i < 6 + K; ++i) e += h_rows[k](i) * p_h[q](kIdx[i]);
+    return k == q ? e + r_accel_(rows[k]) : e;
+  };
+  const RowPivots pivots = FactorRowBlock(n, s_entry);
+  const double* s = pivots.s;
+  Eigen::Matrix<double, kSize, 3> b;
+  double inv_sqrt_s[3];
+  for (int k = 0; k < n; ++k) {
+    const int j = rows[k];
+    const StateVec dx = x_ - x_lin_;
+    double y = z(j) - a0(j) - h.row(j).dot(dx.template head<6>());
+    if constexpr (K > 0) y -= h_offsets.row(j).dot(dx.template tail<K>());
+    if (!(s[k] > 0.0) || !std::isfinite(s[k]) || !std::isfinite(y)) {
+      kernels_->subtract_outers(p_.data(), b.data(), k);
+      Diverge("non-positive or non-finite innovation variance");
+      return;
+    }
+    StateVec col = p_h[k];
+    for (int q = 0; q < k; ++q) col -= b.col(q) * (pivots.c[k][q] * inv_sqrt_s[q]);
+    // As in FuseRow.
+    inv_sqrt_s[k] = 1.0 / std::sqrt(s[k]);
+    b.col(k) = col * inv_sqrt_s[k];
+    const double nu = y * inv_sqrt_s[k];
+    x_ += b.col(k) * nu;
+    AddNis(EkfSensor::kAccel, nu * nu);
+  }
+  kernels_->subtract_outers(p_.data(), b.data(), n);
 }
 
 template <int K>

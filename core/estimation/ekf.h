@@ -23,7 +23,9 @@
 //                          exactly symmetric; the rows of rates and attitude (h = e_i) take P h^T
 //                          as a column of P and write P once per sensor (as once per row), their
 //                          innovation variances from the L D L^T factorisation of the sensor's
-//                          3x3 block of P + R.
+//                          3x3 block of P + R; the accelerometer's rows likewise, from P H^T and
+//                          H P H^T + R of the covariance before the sensor (equal to row by row up
+//                          to rounding).
 //   EndStep():             wraps psi and checks health: a non-finite state or covariance, a
 //                          non-positive variance or innovation variance, or a pivot of P's
 //                          L D L^T factorisation that is not positive (every

@@ -15,7 +15,8 @@
 // state step (its rows only, RMSEs by up to 1.1 %) and for rounding only (the EKF model's
 // quotients as products with 1/V and 1/|(u, w)|; largest change of a metric 2.1e-12 relative, of
 // an RMSE 2.9e-14), and once more for rounding only (the identity rows' innovation variances from
-// the L D L^T of their 3x3 block; largest change of a metric 7.0e-13, of an RMSE 2.8e-14).
+// the L D L^T of their 3x3 block; largest change of a metric 7.0e-13, of an RMSE 2.8e-14; then
+// the accelerometer's rows from the covariance before the sensor: 8.2e-13 and 3.4e-14).
 #include <gtest/gtest.h>
 
 #include <cmath>
