@@ -65,6 +65,14 @@ class EkfModelTest : public ::testing::TestWithParam<std::string> {
     aircraft_ = LoadAircraft(Config("aircraft/" + GetParam()));
     constants_ = EkfModelConstants(aircraft_, 1.2);
   }
+  using Jet = ceres::Jet<double, State::kSize>;
+  // x as jets seeded with the identity: the derivatives of anything computed from it are its
+  // gradients with respect to the state.
+  static StateVectorT<Jet> Jets(const StateVector& x) {
+    StateVectorT<Jet> xj;
+    for (int i = 0; i < State::kSize; ++i) xj(i) = Jet(x(i), i);
+    return xj;
+  }
   Aircraft aircraft_;
   EkfModelConstants constants_;
 };
@@ -163,14 +171,12 @@ TEST_P(EkfModelTest, ObservationJacobianMatchesCentralDifferences) {
 }
 
 TEST_P(EkfModelTest, JacobiansMatchJetsThroughTheSharedTemplates) {
-  using Jet = ceres::Jet<double, State::kSize>;
   const EkfModel model(constants_);
   const double dt = 0.01;
   for (int v = 0; v < 3; ++v) {
     const StateVector x = TestState(v);
     const Controls<double> u = TestControls(v);
-    StateVectorT<Jet> xj;
-    for (int i = 0; i < State::kSize; ++i) xj(i) = Jet(x(i), i);
+    const StateVectorT<Jet> xj = Jets(x);
     const StateVectorT<Jet> fj = ProcessDerivative<Jet>(constants_, xj, u);
     const ObsVectorT<Jet> zj = Observation<Jet>(constants_, xj, u);
     StateMatrix f_exact = StateMatrix::Identity();
@@ -191,14 +197,11 @@ TEST_P(EkfModelTest, JacobiansMatchJetsThroughTheSharedTemplates) {
 // Process writes every entry of A = df/dx itself (it does not clear the matrix first): from a
 // matrix of NaNs it gives the jets' derivative everywhere, the structural zeros exactly zero.
 TEST_P(EkfModelTest, ProcessWritesEveryEntryOfTheJacobian) {
-  using Jet = ceres::Jet<double, State::kSize>;
   const EkfModel model(constants_);
   for (int v = 0; v < 3; ++v) {
     const StateVector x = TestState(v);
     const Controls<double> u = TestControls(v);
-    StateVectorT<Jet> xj;
-    for (int i = 0; i < State::kSize; ++i) xj(i) = Jet(x(i), i);
-    const StateVectorT<Jet> fj = ProcessDerivative<Jet>(constants_, xj, u);
+    const StateVectorT<Jet> fj = ProcessDerivative<Jet>(constants_, Jets(x), u);
     DynamicVector f;
     DynamicMatrix a = DynamicMatrix::Constant(std::numeric_limits<double>::quiet_NaN());
     EkfModel::OffsetColumns b;

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "core/aircraft/aircraft.h"
 
@@ -233,54 +234,47 @@ TEST_F(EkfTest, NonFiniteInitialStateIsDiverged) {
 TEST_F(EkfTest, LossOfPositiveDefinitenessIsDetected) {
   EkfOptions options;
   options.pd_check_interval_steps = 1;
-  {
-    // Positive diagonal but indefinite: the u-v block [[1, 2], [2, 1]] has eigenvalue -1.
+  // The health check of a fresh filter whose covariance `edit` has changed: (healthy, reason).
+  const auto check = [&](const auto& edit) {
     Ekf ekf(constants_, options);
     ekf.Initialize(x0_);
     StateMatrix p = ekf.P();
+    edit(p);
+    ekf.SetCovariance(p);
+    const bool healthy = ekf.EndStep();
+    return std::make_pair(healthy, ekf.reason());
+  };
+  // The u-v-w block [[1, c, -c], [c, 1, c], [-c, c, 1]]: its eigenvalues are 1 + c, 1 + c, 1 - 2 c,
+  // every 2x2 principal minor is 1 - c^2.
+  const auto uvw_block = [](StateMatrix& p, double c) {
+    p.block<3, 3>(State::kU, State::kU) << 1.0, c, -c, c, 1.0, c, -c, c, 1.0;
+  };
+  // Positive diagonal but indefinite: the u-v block [[1, 2], [2, 1]] has eigenvalue -1.
+  const auto [uv_ok, uv_reason] = check([](StateMatrix& p) {
     p(State::kU, State::kU) = 1.0;
     p(State::kV, State::kV) = 1.0;
     p(State::kU, State::kV) = p(State::kV, State::kU) = 2.0;
-    ekf.SetCovariance(p);
-    EXPECT_FALSE(ekf.EndStep());
-    EXPECT_NE(ekf.reason().find("pivot"), std::string::npos) << ekf.reason();
-  }
-  {
-    // Every 2x2 principal minor of the u-v-w block [[1, c, -c], [c, 1, c], [-c, c, 1]] is positive
-    // (1 - c^2), the block is not (determinant 1 - 3 c^2 - 2 c^3 < 0 for c = 0.9): only a test of
-    // the whole matrix sees it (its eigenvalues are 1 + c, 1 + c, 1 - 2 c).
-    Ekf ekf(constants_, options);
-    ekf.Initialize(x0_);
-    StateMatrix p = ekf.P();
-    const double c = 0.9;
-    p.block<3, 3>(State::kU, State::kU) << 1.0, c, -c, c, 1.0, c, -c, c, 1.0;
-    ekf.SetCovariance(p);
-    EXPECT_FALSE(ekf.EndStep());
-    EXPECT_NE(ekf.reason().find("pivot"), std::string::npos) << ekf.reason();
-  }
-  {
-    // Positive definite however badly conditioned: the same block with c = -0.9999 (eigenvalues
-    // 1e-4, 1e-4, 2.9998) and a wind pair correlated at 0.999 passes.
-    Ekf ekf(constants_, options);
-    ekf.Initialize(x0_);
-    StateMatrix p = ekf.P();
-    const double c = -0.9999;
-    p.block<3, 3>(State::kU, State::kU) << 1.0, c, -c, c, 1.0, c, -c, c, 1.0;
+  });
+  EXPECT_FALSE(uv_ok);
+  EXPECT_NE(uv_reason.find("pivot"), std::string::npos) << uv_reason;
+  // c = 0.9: every 2x2 minor positive, the block not (1 - 2 c < 0): only a test of the whole
+  // matrix sees it.
+  const auto [minors_ok, minors_reason] = check([&](StateMatrix& p) { uvw_block(p, 0.9); });
+  EXPECT_FALSE(minors_ok);
+  EXPECT_NE(minors_reason.find("pivot"), std::string::npos) << minors_reason;
+  // Positive definite however badly conditioned: c = -0.9999 (eigenvalues 1e-4, 1e-4, 2.9998) and
+  // a wind pair correlated at 0.999 passes.
+  const auto [conditioned_ok, conditioned_reason] = check([&](StateMatrix& p) {
+    uvw_block(p, -0.9999);
     p(State::kWindN, State::kWindE) = p(State::kWindE, State::kWindN) =
         0.999 * std::sqrt(p(State::kWindN, State::kWindN) * p(State::kWindE, State::kWindE));
-    ASSERT_GT(Eigen::SelfAdjointEigenSolver<StateMatrix>(p).eigenvalues().minCoeff(), 0.0);
-    ekf.SetCovariance(p);
-    EXPECT_TRUE(ekf.EndStep()) << ekf.reason();
-  }
-  {
-    Ekf ekf(constants_, options);
-    ekf.Initialize(x0_);
-    StateMatrix p = ekf.P();
-    p(State::kWindD, State::kWindD) = -1e-3;
-    ekf.SetCovariance(p);
-    EXPECT_FALSE(ekf.EndStep());
-    EXPECT_NE(ekf.reason().find("positive definiteness"), std::string::npos) << ekf.reason();
-  }
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<StateMatrix>(p).eigenvalues().minCoeff(), 0.0);
+  });
+  EXPECT_TRUE(conditioned_ok) << conditioned_reason;
+  const auto [variance_ok, variance_reason] =
+      check([](StateMatrix& p) { p(State::kWindD, State::kWindD) = -1e-3; });
+  EXPECT_FALSE(variance_ok);
+  EXPECT_NE(variance_reason.find("positive definiteness"), std::string::npos) << variance_reason;
 }
 
 // The offsets filter (K = 2: CL0, CD0) against the same dense references: the prediction is
@@ -300,6 +294,22 @@ class EkfOffsetsTest : public EkfTest {
         options.q_wind_m_s2, offsets_.coefficients[0].process_noise_per_sqrt_s,
         offsets_.coefficients[1].process_noise_per_sqrt_s;
     return q;
+  }
+  // A filter after one accelerometer update, so that the offsets are correlated with the other
+  // states before a prediction is tested.
+  EkfT<2> CorrelatedFilter(const EkfOptions& options, const OffsetOptions& offsets) const {
+    EkfT<2> ekf(constants_, options, offsets);
+    ekf.Initialize(x0k_);
+    ekf.BeginUpdate(u_);
+    ekf.FuseAccelerometer(Vec3d(0.3, -0.05, -9.4));
+    EXPECT_TRUE(ekf.EndStep()) << ekf.reason();
+    return ekf;
+  }
+  // F P0 F^T + Q dt, the prediction's covariance with the random-walk Q of the 14 states.
+  StateMatrixOf<2> Propagated(const StateMatrixOf<2>& f, const StateMatrixOf<2>& p0,
+                              const EkfOptions& options, double dt) const {
+    const StateVectorOf<2> q = NoiseDensities(options);
+    return f * p0 * f.transpose() + StateMatrixOf<2>(q.cwiseProduct(q).asDiagonal()) * dt;
   }
   // x within 1e-12 (1 + |x_ref|) per state and P within 1e-12 sqrt(P_ref,ii P_ref,jj) per element.
   static void ExpectStateAndCovariance(const EkfT<2>& ekf, const StateVectorOf<2>& x_ref,
@@ -322,12 +332,7 @@ TEST_F(EkfOffsetsTest, PredictionIsForwardEulerWithFPFtPlusQ) {
   OffsetOptions one_step = offsets_;
   one_step.state_integration = OffsetOptions::StateIntegration::kEuler;
   one_step.max_prediction_step_s = 0.01;  // the state in one step, as the covariance
-  EkfT<2> ekf(constants_, options, one_step);
-  ekf.Initialize(x0k_);
-  // Correlate the offsets with the other states before predicting.
-  ekf.BeginUpdate(u_);
-  ekf.FuseAccelerometer(Vec3d(0.3, -0.05, -9.4));
-  ASSERT_TRUE(ekf.EndStep()) << ekf.reason();
+  EkfT<2> ekf = CorrelatedFilter(options, one_step);
   const StateVectorOf<2> x = ekf.x();
   const StateMatrixOf<2> p0 = ekf.P();
   const double dt = 0.01;
@@ -337,9 +342,7 @@ TEST_F(EkfOffsetsTest, PredictionIsForwardEulerWithFPFtPlusQ) {
   StateMatrixOf<2> f;
   model.EulerStep(x, u_, dt, &x_next, &f);
   const StateVectorOf<2> q = NoiseDensities(options);
-  const StateMatrixOf<2> p_ref =
-      f * p0 * f.transpose() + StateMatrixOf<2>(q.cwiseProduct(q).asDiagonal()) * dt;
-  ExpectStateAndCovariance(ekf, x_next, p_ref);
+  ExpectStateAndCovariance(ekf, x_next, Propagated(f, p0, options, dt));
   // The offsets' own variances grow by q^2 dt only (their rows of F are identity rows).
   EXPECT_NEAR(ekf.P()(State::kOffset, State::kOffset),
               p0(State::kOffset, State::kOffset) + q(State::kOffset) * q(State::kOffset) * dt,
@@ -355,11 +358,7 @@ TEST_F(EkfOffsetsTest, StateIsIntegratedInSubStepsAndTheCovarianceOnce) {
   OffsetOptions euler = offsets_;
   euler.state_integration = OffsetOptions::StateIntegration::kEuler;
   ASSERT_DOUBLE_EQ(euler.max_prediction_step_s, 0.005);
-  EkfT<2> ekf(constants_, options, euler);
-  ekf.Initialize(x0k_);
-  ekf.BeginUpdate(u_);
-  ekf.FuseAccelerometer(Vec3d(0.3, -0.05, -9.4));
-  ASSERT_TRUE(ekf.EndStep()) << ekf.reason();
+  EkfT<2> ekf = CorrelatedFilter(options, euler);
   const StateVectorOf<2> x = ekf.x();
   const StateMatrixOf<2> p0 = ekf.P();
   ekf.Predict(0.01, u_);
@@ -369,10 +368,7 @@ TEST_F(EkfOffsetsTest, StateIsIntegratedInSubStepsAndTheCovarianceOnce) {
   model.EulerStep(x, u_, 0.005, &x_half, &f_half);
   model.EulerStep(x_half, u_, 0.005, &x_next, &unused_f);
   model.EulerStep(x, u_, 0.01, &unused_x, &f_whole);
-  const StateVectorOf<2> q = NoiseDensities(options);
-  const StateMatrixOf<2> p_ref =
-      f_whole * p0 * f_whole.transpose() + StateMatrixOf<2>(q.cwiseProduct(q).asDiagonal()) * 0.01;
-  ExpectStateAndCovariance(ekf, x_next, p_ref);
+  ExpectStateAndCovariance(ekf, x_next, Propagated(f_whole, p0, options, 0.01));
   // The two half steps are not one whole step: the test can tell them apart.
   EXPECT_GT((x_next - unused_x).head<State::kDynamic>().cwiseAbs().maxCoeff(), 1e-9);
 }
@@ -384,11 +380,7 @@ TEST_F(EkfOffsetsTest, TaylorStateStepIsTheSeriesWithTheCovarianceStepsJacobian)
   EkfOptions options;
   options.wind_couples_air_velocity = false;
   ASSERT_EQ(offsets_.state_integration, OffsetOptions::StateIntegration::kTaylor);
-  EkfT<2> ekf(constants_, options, offsets_);
-  ekf.Initialize(x0k_);
-  ekf.BeginUpdate(u_);
-  ekf.FuseAccelerometer(Vec3d(0.3, -0.05, -9.4));
-  ASSERT_TRUE(ekf.EndStep()) << ekf.reason();
+  EkfT<2> ekf = CorrelatedFilter(options, offsets_);
   const StateVectorOf<2> x = ekf.x();
   const StateMatrixOf<2> p0 = ekf.P();
   const double h = 0.01;
@@ -400,10 +392,7 @@ TEST_F(EkfOffsetsTest, TaylorStateStepIsTheSeriesWithTheCovarianceStepsJacobian)
   const StateVectorOf<2> f = (x_euler - x) / h;  // zero in the wind and offset rows
   const StateMatrixOf<2> a = (f_jac - StateMatrixOf<2>::Identity()) / h;
   const StateVectorOf<2> x_ref = x + h * f + h * h / 2.0 * (a * f) + h * h * h / 6.0 * (a * a * f);
-  const StateVectorOf<2> q = NoiseDensities(options);
-  const StateMatrixOf<2> p_ref =
-      f_jac * p0 * f_jac.transpose() + StateMatrixOf<2>(q.cwiseProduct(q).asDiagonal()) * h;
-  ExpectStateAndCovariance(ekf, x_ref, p_ref);
+  ExpectStateAndCovariance(ekf, x_ref, Propagated(f_jac, p0, options, h));
   // The cubic term is there: without it the state differs by more than the tolerance.
   const StateVectorOf<2> second_order = x + h * f + h * h / 2.0 * (a * f);
   EXPECT_GT((ekf.x() - second_order).head<State::kDynamic>().cwiseAbs().maxCoeff(), 1e-9);
