@@ -191,8 +191,7 @@ RowPivots FactorRowBlock(int n, const Entry& entry) {
 // pivot that is not positive (or not a number); a symmetric matrix is positive definite exactly when
 // all of its pivots are. Written out because Eigen's LLT, run every pd_check_interval_steps, cost
 // several times the factorisation's 650 FLOPs, and without the square roots of a Cholesky
-// factorisation: one division per pivot is the whole dependency chain between pivots, and the
-// updates of the columns to its right (a multiply and a subtract per element) vectorise.
+// factorisation: one division per pivot is the whole dependency chain between pivots.
 template <int N>
 bool PositiveDefinite(const double* p) {
   double l[N * N];  // element (i, k) at l[k * N + i]; only i >= k is used
